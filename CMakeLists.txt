@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.24)
+project(multimorph VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Multimorphing of closed triangle meshes")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MM_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
+option(MM_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(MM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps/multimorph)
+
+if(MM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(MM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+include(cmake/Install.cmake)
