@@ -1,0 +1,45 @@
+#pragma once
+//! Alignment of independent sphere maps, so that similar shapes correspond sensibly (the cow's
+//! head with the horse's head). Every function here keeps a bijective map bijective.
+#include <Eigen/Core>
+#include <vector>
+
+#include "multimorph/core/tri_mesh.h"
+
+namespace mm {
+
+using Mat3 = Eigen::Matrix3d;
+
+//! Area-weighted principal axes of the surface as the rows of a rotation (det = +1), largest
+//! variance first; each axis's sign chosen so the surface's third moment along it is positive,
+//! which makes the frame follow the shape under rotation. Also returns the area centroid.
+struct ShapeFrame {
+  Vec3 centroid;
+  Mat3 axes;  //!< rows: principal directions
+};
+[[nodiscard]] ShapeFrame principal_frame(const TriMesh& mesh);
+
+//! The rotation R minimizing Σ w_i |R from_i - to_i|² (weighted Kabsch, det R = +1).
+[[nodiscard]] Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const std::vector<double>& weights);
+
+//! `--align auto`: rotates the map so that, in the shape's principal frame, each vertex's map
+//! direction best matches the direction of its centred position (area-weighted). Two shapes that
+//! look alike then get maps that agree; a rotated copy of a mesh gets the same map.
+[[nodiscard]] std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions);
+
+struct LandmarkFit {
+  std::vector<Vec3> directions;  //!< the aligned map
+  double max_error = 0.0;        //!< largest angle (radians) between a landmark and its target
+  bool exact = false;            //!< landmarks hit exactly (up to three, when bijectivity allowed it)
+};
+
+//! `--landmarks`: moves the map so that the directions of `landmarks` (vertex indices) land on
+//! `targets` (unit vectors, e.g. the reference input's landmark directions). One to three
+//! landmarks: a rotation, then a Möbius transformation that matches them exactly; more: a
+//! least-squares rotation. The Möbius step is taken only as far as it keeps every triangle
+//! positive (checked exactly), so the result is always bijective.
+//! \throw InvalidInput on a bad index or count mismatch.
+[[nodiscard]] LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<Vec3>& directions,
+                                        const std::vector<int>& landmarks, const std::vector<Vec3>& targets);
+
+}  // namespace mm

@@ -1,0 +1,198 @@
+#include "multimorph/compat/sphere_grid.h"
+
+#include <charconv>
+#include <cstdint>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <unordered_map>
+
+#include "multimorph/core/errors.h"
+
+namespace mm {
+namespace {
+
+constexpr const char* kGridForms = "uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]";
+
+// Makes every triangle counter-clockwise seen from outside (det[a,b,c] > 0). Grid triangles are
+// small and well shaped, so the sign of the determinant is reliable.
+void orient_outward(SphereGrid& g) {
+  for (Tri& t : g.triangles)
+    if (g.directions[t[0]].dot(g.directions[t[1]].cross(g.directions[t[2]])) < 0) std::swap(t[1], t[2]);
+}
+
+template <typename T>
+bool parse_number(std::string_view s, T& value) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return ec == std::errc() && end == s.data() + s.size();
+}
+
+[[noreturn]] void bad_spec(std::string_view text, const std::string& why) {
+  throw InvalidInput("grid '" + std::string(text) + "': " + why + " (forms: " + kGridForms + ")");
+}
+
+}  // namespace
+
+GridSpec parse_grid_spec(std::string_view text) {
+  GridSpec spec;
+  spec.name = std::string(text);
+  const size_t colon = text.find(':');
+  if (colon == std::string_view::npos) bad_spec(text, "missing ':'");
+  const std::string_view kind = text.substr(0, colon);
+  const std::string_view args = text.substr(colon + 1);
+  if (kind == "uv") {
+    spec.kind = GridSpec::Kind::UV;
+    const size_t x = args.find('x');
+    if (x == std::string_view::npos || !parse_number(args.substr(0, x), spec.meridians) ||
+        !parse_number(args.substr(x + 1), spec.parallels))
+      bad_spec(text, "expected uv:NxM with integers N (meridians) and M (parallels)");
+    if (spec.meridians < 3 || spec.parallels < 1) bad_spec(text, "needs N >= 3 meridians and M >= 1 parallels");
+    if (static_cast<double>(spec.meridians) * spec.parallels > 5e7) bad_spec(text, "more than 50M vertices");
+  } else if (kind == "ico") {
+    spec.kind = GridSpec::Kind::Ico;
+    if (!parse_number(args, spec.level) || spec.level < 0 || spec.level > 11)
+      bad_spec(text, "expected ico:L with 0 <= L <= 11");
+  } else if (kind == "octa") {
+    spec.kind = GridSpec::Kind::Octa;
+    if (!parse_number(args, spec.size) || spec.size < 2 || spec.size % 2 != 0 || spec.size > 8192)
+      bad_spec(text, "expected octa:N with N even, 2 <= N <= 8192");
+  } else if (kind == "adaptive") {
+    spec.kind = GridSpec::Kind::Adaptive;
+    std::string_view eps = args;
+    const size_t comma = args.find(',');
+    if (comma != std::string_view::npos) {
+      eps = args.substr(0, comma);
+      const std::string_view opt = args.substr(comma + 1);
+      if (opt.substr(0, 4) != "max=" || !parse_number(opt.substr(4), spec.max_vertices) || spec.max_vertices < 12)
+        bad_spec(text, "expected adaptive:EPS,max=V with V >= 12");
+    }
+    if (!parse_number(eps, spec.epsilon) || !(spec.epsilon > 0.0) || spec.epsilon >= 1.0)
+      bad_spec(text, "expected adaptive:EPS with 0 < EPS < 1 (a fraction of the bounding-box diagonal)");
+  } else {
+    bad_spec(text, "unknown grid kind '" + std::string(kind) + "'");
+  }
+  return spec;
+}
+
+SphereGrid uv_grid(int meridians, int parallels) {
+  if (meridians < 3 || parallels < 1) throw InvalidInput("uv grid needs >= 3 meridians and >= 1 parallel");
+  SphereGrid g;
+  g.name = "uv:" + std::to_string(meridians) + "x" + std::to_string(parallels);
+  const int n = meridians;
+  g.directions.push_back({0, 0, 1});
+  for (int j = 0; j < parallels; ++j) {
+    const double theta = std::numbers::pi * (j + 1) / (parallels + 1);
+    for (int i = 0; i < n; ++i) {
+      const double phi = 2 * std::numbers::pi * i / n;
+      g.directions.push_back({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+    }
+  }
+  const int south = static_cast<int>(g.directions.size());
+  g.directions.push_back({0, 0, -1});
+  auto ring = [n](int j, int i) { return 1 + j * n + (i % n); };
+  for (int i = 0; i < n; ++i) g.triangles.push_back({0, ring(0, i), ring(0, i + 1)});
+  for (int j = 0; j + 1 < parallels; ++j)
+    for (int i = 0; i < n; ++i) {
+      g.triangles.push_back({ring(j, i), ring(j + 1, i), ring(j + 1, i + 1)});
+      g.triangles.push_back({ring(j, i), ring(j + 1, i + 1), ring(j, i + 1)});
+    }
+  for (int i = 0; i < n; ++i) g.triangles.push_back({south, ring(parallels - 1, i + 1), ring(parallels - 1, i)});
+  orient_outward(g);
+  return g;
+}
+
+SphereGrid ico_grid(int level) {
+  if (level < 0 || level > 11) throw InvalidInput("ico grid level must be in [0, 11]");
+  SphereGrid g;
+  g.name = "ico:" + std::to_string(level);
+  const double phi = std::numbers::phi;
+  for (double a : {-1.0, 1.0})
+    for (double b : {-phi, phi}) {
+      g.directions.push_back(Vec3(0, a, b).normalized());
+      g.directions.push_back(Vec3(a, b, 0).normalized());
+      g.directions.push_back(Vec3(b, 0, a).normalized());
+    }
+  // Faces: the triples of mutually adjacent vertices (the shortest distance), oriented below.
+  double shortest = 1e9;
+  for (int i = 0; i < 12; ++i)
+    for (int j = i + 1; j < 12; ++j) shortest = std::min(shortest, (g.directions[i] - g.directions[j]).norm());
+  auto adjacent = [&](int i, int j) { return (g.directions[i] - g.directions[j]).norm() < shortest * 1.01; };
+  for (int i = 0; i < 12; ++i)
+    for (int j = i + 1; j < 12; ++j)
+      for (int k = j + 1; k < 12; ++k)
+        if (adjacent(i, j) && adjacent(j, k) && adjacent(i, k)) g.triangles.push_back({i, j, k});
+  orient_outward(g);
+
+  for (int l = 0; l < level; ++l) {
+    std::unordered_map<std::uint64_t, int> midpoint;
+    midpoint.reserve(g.triangles.size() * 2);
+    auto mid = [&](int a, int b) {
+      const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint32_t>(std::max(a, b));
+      auto [it, inserted] = midpoint.try_emplace(key, static_cast<int>(g.directions.size()));
+      if (inserted) g.directions.push_back((g.directions[a] + g.directions[b]).normalized());
+      return it->second;
+    };
+    std::vector<Tri> finer;
+    finer.reserve(4 * g.triangles.size());
+    for (const Tri& t : g.triangles) {
+      const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+      finer.push_back({t[0], ab, ca});
+      finer.push_back({ab, t[1], bc});
+      finer.push_back({ca, bc, t[2]});
+      finer.push_back({ab, bc, ca});
+    }
+    g.triangles = std::move(finer);
+  }
+  return g;
+}
+
+SphereGrid octa_grid(int n) {
+  if (n < 2 || n % 2 != 0) throw InvalidInput("octa grid size must be even and >= 2");
+  SphereGrid g;
+  g.name = "octa:" + std::to_string(n);
+  // Integer image coordinates U, V in [-n, n] (step 2); the octahedron point scaled by n.
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](int i, int j) {
+    const int u = 2 * i - n, v = 2 * j - n;
+    std::array<int, 3> p;
+    if (std::abs(u) + std::abs(v) <= n) {
+      p = {u, v, n - std::abs(u) - std::abs(v)};
+    } else {  // the folded corners of the square: the lower half of the octahedron
+      p = {(u > 0 ? 1 : -1) * (n - std::abs(v)), (v > 0 ? 1 : -1) * (n - std::abs(u)), n - std::abs(u) - std::abs(v)};
+    }
+    auto [it, inserted] = index.try_emplace(p, static_cast<int>(g.directions.size()));
+    if (inserted) g.directions.push_back(Vec3(p[0], p[1], p[2]).normalized());
+    return it->second;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
+      // Split along the octahedron's edges: in quadrant (su, sv) they run along su*U + sv*V = const.
+      const int su = 2 * i + 1 - n > 0 ? 1 : -1, sv = 2 * j + 1 - n > 0 ? 1 : -1;
+      if (su * sv > 0) {
+        g.triangles.push_back({a, b, d});
+        g.triangles.push_back({b, c, d});
+      } else {
+        g.triangles.push_back({a, b, c});
+        g.triangles.push_back({a, c, d});
+      }
+    }
+  orient_outward(g);
+  return g;
+}
+
+SphereGrid make_grid(const GridSpec& spec) {
+  switch (spec.kind) {
+    case GridSpec::Kind::UV:
+      return uv_grid(spec.meridians, spec.parallels);
+    case GridSpec::Kind::Ico:
+      return ico_grid(spec.level);
+    case GridSpec::Kind::Octa:
+      return octa_grid(spec.size);
+    case GridSpec::Kind::Adaptive:
+      break;
+  }
+  throw InvalidInput("grid '" + spec.name + "' is adaptive: it is built from the inputs (adaptive_grid)");
+}
+
+}  // namespace mm
