@@ -1,0 +1,113 @@
+#include "multimorph/param/laplacian.h"
+
+#include <Eigen/CholmodSupport>
+
+#include <algorithm>
+#include <cmath>
+
+#include "multimorph/core/errors.h"
+
+namespace mm {
+
+std::vector<double> cotangent_weights(const TriMesh& mesh, const MeshTopology& topo) {
+  constexpr double kMaxCot = 1e5;
+  std::vector<double> w(topo.edges.size(), 0.0);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Tri& t = mesh.triangles[f];
+    for (int k = 0; k < 3; ++k) {
+      // Half-edge 3f+k runs t[k] -> t[k+1]; its opposite corner is t[k+2].
+      const Vec3& o = mesh.positions[t[(k + 2) % 3]];
+      const Vec3 a = mesh.positions[t[k]] - o, b = mesh.positions[t[(k + 1) % 3]] - o;
+      const double cross = a.cross(b).norm(), dot = a.dot(b);
+      double cot = cross > 0 ? dot / cross : (dot >= 0 ? kMaxCot : -kMaxCot);
+      cot = std::clamp(cot, -kMaxCot, kMaxCot);
+      if (!std::isfinite(cot)) cot = 0.0;
+      w[topo.halfedge_edge[3 * f + k]] += 0.5 * cot;
+    }
+  }
+  return w;
+}
+
+int clamp_weights(std::vector<double>& weights, double fraction) {
+  double mean = 0.0;
+  for (double w : weights) mean += std::abs(w);
+  mean = weights.empty() ? 1.0 : mean / static_cast<double>(weights.size());
+  if (!(mean > 0)) mean = 1.0;
+  const double floor = fraction * mean;
+  int raised = 0;
+  for (double& w : weights)
+    if (!(w >= floor)) {
+      w = floor;
+      ++raised;
+    }
+  return raised;
+}
+
+Eigen::SparseMatrix<double> laplacian_matrix(int nv, const std::vector<Edge>& edges, const std::vector<double>& w) {
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(4 * edges.size());
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const int i = edges[e].v0, j = edges[e].v1;
+    trip.emplace_back(i, j, -w[e]);
+    trip.emplace_back(j, i, -w[e]);
+    trip.emplace_back(i, i, w[e]);
+    trip.emplace_back(j, j, w[e]);
+  }
+  Eigen::SparseMatrix<double> L(nv, nv);
+  L.setFromTriplets(trip.begin(), trip.end());
+  return L;
+}
+
+Eigen::SparseMatrix<double> cotangent_laplacian(const TriMesh& mesh) {
+  const MeshTopology topo = build_topology(mesh);
+  return laplacian_matrix(mesh.num_vertices(), topo.edges, cotangent_weights(mesh, topo));
+}
+
+struct SparseCholesky::Impl {
+  // LLᵀ (not CHOLMOD's automatic LDLᵀ for small matrices) so that an indefinite matrix fails.
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+  bool analyzed = false;
+  std::vector<Eigen::Index> outer, inner;  // the analyzed pattern
+
+  [[nodiscard]] bool same_pattern(const Eigen::SparseMatrix<double>& A) const {
+    if (!analyzed || !A.isCompressed() || static_cast<size_t>(A.outerSize() + 1) != outer.size() ||
+        static_cast<size_t>(A.nonZeros()) != inner.size())
+      return false;
+    for (Eigen::Index j = 0; j <= A.outerSize(); ++j)
+      if (A.outerIndexPtr()[j] != outer[j]) return false;
+    for (Eigen::Index k = 0; k < A.nonZeros(); ++k)
+      if (A.innerIndexPtr()[k] != inner[k]) return false;
+    return true;
+  }
+};
+
+SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::~SparseCholesky() = default;
+SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
+SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
+
+void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
+  Eigen::SparseMatrix<double> C = A;
+  C.makeCompressed();
+  impl_->solver.analyzePattern(C);
+  impl_->analyzed = true;
+  impl_->outer.assign(C.outerIndexPtr(), C.outerIndexPtr() + C.outerSize() + 1);
+  impl_->inner.assign(C.innerIndexPtr(), C.innerIndexPtr() + C.nonZeros());
+}
+
+void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!impl_->same_pattern(A)) analyze(A);
+  impl_->solver.factorize(A);
+  if (impl_->solver.info() != Eigen::Success)
+    throw SolverError("sparse Cholesky factorization failed (matrix not positive definite)");
+}
+
+Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
+  Eigen::MatrixXd X = impl_->solver.solve(B);
+  if (impl_->solver.info() != Eigen::Success || !X.allFinite()) throw SolverError("sparse Cholesky solve failed");
+  return X;
+}
+
+bool SparseCholesky::analyzed() const { return impl_->analyzed; }
+
+}  // namespace mm
