@@ -1,0 +1,152 @@
+#include "multimorph/compat/compatible_remesh.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "multimorph/compat/align.h"
+#include "multimorph/compat/point_location.h"
+#include "multimorph/compat/remesh.h"
+#include "multimorph/compat/sphere_grid.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/core/stopwatch.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/measure/distance.h"
+
+namespace mm {
+namespace {
+
+
+// Angle between each remesh face's normal and the input's normal where the face's centre maps.
+void normal_deviation(const TriMesh& input, const SphereLocator& locator,
+                      const TriMesh& remeshed, const SphereGrid& grid, CompatInputReport& r) {
+  const auto input_normals = face_normals(input);
+  const auto remesh_normals = face_normals(remeshed);
+  std::vector<Vec3> centres(grid.triangles.size());
+  for (size_t f = 0; f < centres.size(); ++f) {
+    const Tri& t = grid.triangles[f];
+    centres[f] = grid.directions[t[0]] + grid.directions[t[1]] + grid.directions[t[2]];
+  }
+  const auto where = locator.locate(centres);
+  double sum = 0, worst = 0, area = 0;
+  for (size_t f = 0; f < centres.size(); ++f) {
+    const double c = std::clamp(remesh_normals[f].dot(input_normals[where[f].face]), -1.0, 1.0);
+    const double angle = std::acos(c) * 180.0 / std::numbers::pi;
+    const Tri& t = remeshed.triangles[f];
+    const double a = (remeshed.positions[t[1]] - remeshed.positions[t[0]])
+                         .cross(remeshed.positions[t[2]] - remeshed.positions[t[0]]).norm();
+    worst = std::max(worst, angle);
+    sum += a * angle;
+    area += a;
+  }
+  r.max_normal_deviation_deg = worst;
+  r.mean_normal_deviation_deg = area > 0 ? sum / area : 0;
+}
+
+}  // namespace
+
+CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                const CompatOptions& options, CompatReport* report_out) {
+  if (meshes.size() < 2) throw InvalidInput("compat needs at least two meshes");
+  if (names.size() != meshes.size()) throw InvalidInput("compat: one name per mesh is needed");
+  const GridSpec spec = parse_grid_spec(options.grid);
+  if (!options.landmarks.empty()) {
+    if (options.landmarks.size() != meshes.size()) throw InvalidInput("landmarks: one list per input is needed");
+    for (size_t i = 0; i < meshes.size(); ++i)
+      if (options.landmarks[i].size() != options.landmarks[0].size() || options.landmarks[i].empty())
+        throw InvalidInput("landmarks: " + names[i] + " has " + std::to_string(options.landmarks[i].size()) +
+                           " landmarks, " + names[0] + " has " + std::to_string(options.landmarks[0].size()));
+  }
+  for (size_t i = 0; i < meshes.size(); ++i) require_morphable(meshes[i], names[i]);
+
+  CompatReport report;
+  report.grid = spec.name;
+  Stopwatch total;
+  const size_t n = meshes.size();
+  report.inputs.resize(n);
+
+  // 1. Sphere maps, aligned.
+  std::vector<std::vector<Vec3>> maps(n);
+  for (size_t i = 0; i < n; ++i) {
+    CompatInputReport& r = report.inputs[i];
+    r.name = names[i];
+    r.input_vertices = meshes[i].num_vertices();
+    r.input_faces = meshes[i].num_faces();
+    Stopwatch watch;
+    SphereMapOptions map_options = options.sphere_map;
+    if (options.progress)
+      map_options.progress = [&, i](std::string_view stage, double f) {
+        options.progress("sphere map " + names[i] + ": " + std::string(stage), f);
+      };
+    SphereMap map = sphere_map(meshes[i], map_options);
+    r.sphere_map = map.report;
+    r.stage_seconds.push_back({"sphere map", watch.lap()});
+    maps[i] = options.align == AlignMode::Auto ? align_to_shape(meshes[i], map.directions) : std::move(map.directions);
+    r.stage_seconds.push_back({"align", watch.lap()});
+  }
+  if (!options.landmarks.empty()) {
+    std::vector<Vec3> targets;
+    for (int v : options.landmarks[0]) {
+      if (v < 0 || v >= meshes[0].num_vertices())
+        throw InvalidInput("landmarks: " + names[0] + " has no vertex " + std::to_string(v));
+      targets.push_back(maps[0][v]);
+    }
+    for (size_t i = 1; i < n; ++i) {
+      Stopwatch watch;
+      LandmarkFit fit = fit_landmarks(meshes[i].triangles, maps[i], options.landmarks[i], targets);
+      maps[i] = std::move(fit.directions);
+      report.inputs[i].landmark_error_deg = fit.max_error * 180.0 / std::numbers::pi;
+      report.inputs[i].stage_seconds.push_back({"landmarks", watch.lap()});
+    }
+  }
+  report.stage_seconds.push_back({"sphere maps", total.lap()});
+
+  // 2. The common grid.
+  std::vector<MappedSurface> surfaces;
+  for (size_t i = 0; i < n; ++i) surfaces.push_back({&meshes[i], &maps[i]});
+  SphereGrid grid;
+  if (spec.kind == GridSpec::Kind::Adaptive) {
+    AdaptiveGridReport adaptive;
+    grid = adaptive_grid(surfaces, spec, &adaptive, options.progress);
+    report.grid_reached_tolerance = adaptive.reached_tolerance;
+    report.grid_worst_error = adaptive.worst_error;
+  } else {
+    grid = make_grid(spec);
+  }
+  report.vertices = static_cast<int>(grid.directions.size());
+  report.faces = static_cast<int>(grid.triangles.size());
+  report.stage_seconds.push_back({"grid", total.lap()});
+
+  // 3. Remesh each input on it; 4. measure.
+  CompatibleSet set;
+  set.names = names;
+  set.triangles = grid.triangles;
+  for (size_t i = 0; i < n; ++i) {
+    CompatInputReport& r = report.inputs[i];
+    Stopwatch watch;
+    report_progress(options.progress, "remesh " + names[i], 0.0);
+    const SphereLocator locator(meshes[i].triangles, maps[i]);
+    TriMesh remeshed{sample_surface(surfaces[i], locator, grid.directions), grid.triangles};
+    r.stage_seconds.push_back({"remesh", watch.lap()});
+    if (options.measure) {
+      report_progress(options.progress, "measure " + names[i], 0.0);
+      const double diag = bounding_box(meshes[i]).diagonal();
+      const SurfaceDistance d = surface_distance(remeshed, meshes[i], {.face_samples = std::max(50000, 2 * meshes[i].num_faces())});
+      r.hausdorff = d.hausdorff() / diag;
+      r.rms = d.rms() / diag;
+      normal_deviation(meshes[i], locator, remeshed, grid, r);
+      r.stage_seconds.push_back({"measure", watch.lap()});
+    }
+    if (options.normalize) {
+      const BoundingBox box = bounding_box(remeshed);
+      const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
+      for (Vec3& p : remeshed.positions) p = (p - box.center()) * scale;
+    }
+    set.shapes.push_back(std::move(remeshed.positions));
+  }
+  report.stage_seconds.push_back({"remesh and measure", total.lap()});
+  if (report_out) *report_out = std::move(report);
+  return set;
+}
+
+}  // namespace mm

@@ -1,0 +1,56 @@
+#pragma once
+//! Method A end to end (REFERENCE §2): N closed genus-0 meshes -> N meshes with one connectivity.
+//! Sphere map each input, align the maps, build the common grid, remesh every input on it, and
+//! measure how far each remesh is from its input.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "multimorph/core/compatible_set.h"
+#include "multimorph/core/progress.h"
+#include "multimorph/param/sphere_map.h"
+
+namespace mm {
+
+enum class AlignMode {
+  Auto,  //!< each map rotated into its shape's principal frame (align_to_shape)
+  None,  //!< the raw maps
+};
+
+struct CompatOptions {
+  std::string grid = "adaptive:0.003,max=50000";  //!< a grid name (sphere_grid.h)
+  AlignMode align = AlignMode::Auto;
+  //! Optional landmarks: one list of vertex indices per input (all the same length), or empty.
+  std::vector<std::vector<int>> landmarks;
+  bool normalize = false;     //!< centre each output at the origin, bounding-box diagonal 1
+  bool measure = true;        //!< compute the quality report (distances, normal deviation)
+  SphereMapOptions sphere_map;
+  ProgressCallback progress;
+};
+
+struct CompatInputReport {
+  std::string name;
+  int input_vertices = 0, input_faces = 0;
+  SphereMapReport sphere_map;
+  double landmark_error_deg = 0;  //!< largest landmark miss after alignment (0 without landmarks)
+  double hausdorff = 0, rms = 0;  //!< remesh vs input, fraction of the input's bounding-box diagonal
+  double max_normal_deviation_deg = 0, mean_normal_deviation_deg = 0;
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+struct CompatReport {
+  std::string grid;
+  int vertices = 0, faces = 0;
+  bool grid_reached_tolerance = true;  //!< adaptive grids: every input within EPS
+  double grid_worst_error = 0;         //!< adaptive grids: estimated worst deviation (fraction of diagonal)
+  std::vector<CompatInputReport> inputs;
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+//! \pre >= 2 meshes, each closed, manifold, one component, genus 0; one name per mesh.
+//! \throw TopologyError "<name>: <why>" for an unsuitable mesh; InvalidInput for a bad grid name
+//! or landmark list; SolverError when a map fails.
+[[nodiscard]] CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                              const CompatOptions& options = {}, CompatReport* report = nullptr);
+
+}  // namespace mm

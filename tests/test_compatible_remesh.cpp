@@ -1,0 +1,71 @@
+#include "multimorph/compat/compatible_remesh.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "multimorph/core/errors.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/shapes/shapes.h"
+
+namespace mm {
+namespace {
+
+TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
+  const TriMesh pin = make_shape("bowling_pin", {.resolution = 16});
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(1.3, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  TriMesh turned = pin;
+  for (Vec3& p : turned.positions) p = r * p + Vec3(3, 0, -1);
+  CompatOptions options;
+  options.grid = "ico:4";
+  options.measure = false;
+  const CompatibleSet set = remesh_compatible({pin, turned}, {"pin", "turned"}, options);
+  ASSERT_EQ(set.num_objects(), 2);
+  const double diag = bounding_box(pin).diagonal();
+  double worst = 0;
+  for (int v = 0; v < set.num_vertices(); ++v)
+    worst = std::max(worst, (set.shapes[1][v] - (r * set.shapes[0][v] + Vec3(3, 0, -1))).norm());
+  EXPECT_LT(worst, 1e-6 * diag);
+}
+
+TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
+  std::vector<TriMesh> meshes;
+  const std::vector<std::string> names = {"cube", "hose", "mushroom"};
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 12}));
+  CompatReport report;
+  const CompatibleSet set = remesh_compatible(meshes, names, {}, &report);
+  ASSERT_EQ(report.inputs.size(), 3u);
+  for (int i = 0; i < set.num_objects(); ++i) {
+    const MeshReport r = analyze(set.mesh(i));
+    EXPECT_TRUE(r.morphable()) << names[i];
+    EXPECT_EQ(r.degenerate_faces, 0) << names[i];
+    EXPECT_LT(report.inputs[i].hausdorff, 0.01) << names[i];  // the default adaptive grid: 0.3 % target
+  }
+}
+
+TEST(CompatibleRemesh, LandmarksAreMatched) {
+  const TriMesh a = make_shape("capsule", {.resolution = 12});
+  const TriMesh b = make_shape("cylinder", {.resolution = 12});
+  CompatOptions options;
+  options.grid = "ico:3";
+  options.measure = false;
+  options.landmarks = {{0, 5, 17}, {3, 40, 100}};
+  CompatReport report;
+  (void)remesh_compatible({a, b}, {"a", "b"}, options, &report);
+  EXPECT_LT(report.inputs[1].landmark_error_deg, 1e-6);
+}
+
+TEST(CompatibleRemesh, BadInputs) {
+  const TriMesh cube = make_shape("cube", {.resolution = 4});
+  EXPECT_THROW((void)remesh_compatible({cube}, {"cube"}), InvalidInput);
+  EXPECT_THROW((void)remesh_compatible({cube, make_shape("torus", {.resolution = 8})}, {"cube", "torus"}), TopologyError);
+  CompatOptions bad_grid;
+  bad_grid.grid = "ico";
+  EXPECT_THROW((void)remesh_compatible({cube, cube}, {"a", "b"}, bad_grid), InvalidInput);
+  CompatOptions bad_landmarks;
+  bad_landmarks.landmarks = {{0, 1}, {0}};
+  EXPECT_THROW((void)remesh_compatible({cube, cube}, {"a", "b"}, bad_landmarks), InvalidInput);
+}
+
+}  // namespace
+}  // namespace mm
