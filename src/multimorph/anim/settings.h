@@ -1,0 +1,47 @@
+#pragma once
+//! Animation settings files (REFERENCE §6): the keys and options of an Animation, in XML (the
+//! thesis's idea) or JSON with the same content. A file applies to any compatible set with the
+//! same object count.
+//!
+//! XML schema (attributes; `names`, `coordinates` and `point` optional):
+//!   <multimorph-animation version="1" objects="N" interpolation="linear|step|cubic"
+//!                         mode="relative|average|mean" base="B" coordinates="wachspress|mean-value|discrete-harmonic">
+//!     <object name="..."/>                       zero or N times, in object order
+//!     <key time="SECONDS" weights="w0,w1,...,wN-1"/>   or   <key time="SECONDS" point="X,Y"/>
+//!   </multimorph-animation>
+//! JSON schema (the same fields):
+//!   {"multimorph_animation": 1, "objects": N, "interpolation": "...", "mode": "...", "base": B,
+//!    "coordinates": "...", "names": ["...", ...],
+//!    "keys": [{"time": SECONDS, "weights": [w0, ...]}, {"time": SECONDS, "point": [X, Y]}]}
+//! Defaults when absent: interpolation linear, mode relative, base 0, coordinates wachspress, no
+//! names. A key with a point gets the weights of that point of the 2D morphing space of N objects.
+//! Numbers are written as shortest round-trip decimals, so write → read reproduces the animation.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "multimorph/anim/keyframes.h"
+#include "multimorph/core/compatible_set.h"
+
+namespace mm {
+
+enum class SettingsFormat { xml, json };
+
+//! The settings as text.
+[[nodiscard]] std::string format_settings(const Animation& animation, SettingsFormat format);
+//! Parses settings text; the format is told by its first non-blank character ('<' or '{').
+//! \throw IoError "<source>: <problem>" for malformed text, a missing or wrong field, an invalid
+//! key (duplicate time, wrong weight count, point outside the space).
+[[nodiscard]] Animation parse_settings(std::string_view text, std::string_view source);
+
+//! Writes atomically; the format from the extension (.xml or .json). \throw IoError for another
+//! extension or a write failure.
+void write_settings(const std::filesystem::path& path, const Animation& animation);
+//! \throw IoError as parse_settings, or when the file cannot be read.
+[[nodiscard]] Animation read_settings(const std::filesystem::path& path);
+
+//! Checks that settings for animation.object_count() objects apply to `set`.
+//! \throw InvalidInput "settings for N objects, the set has M" otherwise.
+void check_applies_to(const Animation& animation, const CompatibleSet& set);
+
+}  // namespace mm

@@ -1,0 +1,348 @@
+// The animated set as a glTF 2.0 binary, written directly (JSON chunk by nlohmann_json, the
+// binary chunk streamed from the arrays) so that a large set is not copied into one buffer.
+#include "multimorph/io/anim_gltf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/io/atomic_file.h"
+
+namespace mm {
+namespace {
+
+using json = nlohmann::json;
+
+constexpr int kFloat = 5126;
+constexpr int kUint = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+
+// The BIN chunk: owned arrays laid out at 4-byte aligned offsets, written in one pass.
+class Bin {
+ public:
+  //! Stores `data`; returns the index of a new buffer view over it.
+  template <class T>
+  int add(std::vector<T> data, json& views, int target = 0) {
+    auto owner = std::make_shared<std::vector<T>>(std::move(data));
+    const std::size_t bytes = owner->size() * sizeof(T);
+    json view = {{"buffer", 0}, {"byteOffset", size_}, {"byteLength", bytes}};
+    if (target != 0) view["target"] = target;
+    views.push_back(std::move(view));
+    parts_.push_back({owner->data(), bytes});
+    owners_.push_back(std::move(owner));
+    size_ += (bytes + 3) & ~std::size_t{3};
+    return static_cast<int>(views.size()) - 1;
+  }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  void write(AtomicFile& file) const {
+    static const char zeros[4] = {};
+    for (const auto& [data, bytes] : parts_) {
+      file.write(data, bytes);
+      file.write(zeros, ((bytes + 3) & ~std::size_t{3}) - bytes);
+    }
+  }
+
+ private:
+  std::vector<std::pair<const void*, std::size_t>> parts_;
+  std::vector<std::shared_ptr<void>> owners_;
+  std::size_t size_ = 0;
+};
+
+json min_max(const std::vector<float>& xyz, json accessor) {
+  float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                 std::numeric_limits<float>::infinity()};
+  float hi[3] = {-lo[0], -lo[1], -lo[2]};
+  for (std::size_t i = 0; i < xyz.size(); i += 3)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz[i + k]);
+      hi[k] = std::max(hi[k], xyz[i + k]);
+    }
+  accessor["min"] = {lo[0], lo[1], lo[2]};
+  accessor["max"] = {hi[0], hi[1], hi[2]};
+  return accessor;
+}
+
+// A VEC3 float accessor of #V deltas, sparse when 16 bytes per moved vertex beat 12 per vertex.
+json delta_accessor(std::vector<float> delta, bool allow_sparse, bool bounds, Bin& bin, json& views) {
+  const std::size_t nv = delta.size() / 3;
+  json a = {{"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}};
+  if (bounds) a = min_max(delta, std::move(a));
+  std::vector<std::uint32_t> moved;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (delta[3 * v] != 0.0f || delta[3 * v + 1] != 0.0f || delta[3 * v + 2] != 0.0f) moved.push_back(static_cast<std::uint32_t>(v));
+  if (!allow_sparse || 16 * moved.size() >= 12 * nv) {
+    a["bufferView"] = bin.add(std::move(delta), views, kArrayBuffer);
+  } else if (!moved.empty()) {  // no bufferView: zeros, overridden by the sparse entries
+    std::vector<float> values;
+    values.reserve(3 * moved.size());
+    for (std::uint32_t v : moved) values.insert(values.end(), {delta[3 * v], delta[3 * v + 1], delta[3 * v + 2]});
+    const std::size_t count = moved.size();
+    const int iv = bin.add(std::move(moved), views);
+    const int vv = bin.add(std::move(values), views);
+    a["sparse"] = {{"count", count},
+                   {"indices", {{"bufferView", iv}, {"componentType", kUint}}},
+                   {"values", {{"bufferView", vv}}}};
+  }
+  return a;
+}
+
+// #V unit vertex normals as float xyz: vertex_normals (angle-weighted face normals,
+// Thürmer–Wüthrich) in one pass over the faces, sharing each face's cross product between its
+// three corner angles (|a × b| is twice the area at every corner). The tests hold it to
+// vertex_normals within 1e-6.
+std::vector<float> unit_normals(const std::vector<Vec3>& p, const std::vector<Tri>& triangles) {
+  std::vector<Vec3> sum(p.size(), Vec3::Zero());
+  for (const Tri& t : triangles) {
+    const Vec3 e01 = p[t[1]] - p[t[0]], e02 = p[t[2]] - p[t[0]], e12 = p[t[2]] - p[t[1]];
+    const Vec3 c = e01.cross(e02);
+    const double len = c.norm();
+    if (!(len > 0.0)) continue;  // degenerate: no normal, as face_normals
+    const Vec3 n = c / len;
+    sum[t[0]] += std::atan2(len, e01.dot(e02)) * n;
+    sum[t[1]] += std::atan2(len, -e12.dot(e01)) * n;
+    sum[t[2]] += std::atan2(len, e02.dot(e12)) * n;
+  }
+  std::vector<float> out(3 * p.size());
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    const double len = sum[v].norm();
+    // An isolated or degenerate vertex gets +z: glTF wants unit normals.
+    const Vec3 u = len > 0.0 ? Vec3(sum[v] / len) : Vec3(0, 0, 1);
+    for (int k = 0; k < 3; ++k) out[3 * v + k] = static_cast<float>(u[k]);
+  }
+  return out;
+}
+
+json string_array(const std::vector<std::string>& s) { return json(s); }
+
+}  // namespace
+
+std::vector<double> target_weights(std::span<const double> c, int base) {
+  const int n = static_cast<int>(c.size());
+  if (base < 0 || base >= n) throw InvalidInput("base " + std::to_string(base) + " out of range");
+  std::vector<double> g(n > 0 ? n - 1 : 0);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (i != base) sum += c[i];
+  for (int j = 1; j < n; ++j) g[j - 1] = j == base ? 1.0 - sum : c[j];
+  return g;
+}
+
+WeightTrack weight_track(const Animation& animation, double fps) {
+  const int n = animation.object_count();
+  if (n < 2) throw InvalidInput("a set of one object has no morph targets to animate");
+  if (animation.keys().size() < 2)
+    throw InvalidInput("an animation needs at least two keys to play, it has " + std::to_string(animation.keys().size()));
+  if (!(fps > 0.0 && fps <= 1000.0)) throw InvalidInput("frame rate " + std::to_string(fps) + " not in (0, 1000]");
+  const auto& keys = animation.keys();
+  const BlendOptions bo = animation.blend_options();
+  WeightTrack track;
+  track.interpolation = animation.options().interpolation;
+
+  // Is the coefficient map affine in the weights? Average mode only when every key sum is the same.
+  bool affine = bo.mode != BlendMode::average || track.interpolation == Interpolation::step;
+  double sum0 = 0.0;
+  if (!affine) {
+    for (double w : keys[0].weights) sum0 += w;
+    affine = true;
+    for (const Keyframe& k : keys) {
+      double s = 0.0;
+      for (double w : k.weights) s += w;
+      if (std::abs(s - sum0) > 1e-12 * std::max(1.0, std::abs(sum0))) affine = false;
+    }
+  }
+  if (affine) {
+    for (const Keyframe& k : keys) track.times.push_back(k.time);
+  } else {
+    track.resampled = true;
+    track.interpolation = Interpolation::linear;
+    const double t0 = keys.front().time, t1 = keys.back().time;
+    std::size_t next_key = 0;
+    for (long long f = 0;; ++f) {
+      const double t = t0 + static_cast<double>(f) / fps;
+      while (next_key < keys.size() && keys[next_key].time <= t + 1e-3 / fps) track.times.push_back(keys[next_key++].time);
+      if (t >= t1) break;
+      if (std::abs(t - track.times.back()) > 1e-3 / fps) track.times.push_back(t);
+    }
+  }
+  for (std::size_t k = 1; k < track.times.size(); ++k)
+    if (!(static_cast<float>(track.times[k]) > static_cast<float>(track.times[k - 1])))
+      throw InvalidInput("key times " + std::to_string(track.times[k - 1]) + " and " + std::to_string(track.times[k]) +
+                         " are the same time in glTF (float32)");
+
+  const auto push = [&](const std::vector<double>& g) { track.values.insert(track.values.end(), g.begin(), g.end()); };
+  if (track.interpolation != Interpolation::cubic) {
+    if (affine) {
+      for (const Keyframe& k : keys) push(target_weights(relative_coefficients(k.weights, bo), bo.base));
+    } else {
+      for (double t : track.times) push(target_weights(animation.coefficients(t), bo.base));
+    }
+    return track;
+  }
+  // Cubic and affine: values map by the affine map, tangents by its linear part.
+  const auto tangents = animation.cubic_tangents();
+  const std::vector<double> zero(n, 0.0);
+  const std::vector<double> g0 = target_weights(zero, bo.base);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    std::vector<double> dc(n, 0.0);  // the coefficients' derivative
+    if (bo.mode == BlendMode::relative) {
+      for (int i = 0; i < n; ++i) dc[i] = i == bo.base ? 0.0 : tangents[k][i];
+    } else if (bo.mode == BlendMode::average) {
+      for (int i = 0; i < n; ++i) dc[i] = tangents[k][i] / sum0;
+    }  // mean: constant
+    std::vector<double> dg = target_weights(dc, bo.base);
+    for (std::size_t j = 0; j < dg.size(); ++j) dg[j] -= g0[j];
+    push(dg);
+    push(target_weights(relative_coefficients(keys[k].weights, bo), bo.base));
+    push(dg);
+  }
+  return track;
+}
+
+void write_animation_glb(const std::filesystem::path& path, const CompatibleSet& set, const Animation& animation,
+                         const AnimationGlbOptions& options) {
+  const int n = set.num_objects();
+  if (animation.object_count() != n)
+    throw InvalidInput("the animation is for " + std::to_string(animation.object_count()) + " objects, the set has " +
+                       std::to_string(n));
+  const WeightTrack track = weight_track(animation, options.fps);
+  const std::size_t nv = static_cast<std::size_t>(set.num_vertices());
+  if (nv == 0 || set.triangles.empty()) throw InvalidInput(path.string() + ": glTF cannot hold an empty mesh");
+  for (const auto& s : set.shapes)
+    if (s.size() != nv) throw InvalidInput(path.string() + ": the set's shapes have different vertex counts");
+  std::vector<std::uint32_t> indices;
+  indices.reserve(3 * set.triangles.size());
+  for (const Tri& t : set.triangles)
+    for (int v : t) {
+      if (v < 0 || static_cast<std::size_t>(v) >= nv) throw InvalidInput(path.string() + ": triangle index out of range");
+      indices.push_back(static_cast<std::uint32_t>(v));
+    }
+  std::vector<std::string> names = set.names;
+  names.resize(n);
+  for (int i = 0; i < n; ++i)
+    if (names[i].empty()) names[i] = i == 0 ? "base" : "target" + std::to_string(i);
+
+  // Per object: float32 positions (base) or deltas, and normals; independent, so in parallel.
+  const auto& B = set.shapes[0];
+  std::vector<std::vector<float>> pos(n), nrm(n);
+  std::vector<std::string> failure(n);
+  const auto work = [&](int i) {
+    auto& p = pos[i];
+    p.resize(3 * nv);
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int k = 0; k < 3; ++k) {
+        const double x = i == 0 ? B[v][k] : set.shapes[i][v][k] - B[v][k];  // deltas in double, rounded once
+        p[3 * v + k] = static_cast<float>(x);
+        if (!std::isfinite(p[3 * v + k]) && failure[i].empty())
+          failure[i] = path.string() + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32";
+      }
+    if (options.normals) nrm[i] = unit_normals(set.shapes[i], set.triangles);
+  };
+  {
+    const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, n);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        for (int i = t; i < n; i += threads) work(i);
+      });
+    for (auto& th : pool) th.join();
+  }
+  for (const auto& f : failure)
+    if (!f.empty()) throw IoError(f);
+  if (options.normals)
+    for (int i = n - 1; i >= 1; --i)
+      for (std::size_t x = 0; x < 3 * nv; ++x) nrm[i][x] -= nrm[0][x];
+
+  json views = json::array(), accessors = json::array();
+  Bin bin;
+  const auto add_accessor = [&](json a) {
+    accessors.push_back(std::move(a));
+    return static_cast<int>(accessors.size()) - 1;
+  };
+  json attributes;
+  attributes["POSITION"] = add_accessor(min_max(pos[0], {{"bufferView", 0}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}}));
+  bin.add(std::move(pos[0]), views, kArrayBuffer);  // view 0
+  if (options.normals) {
+    const int view = bin.add(std::move(nrm[0]), views, kArrayBuffer);
+    attributes["NORMAL"] = add_accessor({{"bufferView", view}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}});
+  }
+  const std::size_t index_count = indices.size();
+  const int index_view = bin.add(std::move(indices), views, kElementArrayBuffer);
+  const int index_accessor = add_accessor({{"bufferView", index_view}, {"componentType", kUint}, {"type", "SCALAR"}, {"count", index_count}});
+  json targets = json::array();
+  for (int i = 1; i < n; ++i) {
+    json t;
+    t["POSITION"] = add_accessor(delta_accessor(std::move(pos[i]), options.sparse_targets, true, bin, views));
+    if (options.normals) t["NORMAL"] = add_accessor(delta_accessor(std::move(nrm[i]), options.sparse_targets, false, bin, views));
+    targets.push_back(std::move(t));
+  }
+
+  // The animation: input times, output weights.
+  std::vector<float> times(track.times.begin(), track.times.end());
+  std::vector<float> values(track.values.begin(), track.values.end());
+  const std::size_t key_count = times.size(), value_count = values.size();
+  const float tmin = times.front(), tmax = times.back();
+  const int tv = bin.add(std::move(times), views);
+  const int input = add_accessor({{"bufferView", tv}, {"componentType", kFloat}, {"type", "SCALAR"}, {"count", key_count},
+                                  {"min", {tmin}}, {"max", {tmax}}});
+  const int vv = bin.add(std::move(values), views);
+  const int output = add_accessor({{"bufferView", vv}, {"componentType", kFloat}, {"type", "SCALAR"}, {"count", value_count}});
+  const char* sampler_kind = track.interpolation == Interpolation::step    ? "STEP"
+                             : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
+                                                                           : "LINEAR";
+  const BlendOptions bo = animation.blend_options();
+  json animation_json = {
+      {"name", options.name},
+      {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}},
+      {"samplers", {{{"input", input}, {"output", output}, {"interpolation", sampler_kind}}}},
+      {"extras", {{"multimorph", {{"interpolation", to_string(animation.options().interpolation)},
+                                  {"mode", to_string(bo.mode)},
+                                  {"base", names[bo.base]},
+                                  {"resampled", track.resampled},
+                                  {"fps", options.fps}}}}}};
+
+  const std::vector<double> first = target_weights(animation.coefficients(animation.start_time()), bo.base);
+  json primitive = {{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}, {"targets", targets}};
+  json gltf = {
+      {"asset", {{"version", "2.0"}, {"generator", "multimorph"},
+                 {"extras", {{"multimorph", {{"version", 1}, {"objects", string_array(names)}}}}}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"name", names[0]}, {"mesh", 0}}}},
+      {"meshes", {{{"name", names[0]},
+                   {"primitives", {primitive}},
+                   {"weights", first},
+                   {"extras", {{"targetNames", string_array(std::vector<std::string>(names.begin() + 1, names.end()))}}}}}},
+      {"accessors", std::move(accessors)},
+      {"bufferViews", std::move(views)},
+      {"buffers", {{{"byteLength", bin.size()}}}},
+      {"animations", {std::move(animation_json)}},
+  };
+  std::string text = gltf.dump();
+  text.resize((text.size() + 3) & ~std::size_t{3}, ' ');
+  const std::uint64_t total = 12 + 8 + text.size() + 8 + bin.size();
+  if (total > std::numeric_limits<std::uint32_t>::max())
+    throw IoError(path.string() + ": the set is too large for one glTF binary (4 GiB)");
+  const auto u32 = [](std::uint64_t x) {
+    const std::uint32_t v = static_cast<std::uint32_t>(x);
+    std::string s(4, '\0');
+    std::memcpy(s.data(), &v, 4);  // glTF is little-endian, as every platform we build for
+    return s;
+  };
+  AtomicFile file(path);
+  file.write("glTF" + u32(2) + u32(total));
+  file.write(u32(text.size()) + "JSON");
+  file.write(text);
+  file.write(u32(bin.size()) + "BIN" + std::string(1, '\0'));
+  bin.write(file);
+  file.commit();
+}
+
+}  // namespace mm
