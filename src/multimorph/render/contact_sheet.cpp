@@ -1,0 +1,128 @@
+#include "multimorph/render/contact_sheet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "multimorph/core/errors.h"
+
+namespace mm {
+namespace {
+
+BoundingBox union_box(const CompatibleSet& set) {
+  BoundingBox box = bounding_box(set.mesh(0));
+  for (int i = 1; i < set.num_objects(); ++i) {
+    const BoundingBox b = bounding_box(set.mesh(i));
+    box.min = box.min.cwiseMin(b.min);
+    box.max = box.max.cwiseMax(b.max);
+  }
+  return box;
+}
+
+// Renders tiles one after another (each tile's pixels are parallel inside render()).
+class TileRenderer {
+ public:
+  TileRenderer(const CompatibleSet& set, const SheetOptions& o)
+      : set_(set), options_(o), blender_(set, {.blend = o.blend}) {
+    if (set.num_objects() < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
+    tile_ = o.tile;
+    tile_.frame = union_box(set);
+  }
+  [[nodiscard]] int tile_width() const { return tile_.width; }
+  [[nodiscard]] int tile_height() const { return tile_.height; }
+
+  void draw(Image& sheet, int column, int row, const std::vector<double>& weights) {
+    blender_.set_weights(weights);
+    Image tile = MeshRenderer(blender_.mesh(), nullptr, tile_.crease_angle_deg).render(tile_);
+    if (options_.labels) {  // drawn on the tile, so a long label is clipped to it
+      const int scale = tile_.width >= 400 ? 2 : 1;
+      int y = 3 * scale;
+      for (int i = 0; i < set_.num_objects(); ++i) {
+        if (std::abs(weights[i]) < 0.005) continue;
+        char value[32];
+        std::snprintf(value, sizeof value, " %.2f", weights[i]);
+        draw_text(tile, 3 * scale, y, set_.names[i].substr(0, 12) + value, options_.label_color, scale);
+        y += glyph_height(scale) + 2 * scale;
+      }
+    }
+    blit(sheet, tile, column * tile_.width, row * tile_.height);
+  }
+
+ private:
+  const CompatibleSet& set_;
+  SheetOptions options_;
+  Blender blender_;
+  RenderOptions tile_;
+};
+
+std::vector<double> pair_weights(int n, int i, int j, double t) {
+  std::vector<double> w(n, 0.0);
+  w[i] = 1.0 - t;
+  w[j] = t;
+  return w;
+}
+
+}  // namespace
+
+Image pairs_sheet(const CompatibleSet& set, const SheetOptions& o) {
+  const int n = set.num_objects();
+  if (n < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
+  if (o.grid < 2) throw InvalidInput("--grid must be at least 2 for a pairs sheet");
+  TileRenderer tiles(set, o);
+  const int rows = n * (n - 1) / 2;
+  Image sheet(o.grid * tiles.tile_width(), rows * tiles.tile_height(), o.tile.background);
+  int row = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j, ++row)
+      for (int c = 0; c < o.grid; ++c) tiles.draw(sheet, c, row, pair_weights(n, i, j, static_cast<double>(c) / (o.grid - 1)));
+  return sheet;
+}
+
+Image polygon_sheet(const CompatibleSet& set, const SheetOptions& o) {
+  const int n = set.num_objects();
+  if (n == 2) return pairs_sheet(set, o);
+  if (n < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
+  if (o.grid < 3) throw InvalidInput("--grid must be at least 3 for a polygon sheet");
+  const int k = o.grid;
+  const std::vector<Vec2> polygon = morphing_polygon(n);
+  Vec2 lo = polygon[0], hi = polygon[0];
+  for (const Vec2& q : polygon) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const Vec2 cell = (hi - lo) / k;
+  auto cell_of = [&](const Vec2& q) {
+    const int c = std::clamp(static_cast<int>(std::floor((q.x() - lo.x()) / cell.x())), 0, k - 1);
+    const int r = std::clamp(static_cast<int>(std::floor((hi.y() - q.y()) / cell.y())), 0, k - 1);
+    return std::pair{c, r};
+  };
+  // What each cell shows: -1 nothing, -2 its centre, i >= 0 object i alone.
+  std::vector<int> content(static_cast<size_t>(k) * k, -1);
+  const double tol = 1e-9;
+  for (int r = 0; r < k; ++r)
+    for (int c = 0; c < k; ++c) {
+      const Vec2 centre(lo.x() + (c + 0.5) * cell.x(), hi.y() - (r + 0.5) * cell.y());
+      if ((closest_point_in_polygon(polygon, centre) - centre).norm() <= tol) content[r * k + c] = -2;
+    }
+  for (int i = 0; i < n; ++i) {
+    const auto [c, r] = cell_of(polygon[i]);
+    if (content[r * k + c] < 0) content[r * k + c] = i;
+  }
+  TileRenderer tiles(set, o);
+  Image sheet(k * tiles.tile_width(), k * tiles.tile_height(), o.tile.background);
+  for (int r = 0; r < k; ++r)
+    for (int c = 0; c < k; ++c) {
+      const int what = content[r * k + c];
+      if (what == -1) continue;
+      std::vector<double> w(n, 0.0);
+      if (what >= 0) {
+        w[what] = 1.0;
+      } else {
+        const Vec2 centre(lo.x() + (c + 0.5) * cell.x(), hi.y() - (r + 0.5) * cell.y());
+        w = polygon_weights(n, centre, {.coordinates = o.coordinates, .clamp = true}).weights;
+      }
+      tiles.draw(sheet, c, r, w);
+    }
+  return sheet;
+}
+
+}  // namespace mm

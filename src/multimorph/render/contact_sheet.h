@@ -1,0 +1,35 @@
+#pragma once
+//! Contact sheets of a compatible set: many blends in one picture, each tile labelled with its
+//! weights. All tiles share one camera framing (the set's union bounding box), so sizes compare.
+#include "multimorph/blend/blend.h"
+#include "multimorph/blend/weights.h"
+#include "multimorph/core/compatible_set.h"
+#include "multimorph/render/image.h"
+#include "multimorph/render/render.h"
+
+namespace mm {
+
+struct SheetOptions {
+  RenderOptions tile{.width = 256, .height = 256};  //!< one tile (its frame is set by the sheet)
+  int grid = 5;            //!< polygon: K × K cells over the polygon's bounding box; pairs: K steps 0 → 1
+  BlendOptions blend;      //!< how weights become shapes (weights of a space sum to 1, so any mode)
+  PolygonCoordinates coordinates = PolygonCoordinates::wachspress;
+  bool labels = true;      //!< weights printed on each tile
+  Color label_color{40, 40, 40};
+};
+
+//! The n-gon morphing space (n = set.num_objects() ≥ 3, morphing_polygon(n)) as a K × K grid of
+//! cells over the polygon's bounding box, laid out as the polygon: a cell whose centre is inside
+//! shows the blend at its centre, a cell holding a polygon vertex shows that object alone (so
+//! every object appears), other cells stay background. For n = 2 this is pairs_sheet.
+//! Image: K·tile.width × K·tile.height.
+//! \throw InvalidInput for fewer than 2 objects, K < 3 (K < 2 for n = 2), options as render.
+[[nodiscard]] Image polygon_sheet(const CompatibleSet& set, const SheetOptions& options = {});
+
+//! One row per pair (i, j), i < j, in order (0,1), (0,2), ..., of K tiles from object i alone
+//! (weights 1, 0) to object j alone (0, 1) in equal steps.
+//! Image: K·tile.width × (n(n−1)/2)·tile.height.
+//! \throw InvalidInput for fewer than 2 objects, K < 2, options as render.
+[[nodiscard]] Image pairs_sheet(const CompatibleSet& set, const SheetOptions& options = {});
+
+}  // namespace mm

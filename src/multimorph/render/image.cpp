@@ -1,0 +1,214 @@
+#include "multimorph/render/image.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <csetjmp>
+#include <cstring>
+
+#include "multimorph/core/errors.h"
+#include "multimorph/io/atomic_file.h"
+
+namespace mm {
+
+Color parse_color(std::string_view text) {
+  const std::string bad = "colour '" + std::string(text) + "': expected R,G,B (0-255) or #rrggbb";
+  if (!text.empty() && text[0] == '#') {
+    if (text.size() != 7) throw InvalidInput(bad);
+    std::array<std::uint8_t, 3> v{};
+    for (int i = 0; i < 3; ++i) {
+      const char* first = text.data() + 1 + 2 * i;
+      unsigned x = 0;
+      const auto [end, ec] = std::from_chars(first, first + 2, x, 16);
+      if (ec != std::errc() || end != first + 2) throw InvalidInput(bad);
+      v[i] = static_cast<std::uint8_t>(x);
+    }
+    return {v[0], v[1], v[2]};
+  }
+  std::array<std::uint8_t, 3> v{};
+  size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    while (pos < text.size() && text[pos] == ' ') ++pos;
+    int x = -1;
+    const auto [end, ec] = std::from_chars(text.data() + pos, text.data() + text.size(), x);
+    if (ec != std::errc() || x < 0 || x > 255) throw InvalidInput(bad);
+    pos = static_cast<size_t>(end - text.data());
+    while (pos < text.size() && text[pos] == ' ') ++pos;
+    if (i < 2) {
+      if (pos >= text.size() || text[pos] != ',') throw InvalidInput(bad);
+      ++pos;
+    }
+    v[i] = static_cast<std::uint8_t>(x);
+  }
+  if (pos != text.size()) throw InvalidInput(bad);
+  return {v[0], v[1], v[2]};
+}
+
+Image::Image(int w, int h, Color fill) : width(w), height(h) {
+  if (w <= 0 || h <= 0 || w > 32768 || h > 32768)
+    throw InvalidInput("image size " + std::to_string(w) + "x" + std::to_string(h) + " is not in 1..32768 per side");
+  pixels.resize(3 * static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < pixels.size(); i += 3) pixels[i] = fill.r, pixels[i + 1] = fill.g, pixels[i + 2] = fill.b;
+}
+
+long Image::count_not(Color c) const {
+  long n = 0;
+  for (size_t i = 0; i < pixels.size(); i += 3) n += pixels[i] != c.r || pixels[i + 1] != c.g || pixels[i + 2] != c.b;
+  return n;
+}
+
+namespace {
+
+void png_append(png_structp png, png_bytep data, png_size_t size) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), size);
+}
+void png_no_flush(png_structp) {}
+void png_no_warning(png_structp, png_const_charp) {}
+
+// libpng reports errors by longjmp; this frame holds no object with a destructor between the
+// setjmp and the calls that may jump (the output string lives in the caller).
+bool encode_png_into(const Image& image, std::string* bytes) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, png_no_warning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, bytes, png_append, png_no_flush);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 6);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(&image.pixels[3 * static_cast<size_t>(y) * image.width]));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+std::string encode_png(const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
+    throw InvalidInput("encode_png: the image is empty or its pixel buffer has the wrong size");
+  std::string bytes;
+  if (!encode_png_into(image, &bytes)) throw IoError("PNG encoding failed (libpng)");
+  return bytes;
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
+
+void fill_rect(Image& image, int x, int y, int w, int h, Color c) {
+  const int x0 = std::max(x, 0), x1 = std::min(x + w, image.width);
+  const int y0 = std::max(y, 0), y1 = std::min(y + h, image.height);
+  for (int yy = y0; yy < y1; ++yy)
+    for (int xx = x0; xx < x1; ++xx) image.set(xx, yy, c);
+}
+
+void blit(Image& dst, const Image& src, int x, int y) {
+  const int x0 = std::max(x, 0), x1 = std::min(x + src.width, dst.width);
+  const int y0 = std::max(y, 0), y1 = std::min(y + src.height, dst.height);
+  if (x0 >= x1) return;
+  for (int yy = y0; yy < y1; ++yy)
+    std::memcpy(&dst.pixels[3 * (static_cast<size_t>(yy) * dst.width + x0)],
+                &src.pixels[3 * (static_cast<size_t>(yy - y) * src.width + (x0 - x))], 3 * static_cast<size_t>(x1 - x0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The font: 5 columns × 7 rows per glyph, drawn by hand; '#' is ink.
+
+namespace {
+
+struct Glyph {
+  char c;
+  const char* rows[7];
+};
+
+constexpr Glyph kFont[] = {
+    {'0', {".###.", "#...#", "#..##", "#.#.#", "##..#", "#...#", ".###."}},
+    {'1', {"..#..", ".##..", "..#..", "..#..", "..#..", "..#..", ".###."}},
+    {'2', {".###.", "#...#", "....#", "...#.", "..#..", ".#...", "#####"}},
+    {'3', {"#####", "...#.", "..#..", "...#.", "....#", "#...#", ".###."}},
+    {'4', {"...#.", "..##.", ".#.#.", "#..#.", "#####", "...#.", "...#."}},
+    {'5', {"#####", "#....", "####.", "....#", "....#", "#...#", ".###."}},
+    {'6', {"..##.", ".#...", "#....", "####.", "#...#", "#...#", ".###."}},
+    {'7', {"#####", "....#", "...#.", "..#..", ".#...", ".#...", ".#..."}},
+    {'8', {".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###."}},
+    {'9', {".###.", "#...#", "#...#", ".####", "....#", "...#.", ".##.."}},
+    {'A', {".###.", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"}},
+    {'B', {"####.", "#...#", "#...#", "####.", "#...#", "#...#", "####."}},
+    {'C', {".###.", "#...#", "#....", "#....", "#....", "#...#", ".###."}},
+    {'D', {"###..", "#..#.", "#...#", "#...#", "#...#", "#..#.", "###.."}},
+    {'E', {"#####", "#....", "#....", "####.", "#....", "#....", "#####"}},
+    {'F', {"#####", "#....", "#....", "####.", "#....", "#....", "#...."}},
+    {'G', {".###.", "#...#", "#....", "#.###", "#...#", "#...#", ".####"}},
+    {'H', {"#...#", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"}},
+    {'I', {".###.", "..#..", "..#..", "..#..", "..#..", "..#..", ".###."}},
+    {'J', {"..###", "...#.", "...#.", "...#.", "...#.", "#..#.", ".##.."}},
+    {'K', {"#...#", "#..#.", "#.#..", "##...", "#.#..", "#..#.", "#...#"}},
+    {'L', {"#....", "#....", "#....", "#....", "#....", "#....", "#####"}},
+    {'M', {"#...#", "##.##", "#.#.#", "#.#.#", "#...#", "#...#", "#...#"}},
+    {'N', {"#...#", "#...#", "##..#", "#.#.#", "#..##", "#...#", "#...#"}},
+    {'O', {".###.", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."}},
+    {'P', {"####.", "#...#", "#...#", "####.", "#....", "#....", "#...."}},
+    {'Q', {".###.", "#...#", "#...#", "#...#", "#.#.#", "#..#.", ".##.#"}},
+    {'R', {"####.", "#...#", "#...#", "####.", "#.#..", "#..#.", "#...#"}},
+    {'S', {".####", "#....", "#....", ".###.", "....#", "....#", "####."}},
+    {'T', {"#####", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."}},
+    {'U', {"#...#", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."}},
+    {'V', {"#...#", "#...#", "#...#", "#...#", "#...#", ".#.#.", "..#.."}},
+    {'W', {"#...#", "#...#", "#...#", "#.#.#", "#.#.#", "#.#.#", ".#.#."}},
+    {'X', {"#...#", "#...#", ".#.#.", "..#..", ".#.#.", "#...#", "#...#"}},
+    {'Y', {"#...#", "#...#", ".#.#.", "..#..", "..#..", "..#..", "..#.."}},
+    {'Z', {"#####", "....#", "...#.", "..#..", ".#...", "#....", "#####"}},
+    {' ', {".....", ".....", ".....", ".....", ".....", ".....", "....."}},
+    {'.', {".....", ".....", ".....", ".....", ".....", ".##..", ".##.."}},
+    {',', {".....", ".....", ".....", ".....", ".##..", "..#..", ".#..."}},
+    {':', {".....", ".##..", ".##..", ".....", ".##..", ".##..", "....."}},
+    {';', {".....", ".##..", ".##..", ".....", ".##..", "..#..", ".#..."}},
+    {'=', {".....", ".....", "#####", ".....", "#####", ".....", "....."}},
+    {'+', {".....", "..#..", "..#..", "#####", "..#..", "..#..", "....."}},
+    {'-', {".....", ".....", ".....", "#####", ".....", ".....", "....."}},
+    {'_', {".....", ".....", ".....", ".....", ".....", ".....", "#####"}},
+    {'%', {"##...", "##..#", "...#.", "..#..", ".#...", "#..##", "...##"}},
+    {'(', {"...#.", "..#..", ".#...", ".#...", ".#...", "..#..", "...#."}},
+    {')', {".#...", "..#..", "...#.", "...#.", "...#.", "..#..", ".#..."}},
+    {'/', {".....", "....#", "...#.", "..#..", ".#...", "#....", "....."}},
+    {'#', {".#.#.", ".#.#.", "#####", ".#.#.", "#####", ".#.#.", ".#.#."}},
+    {'\'', {"..#..", "..#..", ".#...", ".....", ".....", ".....", "....."}},
+    {'!', {"..#..", "..#..", "..#..", "..#..", "..#..", ".....", "..#.."}},
+    {'?', {".###.", "#...#", "....#", "...#.", "..#..", ".....", "..#.."}},
+    {'<', {"...#.", "..#..", ".#...", "#....", ".#...", "..#..", "...#."}},
+    {'>', {".#...", "..#..", "...#.", "....#", "...#.", "..#..", ".#..."}},
+    {'*', {".....", "..#..", "#.#.#", ".###.", "#.#.#", "..#..", "....."}},
+};
+constexpr Glyph kUnknown = {'?', {"#####", "#...#", "#...#", "#...#", "#...#", "#...#", "#####"}};
+
+const Glyph& glyph(char c) {
+  const char u = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (const Glyph& g : kFont)
+    if (g.c == u) return g;
+  return kUnknown;
+}
+
+}  // namespace
+
+int text_width(std::string_view text, int scale) {
+  return text.empty() ? 0 : static_cast<int>(text.size()) * glyph_advance(scale) - scale;
+}
+
+void draw_text(Image& image, int x, int y, std::string_view text, Color c, int scale) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const Glyph& g = glyph(text[i]);
+    const int gx = x + static_cast<int>(i) * glyph_advance(scale);
+    for (int row = 0; row < 7; ++row)
+      for (int col = 0; col < 5; ++col)
+        if (g.rows[row][col] == '#') fill_rect(image, gx + col * scale, y + row * scale, scale, scale, c);
+  }
+}
+
+}  // namespace mm

@@ -1,0 +1,67 @@
+#pragma once
+//! 8-bit RGB images for headless pictures: PNG encoding (libpng, deterministic bytes), simple
+//! drawing and a built-in 5×7 bitmap font for labels on contact-sheet tiles.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mm {
+
+//! An sRGB colour, 8 bits per channel.
+struct Color {
+  std::uint8_t r = 0, g = 0, b = 0;
+  friend bool operator==(const Color&, const Color&) = default;
+};
+
+//! "R,G,B" (integers 0–255) or "#rrggbb" (hex, either case). \throw InvalidInput otherwise.
+[[nodiscard]] Color parse_color(std::string_view text);
+
+//! A width × height RGB image, rows top to bottom, 3 bytes per pixel.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;  //!< 3 × width × height bytes, r g b per pixel, row-major
+
+  Image() = default;
+  //! \throw InvalidInput for a non-positive size or one above 32768 per side.
+  Image(int width, int height, Color fill = {});
+
+  [[nodiscard]] Color at(int x, int y) const {
+    const std::uint8_t* p = &pixels[3 * (static_cast<std::size_t>(y) * width + x)];
+    return {p[0], p[1], p[2]};
+  }
+  void set(int x, int y, Color c) {
+    std::uint8_t* p = &pixels[3 * (static_cast<std::size_t>(y) * width + x)];
+    p[0] = c.r, p[1] = c.g, p[2] = c.b;
+  }
+  //! Number of pixels that differ from `c`.
+  [[nodiscard]] long count_not(Color c) const;
+};
+
+//! The image as PNG bytes (8-bit RGB, no timestamps or other varying chunks: same image, same bytes).
+//! \throw IoError when libpng fails.
+[[nodiscard]] std::string encode_png(const Image& image);
+
+//! Writes the image as PNG atomically. \throw IoError "<path>: <why>".
+void write_png(const std::filesystem::path& path, const Image& image);
+
+//! Fills the rectangle [x, x + w) × [y, y + h), clipped to the image.
+void fill_rect(Image& image, int x, int y, int w, int h, Color c);
+
+//! Copies `src` with its top-left corner at (x, y), clipped to `dst`.
+void blit(Image& dst, const Image& src, int x, int y);
+
+//! Height and advance of the built-in font's glyphs at `scale` (pixels per font dot).
+[[nodiscard]] inline int glyph_height(int scale = 1) { return 7 * scale; }
+[[nodiscard]] inline int glyph_advance(int scale = 1) { return 6 * scale; }
+//! Width in pixels of `text` drawn by draw_text at `scale`.
+[[nodiscard]] int text_width(std::string_view text, int scale = 1);
+
+//! Draws one line of text with its top-left corner at (x, y) in the built-in 5×7 font, clipped.
+//! The font has digits, letters (lower case drawn as upper case) and  . , : ; = + - _ % ( ) / # ' ! ? < > * ;
+//! any other character is drawn as a hollow box.
+void draw_text(Image& image, int x, int y, std::string_view text, Color c, int scale = 1);
+
+}  // namespace mm
