@@ -1,0 +1,52 @@
+#pragma once
+// Shared pieces of the command-line tool. The CLI holds no algorithm: it parses, calls the
+// library and prints.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "multimorph/core/tri_mesh.h"
+
+namespace mm::cli {
+
+//! Documented exit codes (README "Exit codes").
+enum ExitCode : int {
+  kOk = 0,
+  kInternal = 1,     //!< a bug or a numerical failure
+  kUsage = 2,        //!< bad command line or option value
+  kFileError = 3,    //!< missing, unreadable, malformed or unsupported file; unwritable output
+  kUnsuitable = 4,   //!< a mesh whose topology or geometry does not suit the command
+};
+
+//! Each subcommand registers itself and sets `result` when it runs.
+void add_info_command(CLI::App& app, int& result);
+void add_shapes_command(CLI::App& app, int& result);
+void add_demo_command(CLI::App& app, int& result);
+void add_param_command(CLI::App& app, int& result);
+void add_compat_command(CLI::App& app, int& result);
+void add_distance_command(CLI::App& app, int& result);
+void add_blend_command(CLI::App& app, int& result);
+void add_animate_command(CLI::App& app, int& result);
+void add_render_command(CLI::App& app, int& result);
+
+//! Maps the exception in flight to an exit code after printing "multimorph: <what>" on stderr.
+int report_exception();
+
+//! Reads a mesh for a command; notes from the reader go to stderr unless quiet.
+TriMesh load_mesh(const std::filesystem::path& path, bool quiet = false);
+
+//! Reads a mesh that is to be morphed: faces pointing inward or inconsistently are re-oriented
+//! (with a note), and anything else unsuitable throws TopologyError "<path>: <why>".
+TriMesh load_morph_input(const std::filesystem::path& path);
+
+//! Object names for input files: their stems, made unique with "-2", "-3", ... on a clash.
+std::vector<std::string> object_names(const std::vector<std::filesystem::path>& paths);
+
+//! \throw InvalidInput when `output` is the same file as one of `inputs` (never overwrite an input).
+void refuse_overwriting_inputs(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
+
+//! True when stderr is a terminal (progress is shown only then).
+bool stderr_is_terminal();
+
+}  // namespace mm::cli

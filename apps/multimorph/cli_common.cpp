@@ -1,0 +1,79 @@
+#include <unistd.h>
+
+#include <iostream>
+
+#include "cli.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/io/read_mesh.h"
+
+#include <map>
+
+namespace mm::cli {
+
+int report_exception() {
+  try {
+    throw;
+  } catch (const InvalidInput& e) {
+    std::cerr << "multimorph: " << e.what() << "\n";
+    return kUsage;
+  } catch (const IoError& e) {
+    std::cerr << "multimorph: " << e.what() << "\n";
+    return kFileError;
+  } catch (const TopologyError& e) {
+    std::cerr << "multimorph: " << e.what() << "\n";
+    return kUnsuitable;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "multimorph: internal error: out of memory\n";
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "multimorph: internal error: " << e.what() << "\n";
+    return kInternal;
+  } catch (...) {
+    std::cerr << "multimorph: internal error: unknown exception\n";
+    return kInternal;
+  }
+}
+
+TriMesh load_mesh(const std::filesystem::path& path, bool quiet) {
+  ReadInfo info;
+  TriMesh mesh = read_mesh(path, &info);
+  if (!quiet)
+    for (const std::string& note : info.notes) std::cerr << path.string() << ": " << note << "\n";
+  return mesh;
+}
+
+TriMesh load_morph_input(const std::filesystem::path& path) {
+  TriMesh mesh = load_mesh(path);
+  const MeshReport before = analyze(mesh);
+  if (before.morphable() && (!before.consistently_oriented || before.volume < 0)) {
+    orient_outward(mesh);
+    std::cerr << path.string() << ": faces re-oriented to point outward\n";
+  }
+  require_morphable(mesh, path.string());
+  return mesh;
+}
+
+std::vector<std::string> object_names(const std::vector<std::filesystem::path>& paths) {
+  std::vector<std::string> names;
+  std::map<std::string, int> seen;
+  for (const auto& p : paths) {
+    std::string name = p.stem().string();
+    if (name.empty()) name = "object";
+    const int n = ++seen[name];
+    names.push_back(n == 1 ? name : name + "-" + std::to_string(n));
+  }
+  return names;
+}
+
+void refuse_overwriting_inputs(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return;
+  for (const auto& in : inputs)
+    if (std::filesystem::equivalent(output, in, ec))
+      throw InvalidInput(output.string() + ": output is also an input; refusing to overwrite it");
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace mm::cli

@@ -1,0 +1,99 @@
+// multimorph animate SET.glb --keys FILE [--fps 30] [--mode M] [--interpolation I] [--base NAME]
+//   [-o anim.glb] [--frames DIR [--format obj|ply]] [--save-settings FILE]
+#include <cmath>
+#include <cstdio>
+
+#include "cli.h"
+#include "multimorph/anim/keyframes.h"
+#include "multimorph/anim/settings.h"
+#include "multimorph/blend/blend.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/io/anim_gltf.h"
+#include "multimorph/io/set_gltf.h"
+#include "multimorph/io/write_mesh.h"
+
+namespace mm::cli {
+
+void add_animate_command(CLI::App& app, int& result) {
+  struct Options {
+    std::string set, keys, mode, interpolation, base, output, frames, format = "obj", save;
+    double fps = 30.0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "animate", "Animate a compatible set by keyframes: an animated glTF (morph targets + weight animation) or one mesh per frame");
+  cmd->add_option("set", opt->set, "A set file (.glb from 'compat')")->required();
+  cmd->add_option("--keys", opt->keys, "Settings file with the keys (.xml or .json; see README 'Animation settings')")->required();
+  cmd->add_option("--fps", opt->fps, "Frame rate for --frames, and for resampling average mode in glTF")
+      ->check(CLI::Range(0.001, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--mode", opt->mode, "Override the settings' mode: relative, average or mean")
+      ->check(CLI::IsMember({"relative", "average", "mean"}));
+  cmd->add_option("--interpolation", opt->interpolation, "Override the settings' interpolation: linear, step or cubic")
+      ->check(CLI::IsMember({"linear", "step", "cubic"}));
+  cmd->add_option("--base", opt->base, "Override the settings' base object, by name (relative mode)");
+  cmd->add_option("-o,--output", opt->output, "Animated glTF binary to write (.glb)");
+  cmd->add_option("--frames", opt->frames, "Directory for one mesh per frame (frame_0000.obj, ...)");
+  cmd->add_option("--format", opt->format, "Frame format")->check(CLI::IsMember({"obj", "ply"}))->capture_default_str();
+  cmd->add_option("--save-settings", opt->save, "Also write the settings used (.xml or .json: converts between them)");
+
+  cmd->callback([opt, &result] {
+    namespace fs = std::filesystem;
+    if (opt->output.empty() && opt->frames.empty() && opt->save.empty())
+      throw InvalidInput("nothing to write: give -o anim.glb, --frames DIR or --save-settings FILE");
+    for (const std::string& out : {opt->output, opt->save})
+      if (!out.empty()) refuse_overwriting_inputs(out, {opt->set, opt->keys});
+    if (!opt->output.empty()) {
+      std::string ext = fs::path(opt->output).extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (ext != ".glb") throw InvalidInput("-o: the animated file is a glTF binary (.glb), got '" + opt->output + "'");
+    }
+
+    const CompatibleSet set = read_set_glb(opt->set);
+    Animation anim = read_settings(opt->keys);
+    check_applies_to(anim, set);
+    if (!opt->mode.empty()) anim.set_mode(parse_blend_mode(opt->mode));
+    if (!opt->interpolation.empty()) anim.set_interpolation(parse_interpolation(opt->interpolation));
+    if (!opt->base.empty()) anim.set_base(set.index_of(opt->base));
+    if (anim.keys().size() < 2)
+      throw InvalidInput(opt->keys + ": an animation needs at least two keys to play, it has " + std::to_string(anim.keys().size()));
+    const BlendOptions bo = anim.blend_options();
+    std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),
+                anim.end_time(), to_string(anim.options().interpolation).c_str(), to_string(bo.mode).c_str());
+    if (bo.mode == BlendMode::relative) std::printf(" (base %s)", set.names[bo.base].c_str());
+    std::printf(", %d objects\n", set.num_objects());
+
+    if (!opt->save.empty()) {
+      write_settings(opt->save, anim);
+      std::printf("wrote %s\n", opt->save.c_str());
+    }
+    if (!opt->output.empty()) {
+      const WeightTrack track = weight_track(anim, opt->fps);
+      write_animation_glb(opt->output, set, anim, {.fps = opt->fps});
+      const char* kind = track.interpolation == Interpolation::step    ? "STEP"
+                         : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
+                                                                       : "LINEAR";
+      std::printf("wrote %s (%d vertices, %d morph targets, glTF %s sampler, %zu samples%s)\n", opt->output.c_str(),
+                  set.num_vertices(), set.num_objects() - 1, kind, track.times.size(),
+                  track.resampled ? ", resampled: average mode normalizes" : ", exact");
+    }
+    if (!opt->frames.empty()) {
+      const fs::path dir = opt->frames;
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir)) throw IoError(opt->frames + ": cannot create the directory");
+      const double t0 = anim.start_time(), duration = anim.end_time() - t0;
+      const long long count = static_cast<long long>(std::floor(duration * opt->fps + 1e-9)) + 1;
+      const int digits = std::max(4, static_cast<int>(std::to_string(count - 1).size()));
+      for (long long f = 0; f < count; ++f) {
+        std::string name = std::to_string(f);
+        name = "frame_" + std::string(digits - name.size(), '0') + name + "." + opt->format;
+        write_mesh(dir / name, blend(set, anim.evaluate(t0 + static_cast<double>(f) / opt->fps), bo));
+      }
+      std::printf("wrote %lld frames (%s) to %s at %g fps\n", count, opt->format.c_str(), opt->frames.c_str(), opt->fps);
+    }
+    result = kOk;
+  });
+}
+
+}  // namespace mm::cli

@@ -1,0 +1,49 @@
+#include "json_reports.h"
+
+namespace mm::cli {
+
+nlohmann::json stage_seconds_json(const std::vector<std::pair<std::string, double>>& stages) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [stage, seconds] : stages) j[stage] = seconds;
+  return j;
+}
+
+nlohmann::json sphere_map_report_json(const SphereMapReport& r) {
+  return {{"method", r.method},
+          {"fallback_reason", r.fallback_reason},
+          {"flips_before_repair", r.flips_before_repair},
+          {"mean_log_area_ratio", r.mean_log_area_ratio},
+          {"min_area_ratio", r.min_area_ratio},
+          {"max_area_ratio", r.max_area_ratio},
+          {"mean_quasi_conformal", r.mean_qc},
+          {"max_quasi_conformal", r.max_qc},
+          {"min_spherical_area", r.min_spherical_area},
+          {"sweeps", r.sweeps},
+          {"energy", r.energy},
+          {"seconds", stage_seconds_json(r.stage_seconds)}};
+}
+
+nlohmann::json compat_report_json(const CompatReport& r) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const CompatInputReport& in : r.inputs)
+    inputs.push_back({{"name", in.name},
+                      {"input_vertices", in.input_vertices},
+                      {"input_faces", in.input_faces},
+                      {"sphere_map", sphere_map_report_json(in.sphere_map)},
+                      {"landmark_error_deg", in.landmark_error_deg},
+                      {"hausdorff_percent", 100 * in.hausdorff},
+                      {"rms_percent", 100 * in.rms},
+                      {"max_normal_deviation_deg", in.max_normal_deviation_deg},
+                      {"mean_normal_deviation_deg", in.mean_normal_deviation_deg},
+                      {"seconds", stage_seconds_json(in.stage_seconds)}});
+  return {{"method", "remesh"},
+          {"grid", r.grid},
+          {"vertices", r.vertices},
+          {"faces", r.faces},
+          {"grid_reached_tolerance", r.grid_reached_tolerance},
+          {"grid_worst_error_percent", 100 * r.grid_worst_error},
+          {"inputs", inputs},
+          {"seconds", stage_seconds_json(r.stage_seconds)}};
+}
+
+}  // namespace mm::cli

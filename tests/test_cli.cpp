@@ -1,0 +1,185 @@
+// End-to-end tests of the command-line tool: exit codes, messages, outputs.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+
+namespace mm::test {
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mm_cli_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Cli, VersionAndHelp) {
+  const CliResult v = run_cli("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("multimorph"), std::string::npos);
+  for (const char* sub : {"info", "shapes", "demo"}) {
+    const CliResult h = run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << sub;
+    EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_cli("").exit_code, 2);
+  EXPECT_EQ(run_cli("no-such-command").exit_code, 2);
+  EXPECT_EQ(run_cli("info").exit_code, 2);  // missing FILE
+  EXPECT_EQ(run_cli("shapes --resolution x -o /tmp").exit_code, 2);
+  const CliResult r = run_cli("shapes no_such_shape -o " + scratch("usage").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no_such_shape"), std::string::npos);
+}
+
+TEST(Cli, MissingFileExitsThreeWithOneLineNamingIt) {
+  const CliResult r = run_cli("info /nonexistent/cow.off");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/cow.off"), std::string::npos);
+}
+
+// Every file of Assimp's invalid/ folder: a documented code, one line naming the file, no crash.
+TEST(Cli, AssimpInvalidModelsGiveCleanErrors) {
+  const fs::path dir = fs::path(MM_ASSIMP_MODELS_DIR) / "invalid";
+  if (!fs::exists(dir)) GTEST_SKIP() << "assimp-testmodels not installed";
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".txt") continue;
+    const CliResult r = run_cli("info --check '" + entry.path().string() + "'");
+    EXPECT_TRUE(r.exit_code == 3 || r.exit_code == 4) << entry.path() << " exit " << r.exit_code << ": " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << entry.path() << ": " << r.err;
+    EXPECT_NE(r.err.find(entry.path().filename().string()), std::string::npos) << r.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+TEST(Cli, ShapesAreWrittenAndUsable) {
+  const fs::path dir = scratch("shapes");
+  const CliResult r = run_cli("shapes sphere cube torus --resolution 8 -o '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"sphere", "cube", "torus"}) EXPECT_TRUE(fs::exists(dir / (std::string(name) + ".obj")));
+
+  const CliResult ok = run_cli("info --check '" + (dir / "sphere.obj").string() + "' '" + (dir / "cube.obj").string() + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("verdict: usable for morphing"), std::string::npos);
+
+  const CliResult torus = run_cli("info --check '" + (dir / "torus.obj").string() + "'");
+  EXPECT_EQ(torus.exit_code, 4);
+  EXPECT_NE(torus.out.find("genus 1: a spherical map needs genus 0"), std::string::npos);
+}
+
+TEST(Cli, InfoJsonDescribesTheMesh) {
+  const fs::path dir = scratch("json");
+  ASSERT_EQ(run_cli("shapes cube -r 4 -o '" + dir.string() + "'").exit_code, 0);
+  const CliResult r = run_cli("info --json '" + (dir / "cube.obj").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_TRUE(j[0]["usable"].get<bool>());
+  EXPECT_EQ(j[0]["genus"].get<int>(), 0);
+  EXPECT_EQ(j[0]["components"].get<int>(), 1);
+  EXPECT_GT(j[0]["volume"].get<double>(), 0.0);
+}
+
+TEST(Cli, DemoRunsThePipelineAndWritesWhatItAnnounces) {
+  const fs::path dir = scratch("demo");
+  const CliResult r = run_cli("demo -r 8 -o '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("all shapes as expected"), std::string::npos) << r.out;
+  for (const char* file : {"shapes/bowling_pin.obj", "shapes/torus.obj", "maps/hose.obj", "compat/cube.obj",
+                           "compat/letter_g.obj", "compat/set.glb", "compat/report.json"})
+    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  EXPECT_FALSE(fs::exists(dir / "maps" / "torus.obj"));
+}
+
+// CGAL's data meshes: `info` never crashes, and the known closed genus-0 ones are usable.
+constexpr const char* KNOWN_CGAL_GENUS0[] = {"armadillo", "bear",  "bull",     "bunny00", "camel",  "cow",
+                                             "dino",      "diplodocus", "hand", "homer",   "man",    "triceratops",
+                                             "fandisk",   "sphere", "cube",     "octahedron", "tetrahedron", "ellipsoid",
+                                             "cactus",    "blobby"};
+TEST(Cli, InfoOverAllCgalDataMeshes) {
+  const fs::path dir = MM_CGAL_DATA_DIR;
+  if (!fs::exists(dir)) GTEST_SKIP() << "libcgal-demo data not extracted";
+  std::string args = "info --json";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".off") {
+      args += " '" + entry.path().string() + "'";
+      ++files;
+    }
+  const CliResult r = run_cli(args);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << "exit " << r.exit_code << "\n" << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(static_cast<int>(j.size()), files);
+  std::set<std::string> usable;
+  for (const auto& m : j)
+    if (m.value("usable", false)) usable.insert(fs::path(m["file"].get<std::string>()).stem().string());
+  for (const char* known : KNOWN_CGAL_GENUS0)
+    EXPECT_TRUE(usable.count(known)) << known << " should be usable for morphing";
+}
+
+}  // namespace
+}  // namespace mm::test
+
+namespace mm::test {
+namespace {
+
+// Hand-written OFF files for each kind of bad mesh: `info --check` and `param` name the file and
+// the problem in one line, with the documented exit code.
+TEST(Cli, BadMeshesGetTheirExitCodes) {
+  const fs::path dir = scratch("bad");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return "'" + (dir / name).string() + "'";
+  };
+  const std::string octa_v = "1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n";
+  const std::string octa_f = "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n";
+  struct Case {
+    std::string file, text, message;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {"nan.off", "OFF\n6 8 0\nnan 0 0\n" + octa_v.substr(6) + octa_f, "NaN", 4},
+      {"inf.off", "OFF\n6 8 0\ninf 0 0\n" + octa_v.substr(6) + octa_f, "NaN or infinite", 4},
+      {"open.off", "OFF\n6 7 0\n" + octa_v + octa_f.substr(0, octa_f.rfind("3 0 3 5")), "open: 1 boundary loop", 4},
+      {"index.off", "OFF\n6 8 0\n" + octa_v + "3 0 2 9\n" + octa_f.substr(8), "vertex", 3},
+      {"two.off", "OFF\n12 16 0\n" + octa_v + "11 0 0\n9 0 0\n10 1 0\n10 -1 0\n10 0 1\n10 0 -1\n" + octa_f +
+                      "3 6 8 10\n3 8 7 10\n3 7 9 10\n3 9 6 10\n3 8 6 11\n3 7 8 11\n3 9 7 11\n3 6 9 11\n",
+       "2 connected components", 4},
+      {"fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n", "non-manifold", 4},
+      {"empty.off", "", "empty", 3},
+      {"garbage.off", "OFF\n3 1 0\n0 0 zero\n", "", 3},
+  };
+  for (const Case& c : cases) {
+    const std::string path = write(c.file, c.text);
+    for (const std::string& cmd : {"info --check " + path, "param " + path + " -o '" + (dir / "map.obj").string() + "'"}) {
+      const CliResult r = run_cli(cmd);
+      EXPECT_EQ(r.exit_code, c.code) << cmd << ": " << r.err << r.out;
+      EXPECT_NE((r.err + r.out).find(c.message), std::string::npos) << cmd << ": " << r.err << r.out;
+      if (cmd.rfind("param", 0) == 0) {
+        EXPECT_EQ(count_lines(r.err), 1) << cmd << ": " << r.err;
+        EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
+      }
+    }
+    EXPECT_FALSE(fs::exists(dir / "map.obj")) << c.file;
+  }
+  // A torus (genus 1) from the built-in shapes.
+  ASSERT_EQ(run_cli("shapes torus -r 8 -o '" + dir.string() + "'").exit_code, 0);
+  const CliResult t = run_cli("param '" + (dir / "torus.obj").string() + "' -o '" + (dir / "map.obj").string() + "'");
+  EXPECT_EQ(t.exit_code, 4);
+  EXPECT_NE(t.err.find("genus 1: a spherical map needs genus 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mm::test

@@ -1,0 +1,101 @@
+// End-to-end tests of `param`, `compat` and `distance`.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "cli_runner.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/io/read_mesh.h"
+#include "multimorph/io/set_gltf.h"
+#include "multimorph/param/sphere_map.h"
+
+namespace fs = std::filesystem;
+
+namespace mm::test {
+namespace {
+
+class CompatCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("mm_compat_cli_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    ASSERT_EQ(run_cli("shapes sphere cube cone capsule torus -r 10 -o '" + (dir_ / "in").string() + "'").exit_code, 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string in(const std::string& name) { return "'" + (dir_ / "in" / (name + ".obj")).string() + "'"; }
+  static fs::path dir_;
+};
+fs::path CompatCli::dir_;
+
+TEST_F(CompatCli, ParamWritesABijectiveMapWithReport) {
+  const fs::path out = dir_ / "cone_map.ply", report = dir_ / "cone_map.json";
+  const CliResult r = run_cli("param " + in("cone") + " -o '" + out.string() + "' --report '" + report.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const TriMesh input = read_mesh(dir_ / "in" / "cone.obj");
+  const TriMesh map = read_mesh(out);
+  ASSERT_EQ(map.num_vertices(), input.num_vertices());
+  EXPECT_EQ(map.triangles, input.triangles);
+  EXPECT_TRUE(check_sphere_map(map.triangles, map.positions).bijective());
+  const auto j = nlohmann::json::parse(slurp(report));
+  EXPECT_GE(j["mean_log_area_ratio"].get<double>(), 0.0);
+}
+
+TEST_F(CompatCli, ParamRefusesTheTorusAndOverwritingItsInput) {
+  const CliResult torus = run_cli("param " + in("torus") + " -o '" + (dir_ / "t.obj").string() + "'");
+  EXPECT_EQ(torus.exit_code, 4);
+  EXPECT_EQ(count_lines(torus.err), 1) << torus.err;
+  EXPECT_NE(torus.err.find("torus.obj: genus 1"), std::string::npos) << torus.err;
+  EXPECT_EQ(run_cli("param " + in("cone") + " -o " + in("cone")).exit_code, 2);
+}
+
+TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
+  const fs::path out = dir_ / "set";
+  const CliResult r = run_cli("compat " + in("sphere") + " " + in("cube") + " " + in("capsule") + " --grid ico:4 -o '" +
+                              out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<TriMesh> meshes;
+  for (const char* n : {"sphere", "cube", "capsule"}) meshes.push_back(read_mesh(out / (std::string(n) + ".obj")));
+  for (const TriMesh& m : meshes) {
+    EXPECT_EQ(m.num_vertices(), 10 * 256 + 2);
+    EXPECT_EQ(m.triangles, meshes[0].triangles);
+    const MeshReport rep = analyze(m);
+    EXPECT_TRUE(rep.morphable());
+    EXPECT_EQ(rep.degenerate_faces, 0);
+  }
+  const CompatibleSet set = read_set_glb(out / "set.glb");
+  EXPECT_EQ(set.names, (std::vector<std::string>{"sphere", "cube", "capsule"}));
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["inputs"].size(), 3u);
+  for (const auto& in : report["inputs"]) {
+    EXPECT_LT(in["hausdorff_percent"].get<double>(), 3.0) << in["name"];
+    EXPECT_GT(in["hausdorff_percent"].get<double>(), 0.0) << in["name"];
+  }
+  // Inputs keep their own coordinates: the cube's remesh spans the cube's box.
+  const BoundingBox box = bounding_box(meshes[1]), original = bounding_box(read_mesh(dir_ / "in" / "cube.obj"));
+  EXPECT_NEAR((box.min - original.min).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((box.max - original.max).norm(), 0.0, 1e-9);
+}
+
+TEST_F(CompatCli, CompatErrors) {
+  const std::string out = " -o '" + (dir_ / "bad").string() + "'";
+  EXPECT_EQ(run_cli("compat " + in("sphere") + out).exit_code, 2);  // one input
+  const CliResult torus = run_cli("compat " + in("sphere") + " " + in("torus") + out);
+  EXPECT_EQ(torus.exit_code, 4);
+  EXPECT_NE(torus.err.find("torus.obj: genus 1"), std::string::npos);
+  EXPECT_EQ(run_cli("compat " + in("sphere") + " " + in("cube") + " --grid hex:3" + out).exit_code, 2);
+  EXPECT_EQ(run_cli("compat " + in("sphere") + " /nonexistent.off" + out).exit_code, 3);
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "set.glb"));
+}
+
+TEST_F(CompatCli, DistanceOfAMeshToItselfIsZero) {
+  const CliResult r = run_cli("distance " + in("cube") + " " + in("cube") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(nlohmann::json::parse(r.out)["hausdorff"].get<double>(), 1e-12);
+  const CliResult s = run_cli("distance " + in("cube") + " " + in("sphere"));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(s.out.find("Hausdorff"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mm::test

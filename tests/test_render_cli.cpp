@@ -1,0 +1,112 @@
+// End-to-end tests of `multimorph render`: a mesh, a blend of a set, sheets, exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_runner.h"
+#include "multimorph/core/compatible_set.h"
+#include "multimorph/io/set_gltf.h"
+#include "multimorph/io/write_mesh.h"
+#include "multimorph/shapes/shapes.h"
+
+namespace fs = std::filesystem;
+
+namespace mm::test {
+namespace {
+
+struct Dir {
+  fs::path dir;
+  explicit Dir(const std::string& name) : dir(fs::temp_directory_path() / ("mm_render_cli_" + std::to_string(::getpid())) / name) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  [[nodiscard]] std::string operator()(const std::string& file) const { return "'" + (dir / file).string() + "'"; }
+  [[nodiscard]] std::string bytes(const std::string& file) const { return slurp(dir / file); }
+};
+
+bool is_png(const std::string& bytes) { return bytes.size() > 8 && bytes.substr(1, 3) == "PNG"; }
+
+void write_set(const Dir& d) {
+  const TriMesh s = make_shape("sphere", {.resolution = 10});
+  std::vector<TriMesh> meshes(3, s);
+  for (Vec3& p : meshes[1].positions) p.x() *= 1.6;
+  for (Vec3& p : meshes[2].positions) p.y() *= 0.5;
+  write_set_glb(d.dir / "set.glb", make_compatible_set(meshes, {"round", "wide", "flat"}));
+}
+
+TEST(RenderCli, HelpListsTheOptions) {
+  const CliResult h = run_cli("render --help");
+  EXPECT_EQ(h.exit_code, 0);
+  for (const char* o : {"--size", "--view", "--wireframe", "--color", "--background", "--overlay", "--weights", "--polygon",
+                        "--sheet", "--grid"})
+    EXPECT_NE(h.out.find(o), std::string::npos) << o;
+}
+
+TEST(RenderCli, RendersAMeshDeterministically) {
+  const Dir d("mesh");
+  write_mesh(d.dir / "g.obj", make_shape("letter_g", {.resolution = 16}));
+  CliResult r = run_cli("render " + d("g.obj") + " -o " + d("a.png") + " --size 160x120 --view 10,30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote"), std::string::npos);
+  ASSERT_TRUE(is_png(d.bytes("a.png")));
+  r = run_cli("render " + d("g.obj") + " -o " + d("b.png") + " --size 160x120 --view 10,30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(d.bytes("a.png"), d.bytes("b.png"));
+  r = run_cli("render " + d("g.obj") + " -o " + d("w.png") + " --size 160x120 --view 10,30 --wireframe");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("a.png"), d.bytes("w.png"));
+  r = run_cli("render " + d("g.obj") + " -o " + d("c.png") + " --size 160x120 --view 10,30 --color '#3060c0' --background 0,0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("a.png"), d.bytes("c.png"));
+  r = run_cli("render " + d("g.obj") + " -o " + d("o.png") + " --size 160x120 --overlay " + d("g.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("overlay"), std::string::npos);
+}
+
+TEST(RenderCli, RendersASetBlendAndSheets) {
+  const Dir d("set");
+  write_set(d);
+  CliResult r = run_cli("render " + d("set.glb") + " -o " + d("b.png") + " --size 100x80 --weights 0,1,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wide=1"), std::string::npos) << r.out;
+  r = run_cli("render " + d("set.glb") + " -o " + d("p.png") + " --size 100x80 --polygon 0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("b.png"), d.bytes("p.png"));
+  r = run_cli("render " + d("set.glb") + " -o " + d("s.png") + " --sheet polygon --grid 3 --size 48x48");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("144x144"), std::string::npos) << r.out;
+  r = run_cli("render " + d("set.glb") + " -o " + d("q.png") + " --sheet pairs --grid 4 --size 40x30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("160x90"), std::string::npos) << r.out;
+  EXPECT_TRUE(is_png(d.bytes("q.png")));
+}
+
+TEST(RenderCli, BadInputGetsTheDocumentedExitCodes) {
+  const Dir d("bad");
+  write_mesh(d.dir / "s.obj", make_shape("sphere", {.resolution = 6}));
+  write_set(d);
+  const std::string s = d("s.obj"), o = " -o " + d("x.png");
+  EXPECT_EQ(run_cli("render " + s).exit_code, 2);  // no -o
+  EXPECT_EQ(run_cli("render " + s + o + " --size 12").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + o + " --size 0x10").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + o + " --view 10").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + o + " --view 0,90").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + o + " --color red").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + o + " --weights 1").exit_code, 2);  // not a set
+  EXPECT_EQ(run_cli("render " + d("set.glb") + o + " --weights 1,2,3,4").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + d("set.glb") + o + " --sheet polygon --grid 1").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + d("set.glb") + o + " --sheet round").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + s + " -o " + s).exit_code, 2);  // would overwrite the input
+  EXPECT_EQ(run_cli("render " + d("missing.obj") + o).exit_code, 3);
+  EXPECT_EQ(run_cli("render " + s + " -o " + d("no/such/dir/x.png")).exit_code, 3);
+  {
+    std::ofstream f(d.dir / "nan.obj");
+    f << "v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+  }
+  EXPECT_EQ(run_cli("render " + d("nan.obj") + o).exit_code, 4);
+  EXPECT_FALSE(fs::exists(d.dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace mm::test
