@@ -279,8 +279,10 @@ TEST(SphereMap, IrregularSphereMapsToARotation) {
   ASSERT_TRUE(check_sphere_map(m.triangles, m.positions).bijective());
   for (SphereMapMethod method : {SphereMapMethod::Conformal, SphereMapMethod::Progressive}) {
     SphereMapOptions options = with_method(method, method == SphereMapMethod::Progressive);
-    options.tolerance = 1e-6;  // converged: the energy is flat near the optimum
-    options.max_iterations = 200;
+    // Converged: the area-balancing energy resists area-preserving swirls only through its small
+    // angle term, so it approaches the identity slowly along them.
+    options.tolerance = 1e-6;
+    options.max_iterations = 300;
     const SphereMap map = sphere_map(m, options);
     expect_bijective(m, map, "irregular sphere");
     const double error = rotation_error(m.positions, map.directions);
@@ -306,8 +308,8 @@ TEST(SphereMap, CubeDistortionIsBounded) {
 
 TEST(SphereMap, AreaBalanceShrinksAreaDistortionOfElongatedShapes) {
   // At these resolutions the conformal map is still bijective in double precision (finer hoses
-  // flip: their conformal area ratios fall below 1e-15). Measured: hose 14.3 -> 0.51 (28x),
-  // bowling pin 2.3 -> 0.44 (5x).
+  // flip: their conformal area ratios fall below 1e-15). Measured: hose 14.3 -> 0.38 (38x),
+  // bowling pin 2.34 -> 0.12 (20x).
   const std::pair<const char*, double> cases[] = {{"hose", 10.0}, {"bowling_pin", 3.0}};
   for (const auto& [name, factor] : cases) {
     const TriMesh mesh = make_shape(name, {.resolution = name == std::string("hose") ? 12 : 24});

@@ -68,8 +68,8 @@ SphereMapDistortion sphere_map_distortion(const TriMesh& mesh, const std::vector
   };
   const int nf = mesh.num_faces();
   const double total = surface_area(mesh);
-  const Acc acc = tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, nf), Acc{},
+  const Acc acc = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, nf, 4096), Acc{},
       [&](const tbb::blocked_range<int>& r, Acc a) {
         for (int f = r.begin(); f < r.end(); ++f) {
           const Tri& t = mesh.triangles[f];

@@ -67,6 +67,8 @@ struct SparseCholesky::Impl {
   // LLᵀ (not CHOLMOD's automatic LDLᵀ for small matrices) so that an indefinite matrix fails.
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
   bool analyzed = false;
+
+  Impl() { solver.cholmod().print = 0; }  // failures are reported by SolverError, not on stderr
   std::vector<Eigen::Index> outer, inner;  // the analyzed pattern
 
   [[nodiscard]] bool same_pattern(const Eigen::SparseMatrix<double>& A) const {

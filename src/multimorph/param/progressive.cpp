@@ -13,7 +13,8 @@
 //                       sums to a constant on the sphere and is left out: on a coarse mesh,
 //                       where Σ a is not quite constant, it would pull the polyhedron flat)
 //   SymmetricDirichlet: A (α ‖J‖² + ‖J⁻¹‖²)                     = W (α + A² / a²)
-// Both grow without bound as a -> 0: barriers that keep every move away from a flip.
+// Both grow without bound as a -> 0 (down to det J = 1e-12, below which they continue finite):
+// barriers that keep every move away from a flip; the exact predicate has the last word.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -41,9 +42,10 @@ constexpr double kGrowth = 1.5;       // optimize whenever the vertex count has 
 constexpr int kLevelSweeps = 10;      // at most, per level (3x below 2000 vertices)
 constexpr double kGlobalLevels = 0.25;  // global steps (a factorization) at levels up to this share of #V
 constexpr double kMoved = 1e-8;       // a move below this (squared, relative to the ring) counts as still
+constexpr double kDetFloor = 1e-12;   // the energy treats det J below this as this
 constexpr double kLevelTolerance = 3e-3;     // of the excess energy
 constexpr double kLevelRelTolerance = 3e-4;  // of the energy
-constexpr double kFinalRelTolerance = 1e-4;
+constexpr double kFinalRelShare = 1.0 / 30;  // final: of the energy, times the tolerance
 
 bool contains(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
 int slot_of(const Tri& t, int x) { return t[0] == x ? 0 : (t[1] == x ? 1 : 2); }
@@ -247,6 +249,21 @@ class Stretch {
   };
 
   Kernel kernel(double w, double a, double k) const {
+    if (!(k > 0)) return {0, 0, 0, 0, 0};  // a face that stands for no surface
+    // Below det J = kDetFloor (or where a rounds to <= 0 while the exact predicate says positive)
+    // the barrier continues as its second-order Taylor polynomial: finite, so one such face
+    // neither freezes its vertices nor stops the optimization, and still decreasing in a, so
+    // moves that open it are accepted. Flips are ruled out by the exact checks, not here.
+    const double floor = kDetFloor * k;
+    if (a < floor) {
+      const Kernel q = barrier(w, floor, k);
+      const double d = a - floor;
+      return {q.e + q.e_a * d + 0.5 * q.e_aa * d * d, q.e_w, q.e_a + q.e_aa * d, q.e_wa, q.e_aa};
+    }
+    return barrier(w, a, k);
+  }
+
+  Kernel barrier(double w, double a, double k) const {
     const double ia = 1.0 / a;
     if (area_kind_) {
       const double p = alpha_ * k * w + k * k;
@@ -257,13 +274,13 @@ class Stretch {
             6 * w * kk * ia * ia * ia * ia};
   }
 
-  //! Energy of face f with the vertex at slot s moved to xi; +inf unless positive.
+  //! Energy of face f with the vertex at slot s moved to xi (finite: positivity is checked exactly
+  //! by the callers).
   double face_energy(int f, int s, const Vec3& xi) const {
     const Tri& t = tris[f];
     const Vec3& xj = X[t[(s + 1) % 3]];
     const Vec3& xk = X[t[(s + 2) % 3]];
     const double a = 0.5 * xi.dot(xj.cross(xk));
-    if (!(a > 0)) return kInf;
     const auto& c = cot[f];
     const double w = 0.5 * (c[(s + 2) % 3] * (xi - xj).squaredNorm() + c[s] * (xj - xk).squaredNorm() +
                             c[(s + 1) % 3] * (xk - xi).squaredNorm());
@@ -381,8 +398,8 @@ class Stretch {
   }
 
   double total_energy(const std::vector<int>& faces) const {
-    return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, faces.size()), 0.0,
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, faces.size(), 4096), 0.0,
         [&](const tbb::blocked_range<size_t>& r, double e) {
           for (size_t i = r.begin(); i < r.end(); ++i) e += face_energy(faces[i]);
           return e;
@@ -398,8 +415,8 @@ class Stretch {
   }
 
   bool all_positive(const std::vector<int>& faces) const {
-    return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, faces.size()), true,
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, faces.size(), 4096), true,
         [&](const tbb::blocked_range<size_t>& r, bool ok) {
           for (size_t i = r.begin(); i < r.end() && ok; ++i) {
             const Tri& t = tris[faces[i]];
@@ -782,7 +799,9 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
     }
     for (int it = 0; it < 4; ++it)
       if (!st.newton(u)) break;
-    st.newton(v);
+    // Then its whole ring: a vertex that many collapses went into (a hub) must make room as its
+    // fan is split again, or its faces thin out split after split.
+    for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) st.newton(neighbours[k]);
     st.newton(u);
 
     if (verts.size() >= next_level && r > 0) {
@@ -802,10 +821,11 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
     }
   }
   stats.split_seconds += seconds_since(t_split);
+  report_progress(opt.progress, "sphere map: optimizing", 0.0);
   const auto t_final = std::chrono::steady_clock::now();
   st.recompute(verts, faces);
-  stats.iterations = st.optimize(verts, faces, opt.max_iterations, opt.tolerance, kFinalRelTolerance, true,
-                                 &stats.energy, opt.final_solver);
+  stats.iterations = st.optimize(verts, faces, opt.max_iterations, opt.tolerance, kFinalRelShare * opt.tolerance,
+                                 true, &stats.energy, opt.final_solver);
   stats.final_seconds = seconds_since(t_final);
   return std::move(st.X);
 }
@@ -827,8 +847,8 @@ StretchStats optimize_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const S
   st.recompute(verts, faces);
   StretchStats stats;
   const auto t0 = std::chrono::steady_clock::now();
-  stats.iterations = st.optimize(verts, faces, opt.max_iterations, opt.tolerance, kFinalRelTolerance, true,
-                                 &stats.energy, opt.final_solver);
+  stats.iterations = st.optimize(verts, faces, opt.max_iterations, opt.tolerance, kFinalRelShare * opt.tolerance,
+                                 true, &stats.energy, opt.final_solver);
   stats.final_seconds = seconds_since(t0);
   u = std::move(st.X);
   return stats;

@@ -55,8 +55,8 @@ int choose_puncture_vertex(const TriMesh& mesh, const MeshTopology& topo) {
     double score = -1;
     int v = 0;
   };
-  const Best best = tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, nv), Best{},
+  const Best best = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, nv, 4096), Best{},
       [&](const tbb::blocked_range<int>& r, Best b) {
         for (int v = r.begin(); v < r.end(); ++v) {
           double min_angle = kPi, total = 0, max_at_v = 0;
@@ -179,8 +179,8 @@ PunctureResult puncture_map(const TriMesh& mesh, const MeshTopology& topo, Plana
   }
   const double f = total_area > 0 ? std::clamp(star_area / total_area, 1e-12, 0.5) : 0.5;
   double s = std::sqrt(1.0 / f - 1.0);
-  const double q_max = tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, mesh.num_faces()), 0.0,
+  const double q_max = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, mesh.num_faces(), 4096), 0.0,
       [&](const tbb::blocked_range<int>& r, double q) {
         for (int fi = r.begin(); fi < r.end(); ++fi) {
           const Tri& t = mesh.triangles[fi];
@@ -270,8 +270,8 @@ int mobius_center(const std::vector<Tri>& triangles, const std::vector<double>& 
       Vec3 mu = Vec3::Zero();
       Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
     };
-    const Acc a = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, triangles.size()), Acc{},
+    const Acc a = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, triangles.size(), 4096), Acc{},
         [&](const tbb::blocked_range<size_t>& r, Acc acc) {
           for (size_t f = r.begin(); f < r.end(); ++f) {
             const Tri& t = triangles[f];

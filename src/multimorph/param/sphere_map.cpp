@@ -132,8 +132,8 @@ BijectivityCheck check_sphere_map(const std::vector<Tri>& triangles, const std::
     int flipped = 0, degenerate = 0;
     double area = 0;
   };
-  const Acc acc = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, triangles.size()), Acc{},
+  const Acc acc = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<size_t>(0, triangles.size(), 4096), Acc{},
       [&](const tbb::blocked_range<size_t>& r, Acc a) {
         for (size_t f = r.begin(); f < r.end(); ++f) {
           const Tri& t = triangles[f];
@@ -199,6 +199,7 @@ SphereMap SphereMapper::Impl::run(const std::vector<Vec3>& positions) {
   if (static_cast<int>(positions.size()) != num_vertices)
     throw InvalidInput("sphere map: " + std::to_string(positions.size()) + " positions for a mesh of " +
                        std::to_string(num_vertices) + " vertices");
+  (void)stretch_options(options);  // validates the options, whichever method runs
   Stopwatch clock;
   const TriMesh m = compact.mesh(positions);
   for (const Vec3& p : m.positions)

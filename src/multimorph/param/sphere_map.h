@@ -18,9 +18,11 @@ namespace mm {
 enum class SphereMapMethod {
   //! Progressive (area-balanced) when `area_balance`, else Conformal.
   Auto,
-  //! Cotangent weights (negative weights clamped positive), one vertex punctured, inverse
-  //! stereographic projection, Möbius centering. Angle-preserving; area distortion grows
-  //! exponentially along elongated parts. Falls back to Progressive when any triangle flips.
+  //! Cotangent weights (negative ones clamped positive), one vertex punctured and its link put on
+  //! a circle spaced by its angles, inverse stereographic projection, then Choi-Lam-Lui's fix-up of
+  //! the half around the puncture and Möbius centering. Angle-preserving; area distortion grows
+  //! exponentially along elongated parts (hose: areas down to 1e-14). Falls back to Progressive
+  //! when any triangle flips or degenerates in double precision.
   Conformal,
   //! Tutte embedding (uniform weights, punctured vertex's link on a regular polygon), inverse
   //! stereographic projection at a scale that makes every chord triangle positive, Möbius centering.
@@ -39,9 +41,12 @@ enum class SphereMapMethod {
 enum class StretchEnergy {
   //! A (α (σ1/σ2 + σ2/σ1) + 1/det J): equal areas first (Σ det J is fixed by the sphere's area,
   //! so Σ A/det J is least when every det J is 1), angles weighted by α (an AMIPS-style energy).
+  //! Measured at α = 0.1: mean |log area ratio| <= 0.36 on every closed genus-0 animal and human
+  //! of CGAL's data (man 0.35, dino 0.34, camel 0.26), mean quasi-conformal ratio 2-9.
   AreaAndAngle,
-  //! A (α ‖J‖² + ‖J⁻¹‖²): symmetric Dirichlet for α = 1 (isometric distortion, Praun-Hoppe-like
-  //! stretch). Better angles, about 1.3-2x the area distortion of AreaAndAngle on elongated shapes.
+  //! A (α ‖J‖² + ‖J⁻¹‖²): symmetric Dirichlet for α = 1 (isometric distortion, close to Praun &
+  //! Hoppe's L2 stretch). Better angles (mean quasi-conformal ratio 6-7 where AreaAndAngle gives
+  //! 8-9), about 1.7-2x its area distortion on elongated shapes (α = 1: man 0.59, dino 0.66).
   SymmetricDirichlet,
 };
 
@@ -52,7 +57,7 @@ struct SphereMapOptions {
   bool area_balance = true;
   StretchEnergy energy = StretchEnergy::AreaAndAngle;
   //! α above: the weight of the angle term. Smaller gives more equal areas and more shear.
-  double angle_weight = 0.2;
+  double angle_weight = 0.1;
   //! Optimization iterations (a global preconditioned step plus a local sweep) at full resolution.
   int max_iterations = 40;
   //! Iterations stop when one lowers the energy by less than this fraction of its excess over the
@@ -98,7 +103,8 @@ struct BijectivityCheck {
 
 //! The spherical map of `mesh`.
 //! \pre closed, manifold, one component, genus 0 (see require_morphable), consistently oriented.
-//! \throw TopologyError "mesh: <reason>" otherwise; SolverError when the numerics fail.
+//! \throw TopologyError "mesh: <reason>" otherwise; InvalidInput for bad options; SolverError
+//! when the numerics fail.
 [[nodiscard]] SphereMap sphere_map(const TriMesh& mesh, const SphereMapOptions& options = {});
 
 //! Lowers the distortion energy (options.energy) of a bijective map by flip-free vertex moves (each checked exactly);
@@ -109,7 +115,8 @@ struct BijectivityCheck {
                                            const SphereMapOptions& options = {});
 
 //! Maps many meshes of one connectivity (animation frames, the shapes of a CompatibleSet): keeps
-//! the validation, the edge topology, the collapse hierarchy and the sparse Cholesky analysis.
+//! the validation, the edge topology, the collapse hierarchy (its order is chosen from the first
+//! geometry; it is valid for any) and the sparse Cholesky analyses. One map() at a time.
 class SphereMapper {
  public:
   //! \pre `triangles` as sphere_map requires. \throw TopologyError otherwise.
@@ -118,7 +125,8 @@ class SphereMapper {
   SphereMapper(SphereMapper&&) noexcept;
   SphereMapper& operator=(SphereMapper&&) noexcept;
 
-  //! \throw InvalidInput when positions.size() != num_vertices; SolverError as sphere_map.
+  //! \throw InvalidInput when positions.size() != num_vertices or the options are bad;
+  //! TopologyError for non-finite positions; SolverError as sphere_map.
   [[nodiscard]] SphereMap map(const std::vector<Vec3>& positions);
 
  private:

@@ -56,7 +56,6 @@ struct CollapseRecord {
   int u = -1, v = -1;
   int dead[2] = {-1, -1};
   int moved_begin = 0, moved_end = 0;  //!< range in CollapseHierarchy::moved_faces
-  double mass_u = 0;                   //!< u's area mass, shared equally by its neighbours
 };
 
 //! A sequence of collapses from the full mesh down to a tetrahedron. Depends only on connectivity
@@ -76,7 +75,7 @@ enum class StretchKind { AreaAndAngle, SymmetricDirichlet };
 
 struct StretchOptions {
   StretchKind kind = StretchKind::AreaAndAngle;
-  double angle_weight = 0.2;
+  double angle_weight = 0.1;
   int max_iterations = 40;
   double tolerance = 3e-3;
   ProgressCallback progress;
