@@ -52,10 +52,20 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-//! Best of two: factorize + solve of the cotangent Laplacian (one vertex's row regularized).
+//! The cotangent Laplacian, positive definite: weights clamped positive (degenerate triangles
+//! make it indefinite otherwise) and vertex 0's diagonal raised (pins the constant).
+Eigen::SparseMatrix<double> yardstick_matrix(const mm::TriMesh& m) {
+  const mm::MeshTopology topo = mm::build_topology(m);
+  std::vector<double> w = mm::cotangent_weights(m, topo);
+  mm::clamp_weights(w, 1e-3);
+  Eigen::SparseMatrix<double> L = mm::laplacian_matrix(m.num_vertices(), topo.edges, w);
+  L.coeffRef(0, 0) += 1.0;
+  return L;
+}
+
+//! Best of two: factorize + solve.
 double yardstick(const mm::TriMesh& m) {
-  Eigen::SparseMatrix<double> L = mm::cotangent_laplacian(m);
-  L.coeffRef(0, 0) += 1.0;  // pins the constant: positive definite
+  const Eigen::SparseMatrix<double> L = yardstick_matrix(m);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(L.rows(), 1);
   double best = 1e300;
   for (int k = 0; k < 2; ++k) {
@@ -71,8 +81,7 @@ double yardstick(const mm::TriMesh& m) {
 void BM_Yardstick(benchmark::State& state, const std::string& spec) {
   const mm::TriMesh& m = mesh(spec);
   if (m.empty()) return state.SkipWithError("mesh not found");
-  Eigen::SparseMatrix<double> L = mm::cotangent_laplacian(m);
-  L.coeffRef(0, 0) += 1.0;
+  const Eigen::SparseMatrix<double> L = yardstick_matrix(m);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(L.rows(), 1);
   for (auto _ : state) {
     mm::SparseCholesky chol;
