@@ -1,8 +1,12 @@
 #pragma once
 // Small meshes made in code for the unit tests.
+#include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/tri_mesh.h"
 
 namespace mm::test {
+
+//! Icosahedron subdivided `levels` times, on the unit sphere, outward faces.
+inline TriMesh icosphere(int levels) { return ico_grid(levels).mesh(); }
 
 //! Regular octahedron, unit vertices, outward CCW faces.
 inline TriMesh octahedron() {

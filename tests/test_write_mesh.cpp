@@ -16,6 +16,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/read_mesh.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -51,29 +52,7 @@ void write_bytes(const fs::path& path, std::string_view bytes) {
 // Icosahedron subdivided `levels` times, pushed off the unit sphere by awkward amounts so that
 // positions need all 17 significant digits.
 mm::TriMesh bumpy_icosphere(int levels) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  mm::TriMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-      return mid[key] = m.num_vertices() - 1;
-    };
-    std::vector<mm::Tri> next;
-    for (const mm::Tri& f : m.triangles) {
-      const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-      next.insert(next.end(), {{f[0], ab, ca}, {f[1], bc, ab}, {f[2], ca, bc}, {ab, bc, ca}});
-    }
-    m.triangles = std::move(next);
-  }
+  mm::TriMesh m = mm::test::icosphere(levels);
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> bump(0.9, 1.1);
   for (mm::Vec3& x : m.positions) x = x.normalized() * bump(rng) * 3.0000000000000004 + mm::Vec3(1e-7, -1e5, 0.1);

@@ -11,6 +11,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/core/sphere_predicates.h"
 #include "multimorph/core/topology.h"
+#include "multimorph/core/stopwatch.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/param/detail/stages.h"
 #include "multimorph/param/distortion.h"
@@ -21,18 +22,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 //! The used vertices of a mesh, renumbered 0..n-1 (sphere maps ignore unused vertices).
 struct Compaction {
