@@ -20,8 +20,11 @@ target_compile_definitions(mm_tests PRIVATE
 add_dependencies(mm_tests multimorph_cli)
 gtest_discover_tests(mm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The exported CMake package works for another project.
+# The exported CMake package works for another project (not in sanitizer builds: the consumer
+# is built without the sanitizer runtime).
+if(NOT MM_SANITIZE)
 add_test(NAME InstallAndFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
+endif()
