@@ -32,6 +32,8 @@ void add_render_command(CLI::App& app, int& result);
 
 //! Maps the exception in flight to an exit code after printing "multimorph: <what>" on stderr.
 int report_exception();
+//! The same without printing: the exit code, and the one-line message in `message`.
+int classify_exception(std::string& message);
 
 //! Reads a mesh for a command; notes from the reader go to stderr unless quiet.
 TriMesh load_mesh(const std::filesystem::path& path, bool quiet = false);

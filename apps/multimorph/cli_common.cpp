@@ -11,28 +11,33 @@
 
 namespace mm::cli {
 
-int report_exception() {
+int classify_exception(std::string& message) {
   try {
     throw;
   } catch (const InvalidInput& e) {
-    std::cerr << "multimorph: " << e.what() << "\n";
+    message = e.what();
     return kUsage;
   } catch (const IoError& e) {
-    std::cerr << "multimorph: " << e.what() << "\n";
+    message = e.what();
     return kFileError;
   } catch (const TopologyError& e) {
-    std::cerr << "multimorph: " << e.what() << "\n";
+    message = e.what();
     return kUnsuitable;
   } catch (const std::bad_alloc&) {
-    std::cerr << "multimorph: internal error: out of memory\n";
-    return kInternal;
+    message = "internal error: out of memory";
   } catch (const std::exception& e) {
-    std::cerr << "multimorph: internal error: " << e.what() << "\n";
-    return kInternal;
+    message = std::string("internal error: ") + e.what();
   } catch (...) {
-    std::cerr << "multimorph: internal error: unknown exception\n";
-    return kInternal;
+    message = "internal error: unknown exception";
   }
+  return kInternal;
+}
+
+int report_exception() {
+  std::string message;
+  const int code = classify_exception(message);
+  std::cerr << "multimorph: " << message << "\n";
+  return code;
 }
 
 TriMesh load_mesh(const std::filesystem::path& path, bool quiet) {

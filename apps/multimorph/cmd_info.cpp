@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "cli.h"
 #include "multimorph/core/validate.h"
@@ -109,8 +110,10 @@ void add_info_command(CLI::App& app, int& result) {
           print_text(file, read, report);
         if (opt->check && !report.morphable() && code == kOk) code = kUnsuitable;
       } catch (...) {
-        const int c = report_exception();
-        if (opt->json) all.push_back({{"file", file}, {"error", true}});
+        std::string message;
+        const int c = classify_exception(message);
+        std::cerr << "multimorph: " << message << "\n";
+        if (opt->json) all.push_back({{"file", file}, {"error", message}, {"usable", false}});
         if (code == kOk || code == kUnsuitable) code = c;
       }
     }
