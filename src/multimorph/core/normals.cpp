@@ -61,7 +61,11 @@ std::vector<Vec3> corner_normals(const TriMesh& mesh, double crease_angle_deg) {
   }
   std::vector<Vec3> sum(3 * static_cast<size_t>(nf), Vec3::Zero());
   for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) sum[groups.find(3 * f + k)] += corner_angle(mesh, mesh.triangles[f], k) * fn[f];
+    for (int k = 0; k < 3; ++k) {
+      const int c = 3 * f + k;
+      const int root = groups.find(c);
+      sum[root] += corner_angle(mesh, mesh.triangles[f], k) * fn[f];
+    }
   std::vector<Vec3> normals(3 * static_cast<size_t>(nf));
   for (int c = 0; c < 3 * nf; ++c) {
     normals[c] = sum[groups.find(c)].normalized();

@@ -1,7 +1,6 @@
 #include "multimorph/core/topology.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <numeric>
 #include <string>
 
@@ -38,31 +37,42 @@ MeshTopology build_topology(const TriMesh& mesh) {
                             " outside [0, " + std::to_string(nv) + ")");
 
   MeshTopology topo;
-  // Sort half-edges by their undirected key; runs of equal keys are one edge.
-  std::vector<std::pair<std::uint64_t, int>> keyed(3 * static_cast<size_t>(nf));
-  for (int f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint64_t>(mesh.triangles[f][k]);
-      const auto b = static_cast<std::uint64_t>(mesh.triangles[f][(k + 1) % 3]);
-      keyed[3 * f + k] = {std::min(a, b) << 32 | std::max(a, b), 3 * f + k};
+  // Group half-edges by their undirected key (lo, hi): a counting sort by lo, then each small
+  // bucket sorted by hi. Linear time; runs of equal keys are one edge.
+  const size_t nh = 3 * static_cast<size_t>(nf);
+  std::vector<int> bucket_start(nv + 1, 0);
+  auto lo_hi = [&](size_t h) {
+    const int a = mesh.triangles[h / 3][h % 3], b = mesh.triangles[h / 3][(h + 1) % 3];
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  for (size_t h = 0; h < nh; ++h) ++bucket_start[lo_hi(h).first + 1];
+  std::partial_sum(bucket_start.begin(), bucket_start.end(), bucket_start.begin());
+  std::vector<std::pair<int, int>> keyed(nh);  // (hi, half-edge), grouped by lo
+  {
+    std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
+    for (size_t h = 0; h < nh; ++h) {
+      const auto [lo, hi] = lo_hi(h);
+      keyed[fill[lo]++] = {hi, static_cast<int>(h)};
     }
   }
-  std::sort(keyed.begin(), keyed.end());
-
-  topo.halfedge_edge.assign(keyed.size(), -1);
-  topo.twin.assign(keyed.size(), -1);
-  for (size_t i = 0; i < keyed.size();) {
-    size_t j = i;
-    while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
-    const int e = static_cast<int>(topo.edges.size());
-    topo.edges.push_back({static_cast<int>(keyed[i].first >> 32), static_cast<int>(keyed[i].first & 0xffffffffu),
-                          static_cast<int>(j - i), keyed[i].second});
-    for (size_t k = i; k < j; ++k) topo.halfedge_edge[keyed[k].second] = e;
-    if (j - i == 2) {
-      topo.twin[keyed[i].second] = keyed[i + 1].second;
-      topo.twin[keyed[i + 1].second] = keyed[i].second;
+  topo.halfedge_edge.assign(nh, -1);
+  topo.twin.assign(nh, -1);
+  topo.edges.reserve(nh / 2 + 1);
+  for (int lo = 0; lo < nv; ++lo) {
+    const auto begin = keyed.begin() + bucket_start[lo], end = keyed.begin() + bucket_start[lo + 1];
+    std::sort(begin, end);
+    for (auto i = begin; i != end;) {
+      auto j = i;
+      while (j != end && j->first == i->first) ++j;
+      const int e = static_cast<int>(topo.edges.size());
+      topo.edges.push_back({lo, i->first, static_cast<int>(j - i), i->second});
+      for (auto k = i; k != j; ++k) topo.halfedge_edge[k->second] = e;
+      if (j - i == 2) {
+        topo.twin[i->second] = (i + 1)->second;
+        topo.twin[(i + 1)->second] = i->second;
+      }
+      i = j;
     }
-    i = j;
   }
 
   // Vertex -> incident corners, by counting sort.
