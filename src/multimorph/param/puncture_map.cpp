@@ -47,6 +47,35 @@ std::vector<int> ordered_link(const TriMesh& mesh, const MeshTopology& topo, int
   return link;
 }
 
+// The Dirichlet problem of the free vertices (index >= 0) as L x = rhs: edge weights w, the fixed
+// vertices (index -1, at `plane`) moved to the right-hand side, edges at a vertex of index -2 left
+// out. L is #free x #free, lower triangle only (what SparseCholesky reads).
+void assemble_dirichlet(const MeshTopology& topo, const std::vector<double>& w, const std::vector<int>& index,
+                        const std::vector<Eigen::Vector2d>& plane, int n, Eigen::SparseMatrix<double>& L,
+                        Eigen::MatrixXd& rhs) {
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(3 * topo.edges.size());
+  rhs = Eigen::MatrixXd::Zero(n, 2);
+  std::vector<double> diag(n, 0.0);
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const int a = topo.edges[e].v0, b = topo.edges[e].v1;
+    const int ia = index[a], ib = index[b];
+    if (ia == -2 || ib == -2) continue;
+    if (ia >= 0) diag[ia] += w[e];
+    if (ib >= 0) diag[ib] += w[e];
+    if (ia >= 0 && ib >= 0) {
+      trip.emplace_back(std::max(ia, ib), std::min(ia, ib), -w[e]);
+    } else if (ia >= 0) {
+      rhs.row(ia) += w[e] * plane[b].transpose();
+    } else if (ib >= 0) {
+      rhs.row(ib) += w[e] * plane[a].transpose();
+    }
+  }
+  for (int i = 0; i < n; ++i) trip.emplace_back(i, i, diag[i]);
+  L.resize(n, n);
+  L.setFromTriplets(trip.begin(), trip.end());
+}
+
 }  // namespace
 
 int choose_puncture_vertex(const TriMesh& mesh, const MeshTopology& topo) {
@@ -140,27 +169,9 @@ PunctureResult puncture_map(const TriMesh& mesh, const MeshTopology& topo, Plana
       w = cotangent_weights(mesh, topo);
       res.clamped_weights = clamp_weights(w, 1e-3);
     }
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(3 * topo.edges.size());
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
-    std::vector<double> diag(n, 0.0);
-    for (size_t e = 0; e < topo.edges.size(); ++e) {
-      const int a = topo.edges[e].v0, b = topo.edges[e].v1;
-      const int ia = index[a], ib = index[b];
-      if (ia == -2 || ib == -2) continue;
-      if (ia >= 0) diag[ia] += w[e];
-      if (ib >= 0) diag[ib] += w[e];
-      if (ia >= 0 && ib >= 0) {
-        trip.emplace_back(std::max(ia, ib), std::min(ia, ib), -w[e]);
-      } else if (ia >= 0) {
-        rhs.row(ia) += w[e] * plane[b].transpose();
-      } else if (ib >= 0) {
-        rhs.row(ib) += w[e] * plane[a].transpose();
-      }
-    }
-    for (int i = 0; i < n; ++i) trip.emplace_back(i, i, diag[i]);
-    Eigen::SparseMatrix<double> L(n, n);
-    L.setFromTriplets(trip.begin(), trip.end());
+    Eigen::SparseMatrix<double> L;
+    Eigen::MatrixXd rhs;
+    assemble_dirichlet(topo, w, index, plane, n, L, rhs);
     solver.factorize(L);
     const Eigen::MatrixXd X = solver.solve(rhs);
     for (int x = 0; x < nv; ++x)
@@ -226,25 +237,9 @@ int conformal_fixup(const TriMesh& mesh, const MeshTopology& topo, std::vector<V
   if (n == 0 || n == nv) return 0;
   std::vector<double> w = cotangent_weights(mesh, topo);
   clamp_weights(w, 1e-3);
-  std::vector<Eigen::Triplet<double>> trip;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
-  std::vector<double> diag(n, 0.0);
-  for (size_t e = 0; e < topo.edges.size(); ++e) {
-    const int a = topo.edges[e].v0, b = topo.edges[e].v1;
-    const int ia = index[a], ib = index[b];
-    if (ia >= 0) diag[ia] += w[e];
-    if (ib >= 0) diag[ib] += w[e];
-    if (ia >= 0 && ib >= 0) {
-      trip.emplace_back(std::max(ia, ib), std::min(ia, ib), -w[e]);
-    } else if (ia >= 0) {
-      rhs.row(ia) += w[e] * plane[b].transpose();
-    } else if (ib >= 0) {
-      rhs.row(ib) += w[e] * plane[a].transpose();
-    }
-  }
-  for (int i = 0; i < n; ++i) trip.emplace_back(i, i, diag[i]);
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SparseMatrix<double> L;
+  Eigen::MatrixXd rhs;
+  assemble_dirichlet(topo, w, index, plane, n, L, rhs);
   SparseCholesky solver;
   solver.factorize(L);
   const Eigen::MatrixXd X = solver.solve(rhs);
