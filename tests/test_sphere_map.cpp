@@ -25,37 +25,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-//! Icosahedron subdivided `level` times, vertices on the unit sphere.
-TriMesh icosphere(int level) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  TriMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (Vec3& p : m.positions) p.normalize();
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < level; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back((m.positions[a] + m.positions[b]).normalized());
-      return mid[key] = m.num_vertices() - 1;
-    };
-    std::vector<Tri> next;
-    for (const Tri& f : m.triangles) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    m.triangles = std::move(next);
-  }
-  return m;
-}
+using test::icosphere;
 
 //! An irregularly triangulated unit sphere: random points, half of them clustered so that triangle
 //! sizes differ by orders of magnitude, inserted into an icosphere by splitting the triangle that
