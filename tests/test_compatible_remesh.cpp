@@ -43,6 +43,40 @@ TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
   }
 }
 
+// Smooth, near-isotropic maps (sphere, capsule) give remeshes with no folded faces; the report's
+// fold figures are consistent (a fraction, zero exactly when no face folds).
+TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
+  const std::vector<std::string> names = {"sphere", "capsule", "hose"};
+  std::vector<TriMesh> meshes;
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 12}));
+  CompatOptions options;
+  options.grid = "ico:4";
+  CompatReport report;
+  (void)remesh_compatible(meshes, names, options, &report);
+  EXPECT_EQ(report.inputs[0].folded_faces, 0);
+  EXPECT_EQ(report.inputs[1].folded_faces, 0);
+  for (const auto& r : report.inputs) {
+    EXPECT_GE(r.folded_area_fraction, 0.0) << r.name;
+    EXPECT_LT(r.folded_area_fraction, 0.05) << r.name;
+    EXPECT_EQ(r.folded_faces == 0, r.folded_area_fraction == 0.0) << r.name;
+    if (r.folded_faces > 0) EXPECT_GT(r.max_normal_deviation_deg, 90.0) << r.name;
+  }
+}
+
+// The inputs are mapped and remeshed in parallel: the result must not depend on scheduling.
+TEST(CompatibleRemesh, ParallelInputsGiveTheSameResultEveryRun) {
+  const std::vector<std::string> names = {"cube", "cone", "mushroom", "capsule"};
+  std::vector<TriMesh> meshes;
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 10}));
+  CompatOptions options;
+  options.grid = "ico:3";
+  options.measure = false;
+  const CompatibleSet first = remesh_compatible(meshes, names, options);
+  const CompatibleSet second = remesh_compatible(meshes, names, options);
+  EXPECT_EQ(first.triangles, second.triangles);
+  EXPECT_EQ(first.shapes, second.shapes);
+}
+
 TEST(CompatibleRemesh, LandmarksAreMatched) {
   const TriMesh a = make_shape("capsule", {.resolution = 12});
   const TriMesh b = make_shape("cylinder", {.resolution = 12});

@@ -332,7 +332,7 @@ TEST(ReadPly, BigEndianDoublesShortCountsExtraProperties) {
   EXPECT_EQ(m.positions[2], mm::Vec3(0, 1e-300, 7));
   ASSERT_EQ(m.num_faces(), 1);
   EXPECT_EQ(m.triangles[0], (mm::Tri{2, 1, 0}));
-  EXPECT_EQ(info.notes.front(), "binary_big_endian");
+  EXPECT_EQ(info.encoding, "binary_big_endian");
 }
 
 TEST(ReadPly, TriangleStrips) {

@@ -120,18 +120,19 @@ void add_compat_command(CLI::App& app, int& result) {
 
     std::printf("compatible set: %d objects, %d vertices, %d faces each (grid %s)\n", set.num_objects(),
                 set.num_vertices(), static_cast<int>(set.triangles.size()), report.grid.c_str());
-    std::printf("  %-16s %9s %9s %10s %9s %9s %9s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
-                "normals");
+    std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
+                "normals", "folded area");
     for (const CompatInputReport& r : report.inputs) {
       if (options.measure)
-        std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f°\n", r.name.c_str(), r.input_vertices, r.input_faces,
-                    r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms, r.max_normal_deviation_deg);
+        std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f° %10.4f%%\n", r.name.c_str(), r.input_vertices, r.input_faces,
+                    r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms, r.max_normal_deviation_deg,
+                    100 * r.folded_area_fraction);
       else
         std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
     }
     if (!report.grid_reached_tolerance)
-      std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance (worst %.3f%%)\n",
-                  100 * report.grid_worst_error);
+      std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance "
+                  "(worst %.3f%%)\n", 100 * report.grid_worst_error);
     std::printf("wrote %s/{%s...}.%s, set.glb, report.json\n", dir.string().c_str(), names[0].c_str(), opt->format.c_str());
     result = kOk;
   });

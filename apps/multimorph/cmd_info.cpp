@@ -17,6 +17,7 @@ nlohmann::json to_json(const std::string& file, const ReadInfo& read, const Mesh
   nlohmann::json j;
   j["file"] = file;
   j["format"] = read.format;
+  if (!read.encoding.empty()) j["encoding"] = read.encoding;
   j["meshes_merged"] = read.meshes_merged;
   j["welded_vertices"] = read.welded_vertices;
   j["vertices"] = r.num_vertices;
@@ -53,6 +54,7 @@ std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
 void print_text(const std::string& file, const ReadInfo& read, const MeshReport& r) {
   std::printf("%s (%s", file.c_str(), read.format.c_str());
+  if (!read.encoding.empty()) std::printf(" %s", read.encoding.c_str());
   if (read.meshes_merged > 1) std::printf(", %d meshes merged", read.meshes_merged);
   if (read.welded_vertices > 0) std::printf(", %d vertices welded", read.welded_vertices);
   std::printf(")\n");

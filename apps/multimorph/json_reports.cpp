@@ -35,6 +35,8 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"rms_percent", 100 * in.rms},
                       {"max_normal_deviation_deg", in.max_normal_deviation_deg},
                       {"mean_normal_deviation_deg", in.mean_normal_deviation_deg},
+                      {"folded_faces", in.folded_faces},
+                      {"folded_area_percent", 100 * in.folded_area_fraction},
                       {"seconds", stage_seconds_json(in.stage_seconds)}});
   return {{"method", "remesh"},
           {"grid", r.grid},

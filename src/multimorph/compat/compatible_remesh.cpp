@@ -1,6 +1,9 @@
 #include "multimorph/compat/compatible_remesh.h"
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
+#include <mutex>
 #include <numbers>
 
 #include "multimorph/compat/align.h"
@@ -16,6 +19,22 @@
 namespace mm {
 namespace {
 
+// The inputs are processed in parallel; the callback must never be called concurrently.
+class SerializedProgress {
+ public:
+  explicit SerializedProgress(const ProgressCallback& callback) : callback_(callback) {}
+  [[nodiscard]] ProgressCallback prefixed(std::string prefix) {
+    if (!callback_) return {};
+    return [this, prefix = std::move(prefix)](std::string_view stage, double fraction) {
+      const std::lock_guard lock(mutex_);
+      callback_(prefix + std::string(stage), fraction);
+    };
+  }
+
+ private:
+  const ProgressCallback& callback_;
+  std::mutex mutex_;
+};
 
 // Angle between each remesh face's normal and the input's normal where the face's centre maps.
 void normal_deviation(const TriMesh& input, const SphereLocator& locator,
@@ -28,7 +47,7 @@ void normal_deviation(const TriMesh& input, const SphereLocator& locator,
     centres[f] = grid.directions[t[0]] + grid.directions[t[1]] + grid.directions[t[2]];
   }
   const auto where = locator.locate(centres);
-  double sum = 0, worst = 0, area = 0;
+  double sum = 0, worst = 0, area = 0, folded_area = 0;
   for (size_t f = 0; f < centres.size(); ++f) {
     const double c = std::clamp(remesh_normals[f].dot(input_normals[where[f].face]), -1.0, 1.0);
     const double angle = std::acos(c) * 180.0 / std::numbers::pi;
@@ -36,11 +55,13 @@ void normal_deviation(const TriMesh& input, const SphereLocator& locator,
     const double a = (remeshed.positions[t[1]] - remeshed.positions[t[0]])
                          .cross(remeshed.positions[t[2]] - remeshed.positions[t[0]]).norm();
     worst = std::max(worst, angle);
+    if (angle > 90.0) ++r.folded_faces, folded_area += a;
     sum += a * angle;
     area += a;
   }
   r.max_normal_deviation_deg = worst;
   r.mean_normal_deviation_deg = area > 0 ? sum / area : 0;
+  r.folded_area_fraction = area > 0 ? folded_area / area : 0;
 }
 
 }  // namespace
@@ -65,25 +86,24 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   const size_t n = meshes.size();
   report.inputs.resize(n);
 
-  // 1. Sphere maps, aligned.
+  // 1. Sphere maps, aligned. The inputs are independent until the common grid, so they run in
+  // parallel (TBB shares the cores with the maps' own parallel loops).
+  SerializedProgress progress(options.progress);
   std::vector<std::vector<Vec3>> maps(n);
-  for (size_t i = 0; i < n; ++i) {
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
     r.name = names[i];
     r.input_vertices = meshes[i].num_vertices();
     r.input_faces = meshes[i].num_faces();
     Stopwatch watch;
     SphereMapOptions map_options = options.sphere_map;
-    if (options.progress)
-      map_options.progress = [&, i](std::string_view stage, double f) {
-        options.progress("sphere map " + names[i] + ": " + std::string(stage), f);
-      };
+    map_options.progress = progress.prefixed("sphere map " + names[i] + ": ");
     SphereMap map = sphere_map(meshes[i], map_options);
     r.sphere_map = map.report;
     r.stage_seconds.push_back({"sphere map", watch.lap()});
     maps[i] = options.align == AlignMode::Auto ? align_to_shape(meshes[i], map.directions) : std::move(map.directions);
     r.stage_seconds.push_back({"align", watch.lap()});
-  }
+  });
   if (!options.landmarks.empty()) {
     std::vector<Vec3> targets;
     for (int v : options.landmarks[0]) {
@@ -121,15 +141,17 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   CompatibleSet set;
   set.names = names;
   set.triangles = grid.triangles;
-  for (size_t i = 0; i < n; ++i) {
+  set.shapes.resize(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
     Stopwatch watch;
-    report_progress(options.progress, "remesh " + names[i], 0.0);
+    const ProgressCallback input_progress = progress.prefixed(names[i]);
+    report_progress(input_progress, ": remesh", 0.0);
     const SphereLocator locator(meshes[i].triangles, maps[i]);
     TriMesh remeshed{sample_surface(surfaces[i], locator, grid.directions), grid.triangles};
     r.stage_seconds.push_back({"remesh", watch.lap()});
     if (options.measure) {
-      report_progress(options.progress, "measure " + names[i], 0.0);
+      report_progress(input_progress, ": measure", 0.0);
       const double diag = bounding_box(meshes[i]).diagonal();
       const SurfaceDistance d = surface_distance(remeshed, meshes[i], {.face_samples = std::max(50000, 2 * meshes[i].num_faces())});
       r.hausdorff = d.hausdorff() / diag;
@@ -142,8 +164,8 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
       const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
       for (Vec3& p : remeshed.positions) p = (p - box.center()) * scale;
     }
-    set.shapes.push_back(std::move(remeshed.positions));
-  }
+    set.shapes[i] = std::move(remeshed.positions);
+  });
   report.stage_seconds.push_back({"remesh and measure", total.lap()});
   if (report_out) *report_out = std::move(report);
   return set;

@@ -35,6 +35,12 @@ struct CompatInputReport {
   double landmark_error_deg = 0;  //!< largest landmark miss after alignment (0 without landmarks)
   double hausdorff = 0, rms = 0;  //!< remesh vs input, fraction of the input's bounding-box diagonal
   double max_normal_deviation_deg = 0, mean_normal_deviation_deg = 0;
+  //! Remesh faces turned more than 90 degrees from the surface under their centre, and their share
+  //! of the remesh's area. Where a map is anisotropic (thin stems, tubes) a grid triangle can span
+  //! several input faces across the thin direction; its remesh is a sliver whose normal is
+  //! meaningless. Their count grows with the grid, their area shrinks: refining does not remove them.
+  int folded_faces = 0;
+  double folded_area_fraction = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 

@@ -538,9 +538,9 @@ class PlyReader {
 TriMesh read_ply(std::string_view bytes, ReadInfo& info) {
   Header header = parse_header(bytes);
   info.format = "ply";
-  info.notes.push_back(header.encoding == Encoding::Ascii          ? "ascii"
-                       : header.encoding == Encoding::LittleEndian ? "binary_little_endian"
-                                                                   : "binary_big_endian");
+  info.encoding = header.encoding == Encoding::Ascii          ? "ascii"
+                  : header.encoding == Encoding::LittleEndian ? "binary_little_endian"
+                                                              : "binary_big_endian";
   for (const int line : header.ignored_lines) {
     info.notes.push_back("ignored header line " + std::to_string(line) + " (unknown keyword)");
   }

@@ -17,7 +17,8 @@ struct ReadInfo {
   std::string format;       //!< "obj", "ply", "off", "stl", "wrl", or the extension Assimp read
   int meshes_merged = 1;    //!< meshes / shapes / solids appended into the one TriMesh
   int welded_vertices = 0;  //!< exact duplicates merged (STL, Assimp, multi-shape VRML)
-  std::vector<std::string> notes;  //!< one-line remarks: "binary_little_endian", "merged 3 meshes"
+  std::string encoding;     //!< "ascii", "binary", "binary_little_endian", ... where the format has several
+  std::vector<std::string> notes;  //!< warnings worth a line on stderr: "merged 3 solids", "ignored header line 4"
 };
 
 //! Reads any supported mesh file; the format comes from the extension (case-insensitive), or

@@ -161,10 +161,10 @@ TriMesh read_stl(std::string_view bytes, ReadInfo& info) {
   if (ascii) {
     std::string storage;
     mesh = AsciiParser(decode_text(bytes, storage)).parse(info);
-    info.notes.push_back("ascii");
+    info.encoding = "ascii";
   } else {
     mesh = read_binary(bytes, info);
-    info.notes.push_back("binary");
+    info.encoding = "binary";
   }
   info.welded_vertices += weld_vertices(mesh, 0.0).merged_vertices;
   return mesh;
