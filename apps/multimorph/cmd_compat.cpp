@@ -1,4 +1,4 @@
-// multimorph compat A B C ... -o DIR [--grid G] [--align auto|none] [--landmarks FILE] [--format EXT] [--normalize]
+// multimorph compat A B C ... -o DIR [--method remesh|overlay] [--grid G] [--align auto|none] [--landmarks FILE] [--format EXT] [--normalize]
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -71,6 +71,7 @@ void add_compat_command(CLI::App& app, int& result) {
   struct Options {
     std::vector<std::string> inputs;
     std::string dir;
+    std::string method = "remesh";
     std::string grid = CompatOptions{}.grid;
     std::string align = "auto";
     std::string landmarks;
@@ -82,6 +83,10 @@ void add_compat_command(CLI::App& app, int& result) {
   CLI::App* cmd = app.add_subcommand("compat", "Make meshes compatible: one connectivity, vertex-to-vertex correspondence");
   cmd->add_option("inputs", opt->inputs, "Two or more closed genus-0 meshes")->required()->expected(2, -1);
   cmd->add_option("-o,--output", opt->dir, "Output directory: one mesh per input, set.glb, report.json")->required();
+  cmd->add_option("-m,--method", opt->method,
+                  "remesh: every input resampled on a common sphere grid (compact, approximate); overlay: the "
+                  "supermesh of all maps (exact, sharp edges kept, larger)")
+      ->check(CLI::IsMember({"remesh", "overlay"}))->capture_default_str();
   cmd->add_option("-g,--grid", opt->grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str();
   cmd->add_option("--align", opt->align, "Map alignment: auto (principal frames) or none")
       ->check(CLI::IsMember({"auto", "none"}))->capture_default_str();
@@ -111,15 +116,23 @@ void add_compat_command(CLI::App& app, int& result) {
     ProgressBar bar;
     options.progress = bar.callback();
     CompatReport report;
-    const CompatibleSet set = remesh_compatible(meshes, names, options, &report);
+    const CompatibleSet set = opt->method == "overlay" ? overlay_compatible(meshes, names, options, &report)
+                                                       : remesh_compatible(meshes, names, options, &report);
 
     std::filesystem::create_directories(dir);
     for (int i = 0; i < set.num_objects(); ++i) write_mesh(dir / (names[i] + "." + opt->format), set.mesh(i));
     write_set_glb(dir / "set.glb", set);
     write_file_atomically(dir / "report.json", compat_report_json(report).dump(2) + "\n");
 
-    std::printf("compatible set: %d objects, %d vertices, %d faces each (grid %s)\n", set.num_objects(),
-                set.num_vertices(), static_cast<int>(set.triangles.size()), report.grid.c_str());
+    std::printf("compatible set: %d objects, %d vertices, %d faces each (%s %s)\n", set.num_objects(),
+                set.num_vertices(), static_cast<int>(set.triangles.size()),
+                report.method == "overlay" ? "supermesh," : "grid", report.method == "overlay" ? "exact" : report.grid.c_str());
+    for (size_t p = 0; p < report.passes.size(); ++p) {
+      std::printf("  overlay pass %zu: %d merge(s), %d crossings, supermesh vertices", p + 1, report.passes[p].merges,
+                  report.passes[p].crossings);
+      for (int v : report.passes[p].vertices) std::printf(" %d", v);
+      std::printf(" (%.2f s)\n", report.passes[p].seconds);
+    }
     std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
                 "normals", "folded area");
     for (const CompatInputReport& r : report.inputs) {

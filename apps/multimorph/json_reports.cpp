@@ -38,8 +38,13 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"folded_faces", in.folded_faces},
                       {"folded_area_percent", 100 * in.folded_area_fraction},
                       {"seconds", stage_seconds_json(in.stage_seconds)}});
-  return {{"method", "remesh"},
+  nlohmann::json passes = nlohmann::json::array();
+  for (const OverlayPass& p : r.passes)
+    passes.push_back({{"merges", p.merges}, {"supermesh_vertices", p.vertices}, {"crossings", p.crossings},
+                      {"degenerate_tests", p.degenerate_tests}, {"seconds", p.seconds}});
+  return {{"method", r.method},
           {"grid", r.grid},
+          {"passes", passes},
           {"vertices", r.vertices},
           {"faces", r.faces},
           {"grid_reached_tolerance", r.grid_reached_tolerance},

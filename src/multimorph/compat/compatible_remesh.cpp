@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "multimorph/compat/align.h"
+#include "multimorph/compat/overlay.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/compat/remesh.h"
 #include "multimorph/compat/sphere_grid.h"
@@ -36,24 +37,25 @@ class SerializedProgress {
   std::mutex mutex_;
 };
 
-// Angle between each remesh face's normal and the input's normal where the face's centre maps.
-void normal_deviation(const TriMesh& input, const SphereLocator& locator,
-                      const TriMesh& remeshed, const SphereGrid& grid, CompatInputReport& r) {
+// Angle between each output face's normal and the input's normal where the face's centre maps
+// (`directions`: the output's vertices on the sphere).
+void normal_deviation(const TriMesh& input, const SphereLocator& locator, const TriMesh& output,
+                      const std::vector<Vec3>& directions, CompatInputReport& r) {
   const auto input_normals = face_normals(input);
-  const auto remesh_normals = face_normals(remeshed);
-  std::vector<Vec3> centres(grid.triangles.size());
+  const auto output_normals = face_normals(output);
+  std::vector<Vec3> centres(output.triangles.size());
   for (size_t f = 0; f < centres.size(); ++f) {
-    const Tri& t = grid.triangles[f];
-    centres[f] = grid.directions[t[0]] + grid.directions[t[1]] + grid.directions[t[2]];
+    const Tri& t = output.triangles[f];
+    centres[f] = directions[t[0]] + directions[t[1]] + directions[t[2]];
   }
   const auto where = locator.locate(centres);
   double sum = 0, worst = 0, area = 0, folded_area = 0;
   for (size_t f = 0; f < centres.size(); ++f) {
-    const double c = std::clamp(remesh_normals[f].dot(input_normals[where[f].face]), -1.0, 1.0);
+    const double c = std::clamp(output_normals[f].dot(input_normals[where[f].face]), -1.0, 1.0);
     const double angle = std::acos(c) * 180.0 / std::numbers::pi;
-    const Tri& t = remeshed.triangles[f];
-    const double a = (remeshed.positions[t[1]] - remeshed.positions[t[0]])
-                         .cross(remeshed.positions[t[2]] - remeshed.positions[t[0]]).norm();
+    const Tri& t = output.triangles[f];
+    const double a = (output.positions[t[1]] - output.positions[t[0]])
+                         .cross(output.positions[t[2]] - output.positions[t[0]]).norm();
     worst = std::max(worst, angle);
     if (angle > 90.0) ++r.folded_faces, folded_area += a;
     sum += a * angle;
@@ -64,13 +66,28 @@ void normal_deviation(const TriMesh& input, const SphereLocator& locator,
   r.folded_area_fraction = area > 0 ? folded_area / area : 0;
 }
 
+// Metro-style distances and normal deviation of one output against its input.
+void measure(const TriMesh& input, const SphereLocator& locator, const TriMesh& output,
+             const std::vector<Vec3>& directions, CompatInputReport& r) {
+  const double diag = bounding_box(input).diagonal();
+  const SurfaceDistance d = surface_distance(output, input, {.face_samples = std::max(50000, 2 * input.num_faces())});
+  r.hausdorff = d.hausdorff() / diag;
+  r.rms = d.rms() / diag;
+  normal_deviation(input, locator, output, directions, r);
+}
+
+void normalize_in_place(std::vector<Vec3>& positions) {
+  const BoundingBox box = bounding_box(TriMesh{positions, {}});
+  const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
+  for (Vec3& p : positions) p = (p - box.center()) * scale;
+}
+
 }  // namespace
 
-CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
-                                const CompatOptions& options, CompatReport* report_out) {
+std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                                   const CompatOptions& options, CompatReport& report) {
   if (meshes.size() < 2) throw InvalidInput("compat needs at least two meshes");
   if (names.size() != meshes.size()) throw InvalidInput("compat: one name per mesh is needed");
-  const GridSpec spec = parse_grid_spec(options.grid);
   if (!options.landmarks.empty()) {
     if (options.landmarks.size() != meshes.size()) throw InvalidInput("landmarks: one list per input is needed");
     for (size_t i = 0; i < meshes.size(); ++i)
@@ -80,14 +97,11 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   }
   for (size_t i = 0; i < meshes.size(); ++i) require_morphable(meshes[i], names[i]);
 
-  CompatReport report;
-  report.grid = spec.name;
   Stopwatch total;
   const size_t n = meshes.size();
   report.inputs.resize(n);
-
-  // 1. Sphere maps, aligned. The inputs are independent until the common grid, so they run in
-  // parallel (TBB shares the cores with the maps' own parallel loops).
+  // The inputs are independent here, so they run in parallel (TBB shares the cores with the
+  // maps' own parallel loops).
   SerializedProgress progress(options.progress);
   std::vector<std::vector<Vec3>> maps(n);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
@@ -120,6 +134,20 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
     }
   }
   report.stage_seconds.push_back({"sphere maps", total.lap()});
+  return maps;
+}
+
+CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                const CompatOptions& options, CompatReport* report_out) {
+  const GridSpec spec = parse_grid_spec(options.grid);
+  CompatReport report;
+  report.grid = spec.name;
+  Stopwatch total;
+  const size_t n = meshes.size();
+  // 1. Sphere maps, aligned.
+  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report);
+  total.lap();
+  SerializedProgress progress(options.progress);
 
   // 2. The common grid.
   std::vector<MappedSurface> surfaces;
@@ -152,21 +180,84 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
     r.stage_seconds.push_back({"remesh", watch.lap()});
     if (options.measure) {
       report_progress(input_progress, ": measure", 0.0);
-      const double diag = bounding_box(meshes[i]).diagonal();
-      const SurfaceDistance d = surface_distance(remeshed, meshes[i], {.face_samples = std::max(50000, 2 * meshes[i].num_faces())});
-      r.hausdorff = d.hausdorff() / diag;
-      r.rms = d.rms() / diag;
-      normal_deviation(meshes[i], locator, remeshed, grid, r);
+      measure(meshes[i], locator, remeshed, grid.directions, r);
       r.stage_seconds.push_back({"measure", watch.lap()});
     }
-    if (options.normalize) {
-      const BoundingBox box = bounding_box(remeshed);
-      const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
-      for (Vec3& p : remeshed.positions) p = (p - box.center()) * scale;
-    }
+    if (options.normalize) normalize_in_place(remeshed.positions);
     set.shapes[i] = std::move(remeshed.positions);
   });
   report.stage_seconds.push_back({"remesh and measure", total.lap()});
+  if (report_out) *report_out = std::move(report);
+  return set;
+}
+
+CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                 const CompatOptions& options, CompatReport* report_out) {
+  CompatReport report;
+  report.method = "overlay";
+  report.grid = "overlay";
+  Stopwatch total;
+  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report);
+  total.lap();
+
+  // Groups of inputs that share a connectivity; each pass overlays neighbouring pairs.
+  const size_t n = meshes.size();
+  std::vector<MappedShapes> groups(n);
+  std::vector<std::vector<int>> members(n);
+  for (size_t i = 0; i < n; ++i) {
+    groups[i] = {meshes[i].triangles, maps[i], {meshes[i].positions}};
+    members[i] = {static_cast<int>(i)};
+  }
+  while (groups.size() > 1) {
+    Stopwatch watch;
+    report_progress(options.progress, "overlay pass " + std::to_string(report.passes.size() + 1), 0.0);
+    const size_t pairs = groups.size() / 2;
+    std::vector<MappedShapes> merged(pairs + groups.size() % 2);
+    std::vector<std::vector<int>> merged_members(merged.size());
+    std::vector<OverlayStats> stats(pairs);
+    tbb::parallel_for(size_t{0}, pairs, [&](size_t p) {
+      merged[p] = overlay(groups[2 * p], groups[2 * p + 1], &stats[p]);
+      merged_members[p] = members[2 * p];
+      merged_members[p].insert(merged_members[p].end(), members[2 * p + 1].begin(), members[2 * p + 1].end());
+    });
+    if (groups.size() % 2) {  // the odd one out waits for the next pass
+      merged.back() = std::move(groups.back());
+      merged_members.back() = std::move(members.back());
+    }
+    OverlayPass pass;
+    pass.merges = static_cast<int>(pairs);
+    for (size_t p = 0; p < pairs; ++p) {
+      pass.vertices.push_back(static_cast<int>(merged[p].directions.size()));
+      pass.crossings += stats[p].crossings;
+      pass.degenerate_tests += stats[p].degenerate_tests;
+    }
+    pass.seconds = watch.lap();
+    report.passes.push_back(pass);
+    groups = std::move(merged);
+    members = std::move(merged_members);
+  }
+  const MappedShapes& super = groups[0];
+  report.vertices = static_cast<int>(super.directions.size());
+  report.faces = static_cast<int>(super.triangles.size());
+  report.stage_seconds.push_back({"overlay", total.lap()});
+
+  CompatibleSet set;
+  set.names = names;
+  set.triangles = super.triangles;
+  set.shapes.resize(n);
+  for (size_t s = 0; s < n; ++s) set.shapes[members[0][s]] = super.shapes[s];
+  SerializedProgress progress(options.progress);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    if (options.measure) {
+      Stopwatch watch;
+      report_progress(progress.prefixed(names[i]), ": measure", 0.0);
+      const SphereLocator locator(meshes[i].triangles, maps[i]);
+      measure(meshes[i], locator, set.mesh(static_cast<int>(i)), super.directions, report.inputs[i]);
+      report.inputs[i].stage_seconds.push_back({"measure", watch.lap()});
+    }
+    if (options.normalize) normalize_in_place(set.shapes[i]);
+  });
+  report.stage_seconds.push_back({"measure", total.lap()});
   if (report_out) *report_out = std::move(report);
   return set;
 }

@@ -1,7 +1,7 @@
 #pragma once
-//! Method A end to end (REFERENCE §2): N closed genus-0 meshes -> N meshes with one connectivity.
-//! Sphere map each input, align the maps, build the common grid, remesh every input on it, and
-//! measure how far each remesh is from its input.
+//! N closed genus-0 meshes -> N meshes with one connectivity, by either method: sphere map each
+//! input, align the maps, then remesh every input on a common grid (method A, REFERENCE §2) or
+//! overlay the maps into a supermesh (method B, §3); measure how far each output is from its input.
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +18,7 @@ enum class AlignMode {
 };
 
 struct CompatOptions {
+  //! Method A's grid; method B (overlay_compatible) ignores it.
   std::string grid = "adaptive:0.003,max=50000";  //!< a grid name (sphere_grid.h)
   AlignMode align = AlignMode::Auto;
   //! Optional landmarks: one list of vertex indices per input (all the same length), or empty.
@@ -44,8 +45,19 @@ struct CompatInputReport {
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
+//! One pass of the overlay's merge schedule.
+struct OverlayPass {
+  int merges = 0;
+  std::vector<int> vertices;  //!< vertex count of each supermesh the pass made
+  int crossings = 0;          //!< new crossing vertices, all merges
+  int degenerate_tests = 0;   //!< orientation tests resolved by the symbolic perturbation
+  double seconds = 0;
+};
+
 struct CompatReport {
-  std::string grid;
+  std::string method = "remesh";  //!< "remesh" or "overlay"
+  std::string grid;               //!< the grid name ("overlay" for method B)
+  std::vector<OverlayPass> passes; //!< method B
   int vertices = 0, faces = 0;
   bool grid_reached_tolerance = true;  //!< adaptive grids: every input within EPS
   double grid_worst_error = 0;         //!< adaptive grids: estimated worst deviation (fraction of diagonal)
@@ -58,5 +70,20 @@ struct CompatReport {
 //! or landmark list; SolverError when a map fails.
 [[nodiscard]] CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                               const CompatOptions& options = {}, CompatReport* report = nullptr);
+
+//! Method B: the supermesh of all inputs' maps. Reproduces every input exactly (sharp edges
+//! included) at the price of size. Merge schedule: the thesis's pairwise passes (log2 n of them),
+//! with its defect for n not a power of two fixed — an object without a partner in a pass is
+//! carried to the next pass instead of being left with its own connectivity — and one overlay
+//! per pair (the overlay is symmetric, so A⊕B and B⊕A are one supermesh). Same preconditions
+//! and errors as remesh_compatible.
+[[nodiscard]] CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                               const CompatOptions& options = {}, CompatReport* report = nullptr);
+
+//! Stage 1 of both methods: every input's sphere map, aligned (options.align, options.landmarks);
+//! fills report.inputs' names, sizes, map reports and times. Checks the inputs and landmarks.
+[[nodiscard]] std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& meshes,
+                                                                 const std::vector<std::string>& names,
+                                                                 const CompatOptions& options, CompatReport& report);
 
 }  // namespace mm

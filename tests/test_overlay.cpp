@@ -1,0 +1,115 @@
+#include "multimorph/compat/overlay.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+
+#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/core/topology.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/measure/distance.h"
+#include "multimorph/param/sphere_map.h"
+#include "multimorph/shapes/shapes.h"
+#include "test_meshes.h"
+
+namespace mm {
+namespace {
+
+MappedShapes mapped(const TriMesh& m) { return {m.triangles, sphere_map(m).directions, {m.positions}}; }
+
+// Total length of the edges whose dihedral angle exceeds `deg`.
+double sharp_edge_length(const TriMesh& m, double deg) {
+  const MeshTopology topo = build_topology(m);
+  const auto n = face_normals(m);
+  double length = 0;
+  for (const Edge& e : topo.edges) {
+    const int h = e.halfedge, t = topo.twin[h];
+    if (t < 0) continue;
+    if (n[h / 3].dot(n[t / 3]) < std::cos(deg * 3.14159265358979323846 / 180))
+      length += (m.positions[e.v0] - m.positions[e.v1]).norm();
+  }
+  return length;
+}
+
+// The output in the shape of `input` reproduces it: same surface, area, volume, sharp edges.
+void expect_reproduces(const TriMesh& output, const TriMesh& input, const std::string& what) {
+  const MeshReport r = analyze(output);
+  EXPECT_TRUE(r.morphable()) << what;
+  EXPECT_EQ(r.degenerate_faces, 0) << what;
+  const double diag = bounding_box(input).diagonal();
+  EXPECT_LT(surface_distance(output, input, {.face_samples = 20000}).hausdorff(), 1e-9 * diag) << what;
+  EXPECT_NEAR(surface_area(output), surface_area(input), 1e-9 * surface_area(input)) << what;
+  EXPECT_NEAR(signed_volume(output), signed_volume(input), 1e-9 * std::abs(signed_volume(input))) << what;
+  EXPECT_NEAR(sharp_edge_length(output, 30), sharp_edge_length(input, 30), 1e-9 * diag) << what;
+}
+
+TEST(Overlay, TwoShapesAreReproducedExactly) {
+  const TriMesh cube = make_shape("cube", {.resolution = 6});
+  const TriMesh cylinder = make_shape("cylinder", {.resolution = 8});
+  OverlayStats stats;
+  const MappedShapes s = overlay(mapped(cube), mapped(cylinder), &stats);
+  ASSERT_EQ(s.shapes.size(), 2u);
+  EXPECT_EQ(static_cast<int>(s.directions.size()), cube.num_vertices() + cylinder.num_vertices() + stats.crossings);
+  EXPECT_GT(stats.crossings, 0);
+  EXPECT_EQ(s.triangles.size(), 2 * s.directions.size() - 4);  // closed genus 0, all triangles
+  for (const Tri& t : s.triangles)  // the supermesh is a sphere map itself
+    EXPECT_GT(s.directions[t[0]].dot(s.directions[t[1]].cross(s.directions[t[2]])), 0);
+  expect_reproduces({s.shapes[0], s.triangles}, cube, "cube");
+  expect_reproduces({s.shapes[1], s.triangles}, cylinder, "cylinder");
+  EXPECT_GT(sharp_edge_length(cube, 30), 11.9);  // the test means something: the cube has its 12 edges
+}
+
+// Identical maps: every vertex of B on a vertex of A, every arc shared. The symbolic perturbation
+// must still give a valid closed subdivision that reproduces the shape.
+TEST(Overlay, IdenticalMapsAreResolvedByThePerturbation) {
+  const TriMesh octa = test::octahedron();
+  const MappedShapes m{octa.triangles, octa.positions, {octa.positions}};
+  OverlayStats stats;
+  const MappedShapes s = overlay(m, m, &stats);
+  EXPECT_GT(stats.degenerate_tests, 0);
+  EXPECT_EQ(s.triangles.size(), 2 * s.directions.size() - 4);
+  for (int i = 0; i < 2; ++i) {
+    const TriMesh out{s.shapes[i], s.triangles};
+    const MeshReport r = analyze(out);
+    EXPECT_TRUE(r.closed() && r.manifold() && r.genus == 0 && r.components == 1);
+    EXPECT_NEAR(surface_area(out), surface_area(octa), 1e-12);
+    EXPECT_NEAR(signed_volume(out), signed_volume(octa), 1e-12);
+  }
+}
+
+// A map vertex exactly on an arc of the other map, and arcs through vertices: an octahedron
+// against the same octahedron turned 45 degrees about z (its equator vertices land on arcs'
+// great circles, the poles coincide).
+TEST(Overlay, VertexOnArcDegeneracies) {
+  const TriMesh octa = test::octahedron();
+  TriMesh turned = octa;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(3.14159265358979323846 / 4, Vec3::UnitZ()).toRotationMatrix();
+  for (Vec3& p : turned.positions) p = r * p;
+  OverlayStats stats;
+  const MappedShapes s = overlay({octa.triangles, octa.positions, {octa.positions}},
+                                 {turned.triangles, turned.positions, {turned.positions}}, &stats);
+  EXPECT_GT(stats.degenerate_tests, 0);
+  EXPECT_EQ(s.triangles.size(), 2 * s.directions.size() - 4);
+  EXPECT_TRUE(analyze(TriMesh{s.shapes[0], s.triangles}).morphable());
+  EXPECT_NEAR(signed_volume(TriMesh{s.shapes[1], s.triangles}), signed_volume(turned), 1e-12);
+}
+
+// N objects, n not a power of two: all share one connectivity and each reproduces its input.
+TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
+  const std::vector<std::string> names = {"cube", "cylinder", "cone", "bowling_pin", "capsule"};
+  std::vector<TriMesh> meshes;
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 5}));
+  CompatOptions options;
+  options.measure = false;
+  CompatReport report;
+  const CompatibleSet set = overlay_compatible(meshes, names, options, &report);
+  ASSERT_EQ(set.num_objects(), 5);
+  EXPECT_EQ(report.passes.size(), 3u);  // 5 -> 3 -> 2 -> 1
+  for (int i = 0; i < 5; ++i) expect_reproduces(set.mesh(i), meshes[i], names[i]);
+}
+
+}  // namespace
+}  // namespace mm
