@@ -49,6 +49,27 @@ TEST_F(CompatCli, ParamRefusesTheTorusAndOverwritingItsInput) {
   EXPECT_EQ(run_cli("param " + in("cone") + " -o " + in("cone")).exit_code, 2);
 }
 
+TEST_F(CompatCli, OverlayReproducesEveryInputAndSimplifies) {
+  const fs::path out = dir_ / "overlay";
+  const CliResult r = run_cli("compat " + in("cube") + " " + in("cone") + " " + in("capsule") + " --method overlay -o '" +
+                              out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["method"], "overlay");
+  EXPECT_EQ(j["passes"].size(), 2u);
+  for (const auto& input : j["inputs"]) EXPECT_LT(input["hausdorff_percent"].get<double>(), 1e-7) << input["name"];
+  const CompatibleSet set = read_set_glb(out / "set.glb");
+  EXPECT_EQ(set.num_objects(), 3);
+  EXPECT_EQ(read_mesh(out / "cone.obj").triangles, read_mesh(out / "cube.obj").triangles);
+
+  const fs::path small = dir_ / "overlay_small";
+  const CliResult s = run_cli("compat " + in("cube") + " " + in("cone") + " --method overlay --simplify 300 -o '" +
+                              small.string() + "'");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_LE(read_mesh(small / "cube.obj").num_vertices(), 301);
+  EXPECT_EQ(run_cli("compat " + in("cube") + " " + in("cone") + " --simplify 300 -o '" + small.string() + "'").exit_code, 2);
+}
+
 TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
   const fs::path out = dir_ / "set";
   const CliResult r = run_cli("compat " + in("sphere") + " " + in("cube") + " " + in("capsule") + " --grid ico:4 -o '" +

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/simplify.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/topology.h"
 #include "multimorph/core/validate.h"
@@ -109,6 +110,53 @@ TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
   ASSERT_EQ(set.num_objects(), 5);
   EXPECT_EQ(report.passes.size(), 3u);  // 5 -> 3 -> 2 -> 1
   for (int i = 0; i < 5; ++i) expect_reproduces(set.mesh(i), meshes[i], names[i]);
+}
+
+}  // namespace
+}  // namespace mm
+
+namespace mm {
+namespace {
+
+// Compatible simplification: reaches its target, keeps every shape valid and close, and the
+// sphere map bijective.
+TEST(SimplifyCompatible, ReducesASupermeshKeepingEveryShapeValid) {
+  const TriMesh capsule = make_shape("capsule", {.resolution = 12});
+  const TriMesh pin = make_shape("bowling_pin", {.resolution = 12});
+  MappedShapes s = overlay(mapped(capsule), mapped(pin));
+  CompatibleSet set{{"capsule", "pin"}, s.triangles, s.shapes};
+  const int before = set.num_vertices();
+  SimplifyReport report;
+  simplify_compatible(set, s.directions, {.target_vertices = before / 4, .max_error = INFINITY}, &report);
+  EXPECT_EQ(report.vertices_before, before);
+  EXPECT_LE(set.num_vertices(), before / 4 + 1);
+  EXPECT_GT(report.worst_error, 0);
+  ASSERT_EQ(s.directions.size(), static_cast<size_t>(set.num_vertices()));
+  for (const Tri& t : set.triangles)
+    EXPECT_GT(s.directions[t[0]].dot(s.directions[t[1]].cross(s.directions[t[2]])), 0);
+  const std::vector<const TriMesh*> inputs = {&capsule, &pin};
+  for (int i = 0; i < 2; ++i) {
+    const TriMesh out = set.mesh(i);
+    const MeshReport r = analyze(out);
+    EXPECT_TRUE(r.morphable()) << i;
+    EXPECT_EQ(r.degenerate_faces, 0) << i;
+    EXPECT_LT(surface_distance(out, *inputs[i]).hausdorff(), 0.02 * bounding_box(*inputs[i]).diagonal()) << i;
+  }
+}
+
+// The default (exact) clean-up changes no shape: flat regions shared by all shapes go, the
+// surfaces stay the same to rounding.
+TEST(SimplifyCompatible, ExactCleanUpChangesNoShape) {
+  const TriMesh cube = make_shape("cube", {.resolution = 8});
+  const TriMesh prism = make_shape("prism", {.resolution = 8});
+  MappedShapes s = overlay(mapped(cube), mapped(prism));
+  CompatibleSet set{{"cube", "prism"}, s.triangles, s.shapes};
+  SimplifyReport report;
+  simplify_compatible(set, s.directions, {}, &report);
+  EXPECT_LT(report.vertices_after, report.vertices_before);  // both are flat-faced: much goes
+  EXPECT_LE(report.worst_error, 1e-12);
+  expect_reproduces(set.mesh(0), cube, "cube");
+  expect_reproduces(set.mesh(1), prism, "prism");
 }
 
 }  // namespace

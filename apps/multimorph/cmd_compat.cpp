@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "cli.h"
@@ -76,6 +77,7 @@ void add_compat_command(CLI::App& app, int& result) {
     std::string align = "auto";
     std::string landmarks;
     std::string format = "obj";
+    int simplify = 0;
     bool normalize = false;
     bool no_measure = false;
   };
@@ -87,6 +89,9 @@ void add_compat_command(CLI::App& app, int& result) {
                   "remesh: every input resampled on a common sphere grid (compact, approximate); overlay: the "
                   "supermesh of all maps (exact, sharp edges kept, larger)")
       ->check(CLI::IsMember({"remesh", "overlay"}))->capture_default_str();
+  cmd->add_option("--simplify", opt->simplify,
+                  "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
+      ->check(CLI::Range(4, std::numeric_limits<int>::max()));
   cmd->add_option("-g,--grid", opt->grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str();
   cmd->add_option("--align", opt->align, "Map alignment: auto (principal frames) or none")
       ->check(CLI::IsMember({"auto", "none"}))->capture_default_str();
@@ -111,6 +116,10 @@ void add_compat_command(CLI::App& app, int& result) {
     options.grid = opt->grid;
     options.align = opt->align == "none" ? AlignMode::None : AlignMode::Auto;
     options.normalize = opt->normalize;
+    if (opt->simplify > 0) {
+      if (opt->method != "overlay") throw InvalidInput("--simplify applies to --method overlay");
+      options.simplify = {.target_vertices = opt->simplify, .max_error = std::numeric_limits<double>::infinity()};
+    }
     options.measure = !opt->no_measure;
     if (!opt->landmarks.empty()) options.landmarks = read_landmarks(opt->landmarks, names, meshes);
     ProgressBar bar;
@@ -133,6 +142,8 @@ void add_compat_command(CLI::App& app, int& result) {
       for (int v : report.passes[p].vertices) std::printf(" %d", v);
       std::printf(" (%.2f s)\n", report.passes[p].seconds);
     }
+    if (report.simplify.vertices_before > 0)
+      std::printf("  simplified: %d -> %d vertices\n", report.simplify.vertices_before, report.simplify.vertices_after);
     std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
                 "normals", "folded area");
     for (const CompatInputReport& r : report.inputs) {

@@ -41,10 +41,14 @@ nlohmann::json compat_report_json(const CompatReport& r) {
   nlohmann::json passes = nlohmann::json::array();
   for (const OverlayPass& p : r.passes)
     passes.push_back({{"merges", p.merges}, {"supermesh_vertices", p.vertices}, {"crossings", p.crossings},
-                      {"degenerate_tests", p.degenerate_tests}, {"seconds", p.seconds}});
+                      {"degenerate_tests", p.degenerate_tests}, {"removed_by_cleanup", p.removed_by_cleanup},
+                      {"seconds", p.seconds}});
   return {{"method", r.method},
           {"grid", r.grid},
           {"passes", passes},
+          {"simplify", {{"vertices_before", r.simplify.vertices_before},
+                        {"vertices_after", r.simplify.vertices_after},
+                        {"worst_quadric_error", r.simplify.worst_error}}},
           {"vertices", r.vertices},
           {"faces", r.faces},
           {"grid_reached_tolerance", r.grid_reached_tolerance},

@@ -76,6 +76,17 @@ void measure(const TriMesh& input, const SphereLocator& locator, const TriMesh& 
   normal_deviation(input, locator, output, directions, r);
 }
 
+// The exact clean-up of a merge: collapses that change no shape (coincident vertices and zero-area
+// cells where the maps were degenerate). Returns how many vertices went.
+int clean_up(MappedShapes& m) {
+  CompatibleSet set{{}, std::move(m.triangles), std::move(m.shapes)};
+  SimplifyReport r;
+  simplify_compatible(set, m.directions, {}, &r);
+  m.triangles = std::move(set.triangles);
+  m.shapes = std::move(set.shapes);
+  return r.vertices_before - r.vertices_after;
+}
+
 void normalize_in_place(std::vector<Vec3>& positions) {
   const BoundingBox box = bounding_box(TriMesh{positions, {}});
   const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
@@ -215,8 +226,10 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
     std::vector<MappedShapes> merged(pairs + groups.size() % 2);
     std::vector<std::vector<int>> merged_members(merged.size());
     std::vector<OverlayStats> stats(pairs);
+    std::vector<int> cleaned(pairs);
     tbb::parallel_for(size_t{0}, pairs, [&](size_t p) {
       merged[p] = overlay(groups[2 * p], groups[2 * p + 1], &stats[p]);
+      cleaned[p] = clean_up(merged[p]);
       merged_members[p] = members[2 * p];
       merged_members[p].insert(merged_members[p].end(), members[2 * p + 1].begin(), members[2 * p + 1].end());
     });
@@ -230,13 +243,23 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
       pass.vertices.push_back(static_cast<int>(merged[p].directions.size()));
       pass.crossings += stats[p].crossings;
       pass.degenerate_tests += stats[p].degenerate_tests;
+      pass.removed_by_cleanup += cleaned[p];
     }
     pass.seconds = watch.lap();
     report.passes.push_back(pass);
     groups = std::move(merged);
     members = std::move(merged_members);
   }
-  const MappedShapes& super = groups[0];
+  MappedShapes& super = groups[0];
+  if (options.simplify.target_vertices > 0 || options.simplify.max_error != SimplifyOptions{}.max_error) {
+    Stopwatch watch;
+    report_progress(options.progress, "simplify", 0.0);
+    CompatibleSet all{{}, std::move(super.triangles), std::move(super.shapes)};
+    simplify_compatible(all, super.directions, options.simplify, &report.simplify);
+    super.triangles = std::move(all.triangles);
+    super.shapes = std::move(all.shapes);
+    report.stage_seconds.push_back({"simplify", watch.lap()});
+  }
   report.vertices = static_cast<int>(super.directions.size());
   report.faces = static_cast<int>(super.triangles.size());
   report.stage_seconds.push_back({"overlay", total.lap()});

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "multimorph/compat/simplify.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/progress.h"
 #include "multimorph/param/sphere_map.h"
@@ -23,6 +24,9 @@ struct CompatOptions {
   AlignMode align = AlignMode::Auto;
   //! Optional landmarks: one list of vertex indices per input (all the same length), or empty.
   std::vector<std::vector<int>> landmarks;
+  //! Method B: compatible simplification of the final supermesh (the default removes only what
+  //! changes no shape; every merge gets that clean-up).
+  SimplifyOptions simplify;
   bool normalize = false;     //!< centre each output at the origin, bounding-box diagonal 1
   bool measure = true;        //!< compute the quality report (distances, normal deviation)
   SphereMapOptions sphere_map;
@@ -51,6 +55,7 @@ struct OverlayPass {
   std::vector<int> vertices;  //!< vertex count of each supermesh the pass made
   int crossings = 0;          //!< new crossing vertices, all merges
   int degenerate_tests = 0;   //!< orientation tests resolved by the symbolic perturbation
+  int removed_by_cleanup = 0; //!< vertices that changed no shape (coincident, in flat regions)
   double seconds = 0;
 };
 
@@ -58,6 +63,7 @@ struct CompatReport {
   std::string method = "remesh";  //!< "remesh" or "overlay"
   std::string grid;               //!< the grid name ("overlay" for method B)
   std::vector<OverlayPass> passes; //!< method B
+  SimplifyReport simplify;         //!< method B: the final simplification
   int vertices = 0, faces = 0;
   bool grid_reached_tolerance = true;  //!< adaptive grids: every input within EPS
   double grid_worst_error = 0;         //!< adaptive grids: estimated worst deviation (fraction of diagonal)

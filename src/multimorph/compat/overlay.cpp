@@ -1,6 +1,7 @@
 #include "multimorph/compat/overlay.h"
 
 #include <CGAL/Gmpq.h>
+#include <CGAL/Interval_nt.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -25,44 +26,64 @@ namespace {
 // rotated) is a polynomial in eps; its sign is the sign of its first non-zero coefficient. The
 // constant term is det[p, q, r]; the others are evaluated exactly in rationals (rare: exact zeros).
 
-using Q = CGAL::Gmpq;
-using Q3 = std::array<Q, 3>;
-
 const Vec3 kAxis(0.5772156649015329, 0.3183098861837907, 0.7320508075688772);
 
-Q3 exact(const Vec3& v) { return {Q(v.x()), Q(v.y()), Q(v.z())}; }
-Q3 cross(const Q3& a, const Q3& b) {
+template <class NT>
+using V3 = std::array<NT, 3>;
+
+template <class NT>
+V3<NT> cross(const V3<NT>& a, const V3<NT>& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-Q det(const Q3& a, const Q3& b, const Q3& c) {
-  const Q3 bc = cross(b, c);
+template <class NT>
+NT det(const V3<NT>& a, const V3<NT>& b, const V3<NT>& c) {
+  const V3<NT> bc = cross(b, c);
   return a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
 }
 
-int perturbed_sign(const std::array<Vec3, 3>& p, const std::array<bool, 3>& is_b) {
-  const Q3 k = exact(kAxis);
-  std::array<Q3, 3> x, kx, kkx;
+// The coefficients of eps and 2 eps² in det[R p0, R p1, R p2], R applied to the B-labelled points.
+template <class NT>
+std::array<NT, 2> perturbation_terms(const std::array<Vec3, 3>& p, const std::array<bool, 3>& is_b) {
+  const V3<NT> k{NT(kAxis.x()), NT(kAxis.y()), NT(kAxis.z())};
+  std::array<V3<NT>, 3> x, kx, kkx;
   for (int i = 0; i < 3; ++i) {
-    x[i] = exact(p[i]);
+    x[i] = {NT(p[i].x()), NT(p[i].y()), NT(p[i].z())};
     kx[i] = cross(k, x[i]);
     kkx[i] = cross(k, kx[i]);
   }
-  auto with = [&](int i, const Q3& vi, int j = -1, const Q3* vj = nullptr) {
-    std::array<Q3, 3> m = x;
+  auto with = [&](int i, const V3<NT>& vi, int j = -1, const V3<NT>* vj = nullptr) {
+    std::array<V3<NT>, 3> m = x;
     m[i] = vi;
     if (j >= 0) m[j] = *vj;
     return det(m[0], m[1], m[2]);
   };
-  Q first = 0, second = 0;  // coefficients of eps and 2*eps²
+  NT first(0), second(0);
   for (int i = 0; i < 3; ++i) {
     if (!is_b[i]) continue;
     first += with(i, kx[i]);
     second += with(i, kkx[i]);
     for (int j = i + 1; j < 3; ++j)
-      if (is_b[j]) second += Q(2) * with(i, kx[i], j, &kx[j]);
+      if (is_b[j]) second += NT(2) * with(i, kx[i], j, &kx[j]);
   }
-  if (CGAL::sign(first) != CGAL::ZERO) return CGAL::sign(first) > 0 ? 1 : -1;
-  if (CGAL::sign(second) != CGAL::ZERO) return CGAL::sign(second) > 0 ? 1 : -1;
+  return {first, second};
+}
+
+// Sign of det[p0, p1, p2] when it is exactly zero: of the first non-zero perturbation term.
+// Interval arithmetic decides almost always; exact rationals otherwise.
+int perturbed_sign(const std::array<Vec3, 3>& p, const std::array<bool, 3>& is_b) {
+  {
+    const CGAL::Protect_FPU_rounding<true> rounding;
+    const auto t = perturbation_terms<CGAL::Interval_nt<false>>(p, is_b);
+    if (t[0].inf() > 0) return 1;
+    if (t[0].sup() < 0) return -1;
+    if (t[0].inf() == 0 && t[0].sup() == 0) {  // certainly zero: the next term
+      if (t[1].inf() > 0) return 1;
+      if (t[1].sup() < 0) return -1;
+    }
+  }
+  const auto t = perturbation_terms<CGAL::Gmpq>(p, is_b);
+  for (const auto& c : t)
+    if (CGAL::sign(c) != CGAL::ZERO) return CGAL::sign(c) > 0 ? 1 : -1;
   throw SolverError("overlay: a configuration too degenerate for the perturbation (report this input)");
 }
 
