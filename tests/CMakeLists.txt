@@ -28,3 +28,18 @@ add_test(NAME InstallAndFindPackage
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
 endif()
+
+# Real clients of the glTF files we export (tests/clients, installed by scripts/setup.sh): the
+# Khronos glTF-Validator, three.js's GLTFLoader and Blender's importer. The sanitizer build skips
+# Blender (seconds of startup, and it tests the same files as the release build).
+set(MM_CLIENT_TESTS GltfValidator validator ThreeJsLoader threejs)
+if(NOT MM_SANITIZE)
+  list(APPEND MM_CLIENT_TESTS BlenderImport blender)
+endif()
+while(MM_CLIENT_TESTS)
+  list(POP_FRONT MM_CLIENT_TESTS test_name client)
+  add_test(NAME ${test_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/run.sh ${client} $<TARGET_FILE:multimorph_cli>
+                   ${CMAKE_BINARY_DIR}/clients-test/${client})
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 120 LABELS clients)
+endwhile()

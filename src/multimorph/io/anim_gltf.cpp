@@ -8,8 +8,11 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <numbers>
+#include <optional>
 #include <nlohmann/json.hpp>
-#include <thread>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
@@ -70,45 +73,69 @@ json min_max(const std::vector<float>& xyz, json accessor) {
   return accessor;
 }
 
-// A VEC3 float accessor of #V deltas, sparse when 16 bytes per moved vertex beat 12 per vertex.
-json delta_accessor(std::vector<float> delta, bool allow_sparse, bool bounds, Bin& bin, json& views) {
-  const std::size_t nv = delta.size() / 3;
-  json a = {{"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}};
-  if (bounds) a = min_max(delta, std::move(a));
-  std::vector<std::uint32_t> moved;
-  for (std::size_t v = 0; v < nv; ++v)
-    if (delta[3 * v] != 0.0f || delta[3 * v + 1] != 0.0f || delta[3 * v + 2] != 0.0f) moved.push_back(static_cast<std::uint32_t>(v));
-  if (!allow_sparse || 16 * moved.size() >= 12 * nv) {
-    a["bufferView"] = bin.add(std::move(delta), views, kArrayBuffer);
-  } else if (!moved.empty()) {  // no bufferView: zeros, overridden by the sparse entries
-    std::vector<float> values;
-    values.reserve(3 * moved.size());
-    for (std::uint32_t v : moved) values.insert(values.end(), {delta[3 * v], delta[3 * v + 1], delta[3 * v + 2]});
-    const std::size_t count = moved.size();
-    const int iv = bin.add(std::move(moved), views);
-    const int vv = bin.add(std::move(values), views);
-    a["sparse"] = {{"count", count},
-                   {"indices", {{"bufferView", iv}, {"componentType", kUint}}},
-                   {"values", {{"bufferView", vv}}}};
+// A VEC3 float accessor of #V deltas, dense, or sparse when 16 bytes per moved vertex beat 12
+// per vertex; prepared in parallel, its arrays go into the BIN chunk afterwards (add_to).
+struct DeltaAccessor {
+  json accessor;                     //!< without buffer views
+  std::vector<float> dense;          //!< #V × 3 when dense
+  std::vector<std::uint32_t> moved;  //!< sparse indices (none: all zeros, no bufferView)
+  std::vector<float> values;         //!< sparse values, #moved × 3
+
+  DeltaAccessor(std::vector<float> delta, bool allow_sparse, bool bounds) {
+    const std::size_t nv = delta.size() / 3;
+    accessor = {{"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}};
+    if (bounds) accessor = min_max(delta, std::move(accessor));
+    const auto is_moved = [&](std::size_t v) {
+      return delta[3 * v] != 0.0f || delta[3 * v + 1] != 0.0f || delta[3 * v + 2] != 0.0f;
+    };
+    std::size_t count = 0;
+    if (allow_sparse)
+      for (std::size_t v = 0; v < nv; ++v) count += is_moved(v);
+    if (!allow_sparse || 16 * count >= 12 * nv) {
+      dense = std::move(delta);
+      return;
+    }
+    moved.reserve(count);
+    values.reserve(3 * count);
+    for (std::size_t v = 0; v < nv; ++v)
+      if (is_moved(v)) {
+        moved.push_back(static_cast<std::uint32_t>(v));
+        values.insert(values.end(), {delta[3 * v], delta[3 * v + 1], delta[3 * v + 2]});
+      }
   }
-  return a;
-}
+
+  json add_to(Bin& bin, json& views) && {
+    if (!dense.empty()) {
+      accessor["bufferView"] = bin.add(std::move(dense), views, kArrayBuffer);
+    } else if (!moved.empty()) {
+      const std::size_t count = moved.size();
+      const int iv = bin.add(std::move(moved), views);
+      const int vv = bin.add(std::move(values), views);
+      accessor["sparse"] = {{"count", count},
+                            {"indices", {{"bufferView", iv}, {"componentType", kUint}}},
+                            {"values", {{"bufferView", vv}}}};
+    }
+    return std::move(accessor);
+  }
+};
 
 // #V unit vertex normals as float xyz: vertex_normals (angle-weighted face normals,
 // Thürmer–Wüthrich) in one pass over the faces, sharing each face's cross product between its
 // three corner angles (|a × b| is twice the area at every corner). The tests hold it to
-// vertex_normals within 1e-6.
-std::vector<float> unit_normals(const std::vector<Vec3>& p, const std::vector<Tri>& triangles) {
-  std::vector<Vec3> sum(p.size(), Vec3::Zero());
+// vertex_normals within 1e-6. `sum` is scratch, reused between objects (fresh pages cost more
+// than the arithmetic here).
+std::vector<float> unit_normals(const std::vector<Vec3>& p, const std::vector<Tri>& triangles, std::vector<Vec3>& sum) {
+  sum.assign(p.size(), Vec3::Zero());
   for (const Tri& t : triangles) {
     const Vec3 e01 = p[t[1]] - p[t[0]], e02 = p[t[2]] - p[t[0]], e12 = p[t[2]] - p[t[1]];
     const Vec3 c = e01.cross(e02);
     const double len = c.norm();
     if (!(len > 0.0)) continue;  // degenerate: no normal, as face_normals
     const Vec3 n = c / len;
-    sum[t[0]] += std::atan2(len, e01.dot(e02)) * n;
-    sum[t[1]] += std::atan2(len, -e12.dot(e01)) * n;
-    sum[t[2]] += std::atan2(len, e02.dot(e12)) * n;
+    const double a0 = std::atan2(len, e01.dot(e02)), a1 = std::atan2(len, -e12.dot(e01));
+    sum[t[0]] += a0 * n;
+    sum[t[1]] += a1 * n;
+    sum[t[2]] += (std::numbers::pi - a0 - a1) * n;  // the angles sum to π: one atan2 fewer
   }
   std::vector<float> out(3 * p.size());
   for (std::size_t v = 0; v < p.size(); ++v) {
@@ -217,23 +244,26 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
   if (nv == 0 || set.triangles.empty()) throw InvalidInput(path.string() + ": glTF cannot hold an empty mesh");
   for (const auto& s : set.shapes)
     if (s.size() != nv) throw InvalidInput(path.string() + ": the set's shapes have different vertex counts");
-  std::vector<std::uint32_t> indices;
-  indices.reserve(3 * set.triangles.size());
-  for (const Tri& t : set.triangles)
-    for (int v : t) {
-      if (v < 0 || static_cast<std::size_t>(v) >= nv) throw InvalidInput(path.string() + ": triangle index out of range");
-      indices.push_back(static_cast<std::uint32_t>(v));
+  std::vector<std::uint32_t> indices(3 * set.triangles.size());
+  bool indices_in_range = true;
+  for (std::size_t f = 0; f < set.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = set.triangles[f][k];
+      indices_in_range &= v >= 0 && static_cast<std::size_t>(v) < nv;
+      indices[3 * f + k] = static_cast<std::uint32_t>(v);
     }
+  if (!indices_in_range) throw InvalidInput(path.string() + ": triangle index out of range");
   std::vector<std::string> names = set.names;
   names.resize(n);
   for (int i = 0; i < n; ++i)
     if (names[i].empty()) names[i] = i == 0 ? "base" : "target" + std::to_string(i);
 
-  // Per object: float32 positions (base) or deltas, and normals; independent, so in parallel.
+  // Per object, in parallel: float32 positions (base) or deltas, and unit normals.
   const auto& B = set.shapes[0];
   std::vector<std::vector<float>> pos(n), nrm(n);
   std::vector<std::string> failure(n);
-  const auto work = [&](int i) {
+  tbb::enumerable_thread_specific<std::vector<Vec3>> scratch;
+  tbb::parallel_for(0, n, [&](int i) {
     auto& p = pos[i];
     p.resize(3 * nv);
     for (std::size_t v = 0; v < nv; ++v)
@@ -243,22 +273,23 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
         if (!std::isfinite(p[3 * v + k]) && failure[i].empty())
           failure[i] = path.string() + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32";
       }
-    if (options.normals) nrm[i] = unit_normals(set.shapes[i], set.triangles);
-  };
-  {
-    const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, n);
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (int i = t; i < n; i += threads) work(i);
-      });
-    for (auto& th : pool) th.join();
-  }
+    if (options.normals) nrm[i] = unit_normals(set.shapes[i], set.triangles, scratch.local());
+  });
   for (const auto& f : failure)
     if (!f.empty()) throw IoError(f);
-  if (options.normals)
-    for (int i = n - 1; i >= 1; --i)
+  scratch.clear();
+
+  // The targets' accessors, in parallel: job 2(i−1) is target i's POSITION, 2(i−1)+1 its NORMAL.
+  std::vector<std::optional<DeltaAccessor>> deltas(2 * static_cast<std::size_t>(n - 1));
+  tbb::parallel_for(std::size_t{0}, deltas.size(), [&](std::size_t job) {
+    const int i = static_cast<int>(job / 2) + 1;
+    if (job % 2 == 0) {
+      deltas[job].emplace(std::move(pos[i]), options.sparse_targets, true);
+    } else if (options.normals) {
       for (std::size_t x = 0; x < 3 * nv; ++x) nrm[i][x] -= nrm[0][x];
+      deltas[job].emplace(std::move(nrm[i]), options.sparse_targets, false);
+    }
+  });
 
   json views = json::array(), accessors = json::array();
   Bin bin;
@@ -279,8 +310,8 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
   json targets = json::array();
   for (int i = 1; i < n; ++i) {
     json t;
-    t["POSITION"] = add_accessor(delta_accessor(std::move(pos[i]), options.sparse_targets, true, bin, views));
-    if (options.normals) t["NORMAL"] = add_accessor(delta_accessor(std::move(nrm[i]), options.sparse_targets, false, bin, views));
+    t["POSITION"] = add_accessor(std::move(*deltas[2 * (i - 1)]).add_to(bin, views));
+    if (options.normals) t["NORMAL"] = add_accessor(std::move(*deltas[2 * (i - 1) + 1]).add_to(bin, views));
     targets.push_back(std::move(t));
   }
 
