@@ -57,7 +57,7 @@ void normal_deviation(const TriMesh& input, const SphereLocator& locator, const 
     const double a = (output.positions[t[1]] - output.positions[t[0]])
                          .cross(output.positions[t[2]] - output.positions[t[0]]).norm();
     worst = std::max(worst, angle);
-    if (angle > 90.0) ++r.folded_faces, folded_area += a;
+    if (angle > 90.0 + 1e-6) ++r.folded_faces, folded_area += a;  // exactly 90 (a cube edge) is no fold
     sum += a * angle;
     area += a;
   }
