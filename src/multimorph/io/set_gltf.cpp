@@ -12,6 +12,7 @@
 
 #include "multimorph/core/errors.h"
 #include "multimorph/io/atomic_file.h"
+#include "multimorph/io/detail/readers.h"
 
 namespace mm {
 namespace {
@@ -298,11 +299,8 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
 }
 
 CompatibleSet read_set_glb(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) bad(path, std::filesystem::exists(path) ? "cannot open the file" : "no such file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string bytes = s.str();
+  const detail::FileBytes file = detail::read_file(path);  // one read, no copies
+  const std::string_view bytes = file.view();
   if (bytes.empty()) bad(path, "empty file");
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) bad(path, "file too large for glTF");
 
@@ -349,6 +347,7 @@ CompatibleSet read_set_glb(const std::filesystem::path& path) {
     const std::size_t isize = index_size(path, a.componentType, "indices");
     if (a.count % 3 != 0 || a.count == 0) bad(path, "index count " + std::to_string(a.count) + " is not a positive multiple of 3");
     const ViewReader r = view_reader(path, model, a.bufferView, a.byteOffset, a.count, isize, true, "indices");
+    set.triangles.reserve(a.count / 3);
     for (std::size_t f = 0; f < a.count / 3; ++f) {
       Tri t;
       for (int k = 0; k < 3; ++k) {
