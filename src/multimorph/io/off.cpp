@@ -38,7 +38,9 @@ class OffParser {
         dimension = static_cast<int>(read_count("dimension"));
         if (dimension != 3) fail("nOFF with dimension " + std::to_string(dimension) + " (only 3 is supported)");
       }
-      if (first != "OFF") info.notes.push_back(std::string(first) + " (extra columns ignored)");
+      // A variant (NOFF, COFF, STOFF, 4OFF...) is a fact about the file, not a warning: its
+      // normals, colours and texture coordinates are simply not needed.
+      if (first != "OFF") info.encoding = std::string(first);
     }
     const std::int64_t nv = read_count("vertex count");
     const std::int64_t nf = read_count("face count");
