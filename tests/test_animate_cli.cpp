@@ -5,10 +5,12 @@
 #include <fstream>
 
 #include "cli_runner.h"
+#include "ffmpeg_tools.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/render/video.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
@@ -120,6 +122,72 @@ TEST(AnimateCli, ErrorsHaveDocumentedExitCodes) {
   EXPECT_EQ(r.exit_code, 2);  // nothing to write
   r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " -o " + d.q("anim.obj"));
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// Files in `dir` whose name starts with `prefix` (a leftover temporary file would be ".v.mp4.tmp-...").
+int files_starting(const fs::path& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0;
+  return n;
+}
+
+TEST(AnimateCli, VideoAndGifHaveOneFramePerFrameTime) {
+  if (!find_program("ffmpeg") || !find_program("ffprobe")) GTEST_SKIP() << "ffmpeg not installed (scripts/setup.sh)";
+  const Dir d = make_dir("video");
+  write_text(d.dir / "keys.xml", kKeysXml);  // 0 s to 1 s
+  CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 12 --size 96x64 --video " +
+                        d.q("v.mp4") + " --gif " + d.q("v.gif"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("13 frames"), std::string::npos) << r.out;
+  EXPECT_EQ(probed_frames(d.dir / "v.mp4"), 13);  // round(1 s x 12 fps) + 1
+  EXPECT_EQ(probed_frames(d.dir / "v.gif"), 13);
+  EXPECT_TRUE(r.err.empty()) << r.err;  // no progress bar when stderr is not a terminal
+
+  // --fps 7.5 over 1 s: 7.5 rounds to 8 intervals, 9 frames.
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 7.5 --size 64x48 --video " + d.q("w.mp4"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(probed_frames(d.dir / "w.mp4"), 9);
+}
+
+TEST(AnimateCli, OddVideoSizeIsRefusedBeforeAnyWork) {
+  const Dir d = make_dir("odd");
+  write_text(d.dir / "keys.xml", kKeysXml);
+  CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 97x64 --video " + d.q("v.mp4"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("even width and height, e.g. 98x64"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "v.mp4"));
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --video " + d.q("v.gif"));
+  EXPECT_EQ(r.exit_code, 2);  // --video is MP4; a GIF is --gif
+  if (!find_program("ffmpeg")) return;
+  // A GIF has no such limit.
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 5 --size 97x63 --gif " + d.q("v.gif"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(AnimateCli, FailingFfmpegLeavesNoOutputAndExitsThree) {
+  const Dir d = make_dir("ffmpeg_fails");
+  write_text(d.dir / "keys.xml", kKeysXml);
+  const fs::path bin = d.dir / "bin";
+  fs::create_directories(bin);
+  fake_ffmpeg(bin, "for a; do last=$a; done; printf partial > \"$last\"; echo 'fake ffmpeg: no encoder' >&2; exit 1");
+  const ScopedPath path(bin.string() + ":/usr/bin:/bin");
+  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 64x48 --video " + d.q("v.mp4"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("ffmpeg failed (exit 1): fake ffmpeg: no encoder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "v.mp4"));
+  EXPECT_EQ(files_starting(d.dir, ".v.mp4"), 0);
+}
+
+TEST(AnimateCli, MissingFfmpegSaysHowToInstallIt) {
+  const Dir d = make_dir("ffmpeg_missing");
+  write_text(d.dir / "keys.xml", kKeysXml);
+  const ScopedPath path((d.dir / "empty").string());
+  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --video " + d.q("v.mp4"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("ffmpeg not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scripts/setup.sh"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "v.mp4"));
 }
 
 }  // namespace

@@ -156,6 +156,42 @@ TEST(BlendCli, SetFileInput) {
   }
 }
 
+TEST(BlendCli, WritesCreaseAngleNormalsUnlessTold) {
+  const Files f = make_files("normals");
+  const auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  // The torus's tube bends by 45 degrees an edge: at 30 every such edge is a crease, at 60 none is.
+  CliResult r = run_cli("blend " + f.args(2) + "--weights 0,1 -o " + f.out("d.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string sharp = slurp(f.dir / "d.obj");
+  EXPECT_GT(count(sharp, "\nvn "), f.meshes[1].num_vertices());
+  EXPECT_EQ(count(sharp, "//"), 3 * f.meshes[1].num_faces());
+  EXPECT_EQ(read(f, "d.obj").positions, f.meshes[1].positions);
+  EXPECT_EQ(read(f, "d.obj").triangles, f.meshes[1].triangles);
+  r = run_cli("blend " + f.args(2) + "--weights 0,1 --crease 60 -o " + f.out("s.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count(slurp(f.dir / "s.obj"), "\nvn "), f.meshes[1].num_vertices());
+  r = run_cli("blend " + f.args(2) + "--weights 0,1 -o " + f.out("d.ply"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(slurp(f.dir / "d.ply").find("property double nx"), std::string::npos);
+
+  r = run_cli("blend " + f.args(2) + "--weights 0,1 --no-normals -o " + f.out("n.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string plain = slurp(f.dir / "n.obj");
+  EXPECT_EQ(count(plain, "\nvn "), 0);
+  EXPECT_EQ(count(plain, "//"), 0);
+  r = run_cli("blend " + f.args(2) + "--weights 0,1 --no-normals -o " + f.out("n.ply"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(f.dir / "n.ply").find("property double nx"), std::string::npos);
+
+  EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --crease 200 -o " + f.out("x.obj")).exit_code, 2);
+  EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --crease 20 --no-normals -o " + f.out("x.obj")).exit_code, 2);
+  EXPECT_FALSE(fs::exists(f.dir / "x.obj"));
+}
+
 TEST(BlendCli, ErrorsHaveTheirExitCodes) {
   const Files f = make_files("errors");
   EXPECT_EQ(run_cli("blend " + f.args(3) + "-o " + f.out("x.obj")).exit_code, 2);  // no weights

@@ -2,11 +2,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "cli_runner.h"
+#include "ffmpeg_tools.h"
+#include "multimorph/render/video.h"
 
 namespace fs = std::filesystem;
 
@@ -92,15 +96,62 @@ TEST(Cli, InfoJsonDescribesTheMesh) {
   EXPECT_GT(j[0]["volume"].get<double>(), 0.0);
 }
 
+// The files the demo's summary announces ("  wrote PATH (what)"; a PATH ending in / is a
+// directory "(N files: ...)"): each must exist, each directory hold N files.
+std::vector<std::string> check_announced_files(const std::string& out) {
+  std::vector<std::string> files;
+  std::istringstream lines(out.substr(out.find("\nsummary")));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  wrote ", 0) != 0) continue;
+    const size_t paren = line.find(" (");
+    const std::string path = line.substr(8, paren - 8);
+    files.push_back(path);
+    if (path.back() == '/') {
+      EXPECT_TRUE(fs::is_directory(path)) << path;
+      int n = 0;
+      for (const auto& e : fs::directory_iterator(path)) n += e.is_regular_file();
+      EXPECT_EQ(std::to_string(n), line.substr(paren + 2, line.find(" files", paren) - paren - 2)) << line;
+    } else {
+      EXPECT_TRUE(fs::is_regular_file(path) && fs::file_size(path) > 0) << path;
+    }
+  }
+  return files;
+}
+
+bool announced(const std::vector<std::string>& files, const std::string& end) {
+  return std::any_of(files.begin(), files.end(), [&](const std::string& f) { return f.ends_with(end); });
+}
+
 TEST(Cli, DemoRunsThePipelineAndWritesWhatItAnnounces) {
   const fs::path dir = scratch("demo");
   const CliResult r = run_cli("demo -r 8 -o '" + dir.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("all shapes as expected"), std::string::npos) << r.out;
-  for (const char* file : {"shapes/bowling_pin.obj", "shapes/torus.obj", "maps/hose.obj", "compat/cube.obj",
-                           "compat/letter_g.obj", "compat/set.glb", "compat/report.json"})
-    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  const std::vector<std::string> files = check_announced_files(r.out);
+  for (const char* end : {"shapes/", "maps/", "compat/cgc/", "compat/mbw/", "blends/cgc_25_25_50.obj", "blends/cgc_25_25_50.png",
+                          "blends/cgc_100_100_100.png", "blends/mbw_centre.obj", "mbw_sheet.png", "animation/cgc.glb",
+                          "animation/keys.json", "remesh_study.png"})
+    EXPECT_TRUE(announced(files, end)) << end << "\n" << r.out;
+  if (mm::find_program("ffmpeg")) {
+    EXPECT_TRUE(announced(files, "animation/cgc.mp4")) << r.out;
+    EXPECT_EQ(probed_frames(dir / "animation" / "cgc.mp4"), 91);  // 3 s at 30 fps, both ends
+  }
+  for (const char* quality : {"Hausdorff", "RMS", "done in"}) EXPECT_NE(r.out.find(quality), std::string::npos) << quality;
+  EXPECT_TRUE(fs::exists(dir / "shapes" / "torus.obj"));
   EXPECT_FALSE(fs::exists(dir / "maps" / "torus.obj"));
+}
+
+TEST(Cli, DemoWithoutFfmpegSkipsOnlyTheVideo) {
+  const fs::path dir = scratch("demo_no_ffmpeg");
+  const ScopedPath path((dir / "empty").string());
+  const CliResult r = run_cli("demo -r 8 -o '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("video skipped: ffmpeg not found"), std::string::npos) << r.out;
+  const std::vector<std::string> files = check_announced_files(r.out);
+  EXPECT_FALSE(announced(files, ".mp4"));
+  EXPECT_TRUE(announced(files, "animation/cgc.glb"));
+  EXPECT_TRUE(announced(files, "remesh_study.png"));
+  EXPECT_FALSE(fs::exists(dir / "animation" / "cgc.mp4"));
 }
 
 // CGAL's data meshes: `info` never crashes, and the known closed genus-0 ones are usable.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "multimorph/core/errors.h"
 #include "test_meshes.h"
 
 namespace mm {
@@ -36,6 +37,25 @@ TEST(Normals, CreaseAngleKeepsCubeEdgesSharp) {
     const Vec3 diag = (m.positions[m.triangles[c / 3][c % 3]] - Vec3(0.5, 0.5, 0.5)).normalized();
     EXPECT_NEAR((smooth[c] - diag).norm(), 0.0, 1e-12);
   }
+}
+
+TEST(Normals, GroupsIndexTheCornerNormals) {
+  const TriMesh cube = test::cube();
+  // 30 degrees: three groups per cube vertex (one per face direction); 100 degrees: one.
+  EXPECT_EQ(corner_normal_groups(cube, 30.0).normals.size(), 3u * cube.num_vertices());
+  EXPECT_EQ(corner_normal_groups(cube, 100.0).normals.size(), static_cast<size_t>(cube.num_vertices()));
+  const TriMesh ico = test::icosphere(3);
+  const CornerNormalGroups g = corner_normal_groups(ico, 30.0);
+  EXPECT_EQ(g.normals.size(), static_cast<size_t>(ico.num_vertices()));  // smooth: one per vertex
+  const std::vector<Vec3> corner = corner_normals(ico, 30.0);
+  ASSERT_EQ(g.corner_group.size(), corner.size());
+  for (size_t c = 0; c < corner.size(); ++c) {
+    EXPECT_EQ(g.normals[g.corner_group[c]], corner[c]);
+    EXPECT_NEAR((corner[c] - ico.positions[ico.triangles[c / 3][c % 3]].normalized()).norm(), 0.0, 0.02);
+  }
+  TriMesh bad = ico;
+  bad.triangles[0][1] = ico.num_vertices();
+  EXPECT_THROW((void)corner_normal_groups(bad), TopologyError);
 }
 
 }  // namespace

@@ -187,6 +187,14 @@ TEST(Image, DrawsTextAndRectangles) {
 
 // ---------------------------------------------------------------------------------------------
 
+// Pixels of tile (c, r) of a sheet of tile.width x tile.height tiles that are not background.
+long tile_ink(const Image& sheet, const RenderOptions& tile, int c, int r) {
+  long n = 0;
+  for (int y = r * tile.height; y < (r + 1) * tile.height; ++y)
+    for (int x = c * tile.width; x < (c + 1) * tile.width; ++x) n += sheet.at(x, y) != tile.background;
+  return n;
+}
+
 CompatibleSet three_spheres() {
   const TriMesh s = sphere(12);
   std::vector<TriMesh> meshes(3, s);
@@ -201,12 +209,7 @@ TEST(ContactSheet, PolygonSheetShowsEveryObjectInThePolygonsShape) {
   const Image sheet = polygon_sheet(set, o);
   ASSERT_EQ(sheet.width, 200);
   ASSERT_EQ(sheet.height, 200);
-  auto tile_ink = [&](int c, int r) {
-    long n = 0;
-    for (int y = r * 40; y < (r + 1) * 40; ++y)
-      for (int x = c * 40; x < (c + 1) * 40; ++x) n += sheet.at(x, y) != o.tile.background;
-    return n;
-  };
+  auto tile_ink = [&](int c, int r) { return mm::tile_ink(sheet, o.tile, c, r); };
   // Triangle with object 0 at the top: the top-centre, bottom-left and bottom-right cells hold
   // the objects, the top corners are outside.
   EXPECT_GT(tile_ink(2, 0), 100);
@@ -237,6 +240,26 @@ TEST(ContactSheet, PairsSheetHasARowPerPair) {
   const CompatibleSet two = make_compatible_set({set.mesh(0), set.mesh(1)}, {"a", "b"});
   EXPECT_EQ(polygon_sheet(two, o).height, 24);  // n = 2: one pair
   EXPECT_THROW((void)pairs_sheet(two, {.grid = 1}), InvalidInput);
+}
+
+TEST(ContactSheet, LabelledSheetFramesEachRowByItsOwnTiles) {
+  const TriMesh small = sphere(16);
+  TriMesh big = small;
+  for (Vec3& p : big.positions) p *= 10.0;
+  SheetOptions o{.tile = {.width = 48, .height = 48, .supersample = 1}, .labels = false};
+  // Row 0: one small sphere, shorter than row 1 (a small and a big one, framed together).
+  const Image sheet = labelled_sheet({{{small, {"a"}}}, {{small, {"b"}}, {big, {"c"}}}}, o);
+  ASSERT_EQ(sheet.width, 96);
+  ASSERT_EQ(sheet.height, 96);
+  auto tile_ink = [&](int c, int r) { return mm::tile_ink(sheet, o.tile, c, r); };
+  EXPECT_EQ(tile_ink(1, 0), 0);                // the short row leaves background
+  EXPECT_GT(tile_ink(0, 0), 20 * tile_ink(0, 1));  // alone it fills its tile; beside the big one it is small
+  EXPECT_GT(tile_ink(1, 1), 300);
+  o.labels = true;
+  const Image labelled = labelled_sheet({{{small, {"a"}}}, {{small, {"b"}}, {big, {"c"}}}}, o);
+  EXPECT_NE(encode_png(labelled), encode_png(sheet));
+  EXPECT_THROW((void)labelled_sheet({}, o), InvalidInput);
+  EXPECT_THROW((void)labelled_sheet({{}}, o), InvalidInput);
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ TEST(RenderCli, HelpListsTheOptions) {
   const CliResult h = run_cli("render --help");
   EXPECT_EQ(h.exit_code, 0);
   for (const char* o : {"--size", "--view", "--wireframe", "--color", "--background", "--overlay", "--weights", "--polygon",
-                        "--sheet", "--grid"})
+                        "--tetra", "--polyhedron", "--csv", "--mask", "--sheet", "--grid", "--timings"})
     EXPECT_NE(h.out.find(o), std::string::npos) << o;
 }
 
@@ -80,6 +80,49 @@ TEST(RenderCli, RendersASetBlendAndSheets) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("160x90"), std::string::npos) << r.out;
   EXPECT_TRUE(is_png(d.bytes("q.png")));
+}
+
+TEST(RenderCli, TakesTheWeightOptionsOfBlend) {
+  const Dir d("weights");
+  const TriMesh s = make_shape("sphere", {.resolution = 10});
+  std::vector<TriMesh> meshes(4, s);
+  for (int i = 1; i < 4; ++i)
+    for (Vec3& p : meshes[i].positions) p[i - 1] *= 1.0 + 0.5 * i;  // not a sphere at the centre either
+  write_set_glb(d.dir / "four.glb", make_compatible_set(meshes, {"round", "x", "y", "z"}));
+  const std::string set = d("four.glb"), size = " --size 80x60 --mode average";
+  CliResult r = run_cli("render " + set + " -o " + d("vertex.png") + size + " --tetra 0,0,1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tetrahedron"), std::string::npos) << r.out;
+  r = run_cli("render " + set + " -o " + d("round.png") + size + " --weights 1,0,0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(d.bytes("vertex.png") == d.bytes("round.png"));  // object 0 sits at (0, 0, 1)
+  r = run_cli("render " + set + " -o " + d("centre.png") + size + " --tetra 0,0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("round=0.25 x=0.25 y=0.25 z=0.25"), std::string::npos) << r.out;
+  EXPECT_TRUE(d.bytes("centre.png") != d.bytes("round.png"));
+  r = run_cli("render " + set + " -o " + d("solid.png") + size + " --polyhedron 0,0,0 --coords mean-value");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(d.dir / "table.csv") << "a,b,c,d\n1,2,3,4\n0,0,5,0\n";
+  r = run_cli("render " + set + " -o " + d("csv.png") + size + " --csv " + d("table.csv") + " --row 1 --columns a,b,c,d --raw");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("record 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("y=5"), std::string::npos) << r.out;
+  EXPECT_EQ(run_cli("render " + set + " -o " + d("x.png") + " --tetra 0,0,1 --weights 1,0,0,0").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + set + " -o " + d("x.png") + " --tetra 0,0,1 --sheet pairs").exit_code, 2);
+  EXPECT_EQ(run_cli("render " + d("round.png") + " -o " + d("x.png") + " --tetra 0,0,1").exit_code, 2);  // not a set
+  write_set(d);
+  r = run_cli("render " + d("set.glb") + " -o " + d("x.png") + " --tetra 0,0,1");  // 3 objects
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("exactly 4 objects"), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, TimingsNameTheStages) {
+  const Dir d("timings");
+  write_mesh(d.dir / "s.obj", make_shape("sphere", {.resolution = 12}));
+  const CliResult r = run_cli("render " + d("s.obj") + " -o " + d("s.png") + " --size 64x48 --timings");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* stage : {"stages: read", "corner normals", "ray-tracing structure", "rays and shading", "PNG encoding"})
+    EXPECT_NE(r.out.find(stage), std::string::npos) << stage << "\n" << r.out;
 }
 
 TEST(RenderCli, BadInputGetsTheDocumentedExitCodes) {

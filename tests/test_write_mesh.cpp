@@ -9,11 +9,14 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <unistd.h>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/read_mesh.h"
 #include "test_meshes.h"
@@ -98,16 +101,25 @@ TEST(WriteMesh, TextAndPlyRoundTripsAreExact) {
     const char* file;
     mm::WriteOptions options;
   };
-  for (const Case& c : {Case{"m.obj", {}}, Case{"m.off", {}}, Case{"m.wrl", {}}, Case{"m.ply", {}},
-                        Case{"a.ply", {.ascii = true}}, Case{"m.vrml", {}}, Case{"M.OBJ", {}}}) {
-    SCOPED_TRACE(c.file);
-    mm::write_mesh(dir / c.file, mesh, c.options);
-    const mm::TriMesh back = mm::read_mesh(dir / c.file);
-    EXPECT_EQ(back.positions, mesh.positions);  // bit for bit
-    EXPECT_EQ(back.triangles, mesh.triangles);
+  for (const std::optional<double> crease : {std::optional<double>(), std::optional<double>(30.0)}) {
+    for (Case c : {Case{"m.obj", {}}, Case{"m.off", {}}, Case{"m.wrl", {}}, Case{"m.ply", {}},
+                   Case{"a.ply", {.ascii = true}}, Case{"m.vrml", {}}, Case{"M.OBJ", {}}}) {
+      SCOPED_TRACE(std::string(c.file) + (crease ? " with normals" : ""));
+      c.options.crease_angle_deg = crease;
+      mm::write_mesh(dir / c.file, mesh, c.options);
+      mm::ReadInfo info;
+      const mm::TriMesh back = mm::read_mesh(dir / c.file, &info);
+      EXPECT_EQ(back.positions, mesh.positions);  // bit for bit
+      EXPECT_EQ(back.triangles, mesh.triangles);
+      EXPECT_EQ(info.meshes_merged, 1);
+    }
+    EXPECT_EQ(read_bytes(dir / "a.ply").find("format ascii 1.0"), 4u);
+    EXPECT_EQ(read_bytes(dir / "m.ply").find("format binary_little_endian 1.0"), 4u);
+    EXPECT_EQ(read_bytes(dir / "m.obj").find("\nvn ") != std::string::npos, crease.has_value());
+    EXPECT_EQ(read_bytes(dir / "m.off").rfind("NOFF\n", 0) == 0, crease.has_value());
+    EXPECT_EQ(read_bytes(dir / "m.ply").find("property double nx\n") != std::string::npos, crease.has_value());
+    EXPECT_EQ(read_bytes(dir / "m.wrl").find("normalIndex [") != std::string::npos, crease.has_value());
   }
-  EXPECT_EQ(read_bytes(dir / "a.ply").find("format ascii 1.0"), 4u);
-  EXPECT_EQ(read_bytes(dir / "m.ply").find("format binary_little_endian 1.0"), 4u);
 }
 
 TEST(WriteMesh, FloatFormatsRoundTripWithinFloatPrecision) {
@@ -170,54 +182,85 @@ TEST(WriteMesh, BinaryStlLayout) {
   EXPECT_NEAR(normal[2], expected.z(), 1e-6);
 }
 
-// Checks what the Khronos validator checks for a one-mesh file: sizes, alignment, min/max.
-void check_gltf_json(const nlohmann::json& j, const std::string& bin, const mm::TriMesh& mesh) {
+// The float VEC3 attribute `name` of the first primitive, from the buffer `bin`.
+std::vector<mm::Vec3> gltf_vec3s(const nlohmann::json& j, const std::string& bin, const std::string& name) {
+  const auto& accessor = j["accessors"][j["meshes"][0]["primitives"][0]["attributes"][name].get<int>()];
+  const auto& view = j["bufferViews"][accessor["bufferView"].get<int>()];
+  const std::size_t offset = view.value("byteOffset", 0) + accessor.value("byteOffset", 0);
+  std::vector<mm::Vec3> out(accessor["count"].get<std::size_t>());
+  if (offset + 12 * out.size() > bin.size()) {
+    ADD_FAILURE() << name << " runs past the buffer";
+    return {};
+  }
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    float x[3];
+    std::memcpy(x, bin.data() + offset + 12 * v, 12);
+    out[v] = {x[0], x[1], x[2]};
+  }
+  return out;
+}
+
+// Checks what the Khronos validator checks for a one-mesh file: sizes, alignment, min/max,
+// unit normals. `nv` vertices (after any split by normal), `nf` triangles.
+void check_gltf_json(const nlohmann::json& j, const std::string& bin, std::size_t nv, std::size_t nf) {
   EXPECT_EQ(j["asset"]["version"], "2.0");
   EXPECT_EQ(j["asset"]["generator"], "multimorph");
   ASSERT_EQ(j["buffers"].size(), 1u);
+  const auto& primitive = j["meshes"][0]["primitives"][0];
+  const bool has_normals = primitive["attributes"].contains("NORMAL");
   const std::size_t byte_length = j["buffers"][0]["byteLength"];
-  EXPECT_EQ(byte_length, 12 * mesh.positions.size() + 12 * mesh.triangles.size());
+  EXPECT_EQ(byte_length, 12 * nv * (has_normals ? 2 : 1) + 12 * nf);
   ASSERT_GE(bin.size(), byte_length);
   for (const auto& view : j["bufferViews"]) {
     const std::size_t offset = view.value("byteOffset", 0), length = view["byteLength"];
     EXPECT_EQ(offset % 4, 0u);
     EXPECT_LE(offset + length, byte_length);
   }
-  const auto& primitive = j["meshes"][0]["primitives"][0];
   EXPECT_EQ(primitive.value("mode", 4), 4);
   const auto& pos = j["accessors"][primitive["attributes"]["POSITION"].get<int>()];
   const auto& idx = j["accessors"][primitive["indices"].get<int>()];
   EXPECT_EQ(pos["componentType"], 5126);
   EXPECT_EQ(pos["type"], "VEC3");
-  EXPECT_EQ(pos["count"], mesh.positions.size());
+  EXPECT_EQ(pos["count"], nv);
   EXPECT_EQ(idx["componentType"], 5125);
   EXPECT_EQ(idx["type"], "SCALAR");
-  EXPECT_EQ(idx["count"], 3 * mesh.triangles.size());
+  EXPECT_EQ(idx["count"], 3 * nf);
   EXPECT_EQ(j["bufferViews"][pos["bufferView"].get<int>()]["target"], 34962);
   EXPECT_EQ(j["bufferViews"][idx["bufferView"].get<int>()]["target"], 34963);
   // min/max are exactly those of the stored floats.
-  const std::size_t pos_offset = j["bufferViews"][pos["bufferView"].get<int>()].value("byteOffset", 0);
+  const std::vector<mm::Vec3> xyz = gltf_vec3s(j, bin, "POSITION");
   for (int k = 0; k < 3; ++k) {
-    float lo = INFINITY, hi = -INFINITY;
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-      float x;
-      std::memcpy(&x, bin.data() + pos_offset + 12 * v + 4 * k, 4);
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const mm::Vec3& x : xyz) {
+      lo = std::min(lo, x[k]);
+      hi = std::max(hi, x[k]);
     }
     EXPECT_EQ(pos["min"][k].get<double>(), lo);
     EXPECT_EQ(pos["max"][k].get<double>(), hi);
+  }
+  if (has_normals) {
+    const auto& normal = j["accessors"][primitive["attributes"]["NORMAL"].get<int>()];
+    EXPECT_EQ(normal["componentType"], 5126);
+    EXPECT_EQ(normal["type"], "VEC3");
+    EXPECT_EQ(normal["count"], nv);
+    EXPECT_EQ(j["bufferViews"][normal["bufferView"].get<int>()]["target"], 34962);
+    for (const mm::Vec3& n : gltf_vec3s(j, bin, "NORMAL")) EXPECT_NEAR(n.norm(), 1.0, 1e-6);
   }
   EXPECT_EQ(j["scenes"][j.value("scene", 0)]["nodes"][0], 0);
   EXPECT_EQ(j["nodes"][0]["mesh"], 0);
 }
 
-TEST(WriteMesh, GlbStructureIsValid) {
-  TempDir dir;
-  const mm::TriMesh mesh = bumpy_icosphere(1);
-  mm::write_mesh(dir / "m.glb", mesh);
-  const std::string b = read_bytes(dir / "m.glb");
-  ASSERT_GE(b.size(), 28u);
+// The JSON and BIN chunks of a .glb, its container structure checked.
+struct Glb {
+  nlohmann::json json;
+  std::string bin;
+};
+Glb read_glb(const fs::path& path) {
+  const std::string b = read_bytes(path);
+  if (b.size() < 28) {
+    ADD_FAILURE() << "only " << b.size() << " bytes";
+    return {};
+  }
   const auto u32 = [&](std::size_t at) {
     std::uint32_t v;
     std::memcpy(&v, b.data() + at, 4);
@@ -229,42 +272,232 @@ TEST(WriteMesh, GlbStructureIsValid) {
   const std::uint32_t json_length = u32(12);
   EXPECT_EQ(json_length % 4, 0u);
   EXPECT_EQ(u32(16), 0x4E4F534Au);  // "JSON"
-  const nlohmann::json j = nlohmann::json::parse(b.substr(20, json_length));
+  Glb glb{nlohmann::json::parse(b.substr(20, json_length)), {}};
   const std::size_t bin_header = 20 + json_length;
-  ASSERT_LE(bin_header + 8, b.size());
+  if (bin_header + 8 > b.size()) {
+    ADD_FAILURE() << "no BIN chunk";
+    return glb;
+  }
   const std::uint32_t bin_length = u32(bin_header);
   EXPECT_EQ(u32(bin_header + 4), 0x004E4942u);  // "BIN\0"
   EXPECT_EQ(bin_length % 4, 0u);
   EXPECT_EQ(bin_header + 8 + bin_length, b.size());
-  EXPECT_FALSE(j["buffers"][0].contains("uri"));
-  EXPECT_LT(bin_length - j["buffers"][0]["byteLength"].get<std::size_t>(), 4u);  // padding only
-  check_gltf_json(j, b.substr(bin_header + 8), mesh);
+  EXPECT_FALSE(glb.json["buffers"][0].contains("uri"));
+  EXPECT_LT(bin_length - glb.json["buffers"][0]["byteLength"].get<std::size_t>(), 4u);  // padding only
+  glb.bin = b.substr(bin_header + 8);
+  return glb;
+}
+
+TEST(WriteMesh, GlbStructureIsValid) {
+  TempDir dir;
+  const mm::TriMesh mesh = bumpy_icosphere(1);
+  mm::write_mesh(dir / "m.glb", mesh);
+  const Glb glb = read_glb(dir / "m.glb");
+  EXPECT_FALSE(glb.json["meshes"][0]["primitives"][0]["attributes"].contains("NORMAL"));
+  check_gltf_json(glb.json, glb.bin, mesh.positions.size(), mesh.triangles.size());
 }
 
 TEST(WriteMesh, GltfEmbedsItsBuffer) {
   TempDir dir;
   const mm::TriMesh mesh = bumpy_icosphere(1);
-  mm::write_mesh(dir / "m.gltf", mesh);
-  const nlohmann::json j = nlohmann::json::parse(read_bytes(dir / "m.gltf"));
-  const std::string uri = j["buffers"][0]["uri"];
-  const std::string prefix = "data:application/octet-stream;base64,";
-  ASSERT_EQ(uri.rfind(prefix, 0), 0u);
-  // Decode the base64 payload.
-  std::string bin;
-  unsigned bits = 0;
-  int count = 0;
-  for (const char c : uri.substr(prefix.size())) {
-    const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    const char* at = std::strchr(table, c);
-    if (c == '=' || at == nullptr) break;
-    bits = (bits << 6) | static_cast<unsigned>(at - table);
-    if ((count += 6) >= 8) {
-      count -= 8;
-      bin.push_back(static_cast<char>((bits >> count) & 0xFF));
+  // 180 degrees: no edge is a crease, so no vertex is split.
+  for (const std::optional<double> crease : {std::optional<double>(), std::optional<double>(180.0)}) {
+    mm::write_mesh(dir / "m.gltf", mesh, {.crease_angle_deg = crease});
+    const nlohmann::json j = nlohmann::json::parse(read_bytes(dir / "m.gltf"));
+    const std::string uri = j["buffers"][0]["uri"];
+    const std::string prefix = "data:application/octet-stream;base64,";
+    ASSERT_EQ(uri.rfind(prefix, 0), 0u);
+    // Decode the base64 payload.
+    std::string bin;
+    unsigned bits = 0;
+    int count = 0;
+    for (const char c : uri.substr(prefix.size())) {
+      const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+      const char* at = std::strchr(table, c);
+      if (c == '=' || at == nullptr) break;
+      bits = (bits << 6) | static_cast<unsigned>(at - table);
+      if ((count += 6) >= 8) {
+        count -= 8;
+        bin.push_back(static_cast<char>((bits >> count) & 0xFF));
+      }
+    }
+    EXPECT_EQ(j["meshes"][0]["primitives"][0]["attributes"].contains("NORMAL"), crease.has_value());
+    check_gltf_json(j, bin, mesh.positions.size(), mesh.triangles.size());
+    EXPECT_EQ(dir.files(), std::vector<std::string>{"m.gltf"});  // nothing beside it
+  }
+}
+
+// ---------------------------------------------------------------- normals
+
+// An OBJ's `vn` vectors and, per corner 3f+k, the 0-based normal index of its `f a//n` token.
+struct ObjNormals {
+  std::vector<mm::Vec3> normals;
+  std::vector<int> corner;
+};
+ObjNormals obj_normals(const fs::path& path) {
+  ObjNormals out;
+  std::istringstream in(read_bytes(path));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "vn") {
+      mm::Vec3 n;
+      words >> n.x() >> n.y() >> n.z();
+      out.normals.push_back(n);
+    } else if (key == "f") {
+      for (std::string corner; words >> corner;) {
+        const std::size_t slashes = corner.find("//");
+        out.corner.push_back(slashes == std::string::npos ? -1 : std::stoi(corner.substr(slashes + 2)) - 1);
+      }
     }
   }
-  check_gltf_json(j, bin, mesh);
-  EXPECT_EQ(dir.files(), std::vector<std::string>{"m.gltf"});  // nothing beside it
+  return out;
+}
+
+TEST(WriteNormals, ObjCubeCornersGetTheirFaceNormal) {
+  TempDir dir;
+  const mm::TriMesh cube = mm::test::cube();
+  mm::write_mesh(dir / "c.obj", cube, {.crease_angle_deg = 30.0});
+  const ObjNormals obj = obj_normals(dir / "c.obj");
+  EXPECT_EQ(obj.normals.size(), 6u);  // one per side
+  ASSERT_EQ(obj.corner.size(), 3 * cube.triangles.size());
+  const std::vector<mm::Vec3> fn = mm::face_normals(cube);
+  for (std::size_t c = 0; c < obj.corner.size(); ++c) {
+    ASSERT_GE(obj.corner[c], 0);
+    ASSERT_LT(obj.corner[c], static_cast<int>(obj.normals.size()));
+    EXPECT_EQ(obj.normals[obj.corner[c]], fn[c / 3]) << "corner " << c;
+  }
+  const mm::TriMesh back = mm::read_mesh(dir / "c.obj");
+  EXPECT_EQ(back.positions, cube.positions);
+  EXPECT_EQ(back.triangles, cube.triangles);
+}
+
+TEST(WriteNormals, ObjSphereHasOneNormalPerVertex) {
+  TempDir dir;
+  const mm::TriMesh sphere = mm::test::icosphere(3);
+  mm::write_mesh(dir / "s.obj", sphere, {.crease_angle_deg = 30.0});
+  const ObjNormals obj = obj_normals(dir / "s.obj");
+  EXPECT_EQ(obj.normals.size(), sphere.positions.size());
+  ASSERT_EQ(obj.corner.size(), 3 * sphere.triangles.size());
+  std::vector<int> normal_of(sphere.positions.size(), -1);  // every corner of a vertex: one normal
+  for (std::size_t c = 0; c < obj.corner.size(); ++c) {
+    int& n = normal_of[sphere.triangles[c / 3][c % 3]];
+    if (n == -1) n = obj.corner[c];
+    EXPECT_EQ(obj.corner[c], n);
+  }
+  for (std::size_t v = 0; v < sphere.positions.size(); ++v)
+    EXPECT_LT((obj.normals[normal_of[v]] - sphere.positions[v]).norm(), 0.01);  // radial
+}
+
+TEST(WriteNormals, GltfSplitsVerticesOnlyAtCreases) {
+  TempDir dir;
+  struct Case {
+    mm::TriMesh mesh;
+    std::size_t vertices;  // in the file
+  };
+  const mm::TriMesh sphere = mm::test::icosphere(3);
+  for (const Case& c : {Case{mm::test::cube(), 24}, Case{sphere, sphere.positions.size()}}) {
+    SCOPED_TRACE(c.vertices);
+    mm::write_mesh(dir / "m.glb", c.mesh, {.crease_angle_deg = 30.0});
+    const Glb glb = read_glb(dir / "m.glb");
+    check_gltf_json(glb.json, glb.bin, c.vertices, c.mesh.triangles.size());
+    const std::vector<mm::Vec3> xyz = gltf_vec3s(glb.json, glb.bin, "POSITION");
+    const std::vector<mm::Vec3> normals = gltf_vec3s(glb.json, glb.bin, "NORMAL");
+    ASSERT_EQ(xyz.size(), c.vertices);
+    ASSERT_EQ(normals.size(), c.vertices);
+    // The original vertices keep their numbers; the copies come after them.
+    for (std::size_t v = 0; v < c.mesh.positions.size(); ++v) EXPECT_EQ(xyz[v], c.mesh.positions[v].cast<float>().cast<double>());
+    // Each vertex's normal is that of the corners using it.
+    const std::vector<mm::Vec3> corner = mm::corner_normals(c.mesh, 30.0);
+    const auto& primitive = glb.json["meshes"][0]["primitives"][0];
+    const auto& indices_view = glb.json["bufferViews"][glb.json["accessors"][primitive["indices"].get<int>()]["bufferView"].get<int>()];
+    const std::size_t offset = indices_view.value("byteOffset", 0);
+    ASSERT_LE(offset + 4 * corner.size(), glb.bin.size());
+    for (std::size_t k = 0; k < corner.size(); ++k) {
+      std::uint32_t v;
+      std::memcpy(&v, glb.bin.data() + offset + 4 * k, 4);
+      ASSERT_LT(v, c.vertices);
+      EXPECT_LT((normals[v] - corner[k]).norm(), 1e-6) << "corner " << k;
+    }
+    // Read back (Assimp welds the copies): the same surface.
+    const mm::TriMesh back = mm::read_mesh(dir / "m.glb");
+    ASSERT_EQ(back.num_faces(), c.mesh.num_faces());
+    const std::vector<int> map = match_vertices(c.mesh, back, 1e-6);
+    EXPECT_EQ(std::count(map.begin(), map.end(), -1), 0);
+    expect_same_triangles(c.mesh, back, map);
+  }
+}
+
+// Columns 4 to 6 of the `count` vertex lines of an ascii PLY or an OFF written by write_mesh.
+std::vector<mm::Vec3> normal_columns(const fs::path& path, std::size_t count) {
+  std::istringstream in(read_bytes(path));
+  const bool ply = path.extension() == ".ply";
+  int header_lines = ply ? 0 : 3;  // NOFF, comment, counts
+  for (std::string line; (ply || header_lines-- > 0) && std::getline(in, line);)
+    if (ply && line == "end_header") break;
+  std::vector<mm::Vec3> normals(count);
+  for (mm::Vec3& n : normals) {
+    mm::Vec3 x;
+    in >> x.x() >> x.y() >> x.z() >> n.x() >> n.y() >> n.z();
+  }
+  EXPECT_TRUE(in) << path;
+  return normals;
+}
+
+TEST(WriteNormals, PlyAndOffHoldVertexNormals) {
+  TempDir dir;
+  const mm::TriMesh cube = mm::test::cube();
+  const std::vector<mm::Vec3> expected = mm::vertex_normals(cube);  // crease angle unused
+  for (const char* file : {"c.ply", "c.off"}) {
+    SCOPED_TRACE(file);
+    mm::write_mesh(dir / file, cube, {.ascii = true, .crease_angle_deg = 30.0});
+    EXPECT_EQ(normal_columns(dir / file, cube.positions.size()), expected);
+    const mm::TriMesh back = mm::read_mesh(dir / file);
+    EXPECT_EQ(back.positions, cube.positions);
+    EXPECT_EQ(back.triangles, cube.triangles);
+  }
+  EXPECT_NE(read_bytes(dir / "c.ply").find("property double nx\nproperty double ny\nproperty double nz\n"),
+            std::string::npos);
+}
+
+TEST(WriteNormals, DegenerateFacesAndUnusedVerticesGetUnitNormals) {
+  TempDir dir;
+  // An octahedron with its edge 0-2 split at a vertex 6 that then collapses onto vertex 0 (two
+  // faces of zero area, as a blend can make), an unused vertex 7 and a face 8-8-8.
+  mm::TriMesh mesh = mm::test::octahedron();
+  mesh.triangles[0] = {0, 6, 4};
+  mesh.triangles[4] = {6, 0, 5};
+  mesh.triangles.push_back({6, 2, 4});
+  mesh.triangles.push_back({2, 6, 5});
+  mesh.triangles.push_back({8, 8, 8});
+  mesh.positions.push_back(mesh.positions[0]);
+  mesh.positions.push_back({7.0, 7.0, 7.0});
+  mesh.positions.push_back({9.0, 9.0, 9.0});
+  const std::size_t nv = mesh.positions.size();
+  for (const char* file : {"d.obj", "d.off", "d.ply", "d.wrl"}) {
+    SCOPED_TRACE(file);
+    mm::write_mesh(dir / file, mesh, {.ascii = true, .crease_angle_deg = 30.0});
+    EXPECT_EQ(read_bytes(dir / file).find("nan"), std::string::npos);
+    EXPECT_EQ(mm::read_mesh(dir / file).triangles, mesh.triangles);
+  }
+  const ObjNormals obj = obj_normals(dir / "d.obj");
+  for (const mm::Vec3& n : obj.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+  EXPECT_EQ(std::count(obj.corner.begin(), obj.corner.end(), -1), 0);
+  for (const char* file : {"d.off", "d.ply"})
+    for (const mm::Vec3& n : normal_columns(dir / file, nv)) EXPECT_NEAR(n.norm(), 1.0, 1e-12) << file;
+  mm::write_mesh(dir / "d.glb", mesh, {.crease_angle_deg = 30.0});
+  const Glb glb = read_glb(dir / "d.glb");
+  const std::vector<mm::Vec3> normals = gltf_vec3s(glb.json, glb.bin, "NORMAL");
+  EXPECT_EQ(normals.size(), gltf_vec3s(glb.json, glb.bin, "POSITION").size());
+  for (const mm::Vec3& n : normals) EXPECT_NEAR(n.norm(), 1.0, 1e-6);
+}
+
+TEST(WriteNormals, CreaseAngleOutOfRangeIsTheCallersMistake) {
+  TempDir dir;
+  for (const double bad : {-1.0, 181.0, double(NAN)})
+    EXPECT_THROW(mm::write_mesh(dir / "m.obj", mm::test::cube(), {.crease_angle_deg = bad}), mm::InvalidInput);
+  EXPECT_TRUE(dir.files().empty());
 }
 
 TEST(WriteMesh, GltfRejectsWhatItCannotHold) {

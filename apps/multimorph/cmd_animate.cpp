@@ -1,9 +1,11 @@
 // multimorph animate SET.glb --keys FILE [--fps 30] [--mode M] [--interpolation I] [--base NAME]
-//   [-o anim.glb] [--frames DIR [--format obj|ply]] [--save-settings FILE]
-#include <cmath>
+//   [-o anim.glb] [--frames DIR [--format obj|ply]] [--video OUT.mp4] [--gif OUT.gif]
+//   [--size WxH] [--view AZ,EL] [--save-settings FILE]
+#include <algorithm>
 #include <cstdio>
 
 #include "cli.h"
+#include "image_options.h"
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
@@ -11,20 +13,23 @@
 #include "multimorph/io/anim_gltf.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
+#include "multimorph/render/video.h"
+#include "progress_bar.h"
 
 namespace mm::cli {
 
 void add_animate_command(CLI::App& app, int& result) {
   struct Options {
-    std::string set, keys, mode, interpolation, base, output, frames, format = "obj", save;
+    std::string set, keys, mode, interpolation, base, output, frames, format = "obj", save, video, gif;
     double fps = 30.0;
+    ImageArgs image;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "animate", "Animate a compatible set by keyframes: an animated glTF (morph targets + weight animation) or one mesh per frame");
   cmd->add_option("set", opt->set, "A set file (.glb from 'compat')")->required();
   cmd->add_option("--keys", opt->keys, "Settings file with the keys (.xml or .json; see README 'Animation settings')")->required();
-  cmd->add_option("--fps", opt->fps, "Frame rate for --frames, and for resampling average mode in glTF")
+  cmd->add_option("--fps", opt->fps, "Frame rate for --frames, --video and --gif, and for resampling average mode in glTF")
       ->check(CLI::Range(0.001, 1000.0))
       ->capture_default_str();
   cmd->add_option("--mode", opt->mode, "Override the settings' mode: relative, average or mean")
@@ -36,13 +41,28 @@ void add_animate_command(CLI::App& app, int& result) {
   cmd->add_option("--frames", opt->frames, "Directory for one mesh per frame (frame_0000.obj, ...)");
   cmd->add_option("--format", opt->format, "Frame format")->check(CLI::IsMember({"obj", "ply"}))->capture_default_str();
   cmd->add_option("--save-settings", opt->save, "Also write the settings used (.xml or .json: converts between them)");
+  cmd->add_option("--video", opt->video, "H.264 video to write (.mp4; needs ffmpeg): the rendered animation");
+  cmd->add_option("--gif", opt->gif, "Animated GIF to write (.gif; needs ffmpeg; at most 50 fps)");
+  add_image_options(*cmd, opt->image, "Video frame size WxH (default 640x480; even sides for --video)");
 
   cmd->callback([opt, &result] {
     namespace fs = std::filesystem;
-    if (opt->output.empty() && opt->frames.empty() && opt->save.empty())
-      throw InvalidInput("nothing to write: give -o anim.glb, --frames DIR or --save-settings FILE");
-    for (const std::string& out : {opt->output, opt->save})
+    if (opt->output.empty() && opt->frames.empty() && opt->save.empty() && opt->video.empty() && opt->gif.empty())
+      throw InvalidInput("nothing to write: give -o anim.glb, --frames DIR, --video OUT.mp4, --gif OUT.gif or --save-settings FILE");
+    for (const std::string& out : {opt->output, opt->save, opt->video, opt->gif})
       if (!out.empty()) refuse_overwriting_inputs(out, {opt->set, opt->keys});
+    // Video options are checked, and ffmpeg looked for, before any file is read.
+    const RenderOptions frame_options = render_options(opt->image, 640, 480);
+    std::vector<std::pair<std::string, VideoFormat>> videos;
+    if (!opt->video.empty()) videos.push_back({opt->video, VideoFormat::mp4});
+    if (!opt->gif.empty()) videos.push_back({opt->gif, VideoFormat::gif});
+    for (const auto& [file, format] : videos) {
+      if (video_format_of(file) != format)
+        throw InvalidInput(std::string(format == VideoFormat::mp4 ? "--video" : "--gif") + " writes a ." + to_string(format) +
+                           " file, got '" + file + "'");
+      check_video_options(format, frame_options.width, frame_options.height, opt->fps);
+    }
+    if (!videos.empty()) (void)require_ffmpeg();
     if (!opt->output.empty()) {
       std::string ext = fs::path(opt->output).extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -82,15 +102,23 @@ void add_animate_command(CLI::App& app, int& result) {
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec || !fs::is_directory(dir)) throw IoError(opt->frames + ": cannot create the directory");
-      const double t0 = anim.start_time(), duration = anim.end_time() - t0;
-      const long long count = static_cast<long long>(std::floor(duration * opt->fps + 1e-9)) + 1;
+      const std::vector<double> times = frame_times(anim.start_time(), anim.end_time(), opt->fps);
+      const int count = static_cast<int>(times.size());
       const int digits = std::max(4, static_cast<int>(std::to_string(count - 1).size()));
-      for (long long f = 0; f < count; ++f) {
+      for (int f = 0; f < count; ++f) {
         std::string name = std::to_string(f);
         name = "frame_" + std::string(digits - name.size(), '0') + name + "." + opt->format;
-        write_mesh(dir / name, blend(set, anim.evaluate(t0 + static_cast<double>(f) / opt->fps), bo));
+        write_mesh(dir / name, blend(set, anim.evaluate(times[f]), bo));
       }
-      std::printf("wrote %lld frames (%s) to %s at %g fps\n", count, opt->format.c_str(), opt->frames.c_str(), opt->fps);
+      std::printf("wrote %d frames (%s) to %s at %g fps\n", count, opt->format.c_str(), opt->frames.c_str(), opt->fps);
+    }
+    for (const auto& [file, format] : videos) {
+      ProgressBar bar;
+      const VideoReport r = write_animation_video(
+          file, set, anim, {.render = frame_options, .fps = opt->fps, .progress = bar.callback()});
+      std::printf("wrote %s (%d frames, %dx%d, %g fps, %.2f s; render %.2f s, waiting for ffmpeg %.2f s)\n", file.c_str(),
+                  r.frames, frame_options.width, frame_options.height, opt->fps, r.duration,
+                  r.box_seconds + r.render_seconds, r.ffmpeg_seconds);
     }
     result = kOk;
   });

@@ -1,12 +1,14 @@
 // multimorph render IN... -o OUT.png [--size WxH] [--view AZ,EL] [--wireframe] [--color C]
-//   [--background C] [--overlay MESH] [--weights W | --polygon X,Y] [--sheet polygon|pairs --grid K]
+//   [--background C] [--overlay MESH] [WEIGHTS as blend] [--sheet polygon|pairs --grid K] [--timings]
 #include <cstdio>
-#include <sstream>
 
 #include "cli.h"
+#include "image_options.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/blend/weights.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/core/stopwatch.h"
+#include "multimorph/io/atomic_file.h"
 #include "multimorph/render/contact_sheet.h"
 #include "multimorph/render/image.h"
 #include "multimorph/render/render.h"
@@ -17,18 +19,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::pair<int, int> parse_size(const std::string& text) {
-  const size_t x = text.find_first_of("xX");
-  const std::string bad = "--size expects WxH (positive integers, e.g. 1920x1080), got '" + text + "'";
-  if (x == std::string::npos) throw InvalidInput(bad);
-  try {
-    size_t u1 = 0, u2 = 0;
-    const int w = std::stoi(text.substr(0, x), &u1), h = std::stoi(text.substr(x + 1), &u2);
-    if (u1 != x || u2 != text.size() - x - 1 || w < 1 || h < 1 || w > 16384 || h > 16384) throw InvalidInput(bad);
-    return {w, h};
-  } catch (const std::logic_error&) {
-    throw InvalidInput(bad);
+// Renders `mesh` (and the overlay) and writes the PNG; with `timings`, one line of stage seconds.
+Image render_and_write(const TriMesh& mesh, const TriMesh* overlay, const RenderOptions& ro, const std::string& output,
+                       bool timings, const char* first_stage, double first_seconds) {
+  Stopwatch watch;
+  const MeshRenderer renderer(mesh, overlay, ro.crease_angle_deg);
+  watch.lap();
+  const Image image = renderer.render(ro);
+  const double render_seconds = watch.lap();
+  const std::string png = encode_png(image);
+  const double encode_seconds = watch.lap();
+  write_file_atomically(output, png);
+  if (timings) {
+    std::printf("stages: %s %.3f s", first_stage, first_seconds);
+    for (const auto& [stage, s] : renderer.stage_seconds()) std::printf(", %s %.3f s", stage.c_str(), s);
+    std::printf(", rays and shading %.3f s, PNG encoding %.3f s, writing %.3f s\n", render_seconds, encode_seconds,
+                watch.lap());
   }
+  return image;
 }
 
 }  // namespace
@@ -36,80 +44,51 @@ std::pair<int, int> parse_size(const std::string& text) {
 void add_render_command(CLI::App& app, int& result) {
   struct Options {
     std::vector<std::string> inputs;
-    std::string output, size, view = "30,20", color, background, overlay, overlay_color, wire_color;
-    bool wireframe = false;
-    double crease = 30.0;
-    int supersample = 0;
-    std::string mode = "relative", base, weights, polygon, coords;
-    bool clamp = false;
+    std::string output, overlay, overlay_color;
+    ImageArgs image;
+    WeightArgs weights;
     std::string sheet;
     int grid = 5;
     bool no_labels = false;
+    bool timings = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("render", "Render a mesh, a blend of a set, or a contact sheet of a set to PNG (headless)");
   cmd->add_option("inputs", opt->inputs, "A mesh file, or a set (.glb from 'compat', or compatible mesh files)")->required();
   cmd->add_option("-o,--output", opt->output, "Output PNG file")->required();
-  cmd->add_option("--size", opt->size, "Image size WxH (default 800x600; a sheet's tile, default 256x256)");
-  cmd->add_option("--view", opt->view, "Camera azimuth,elevation in degrees (y up; 0,0 looks along -z)")->capture_default_str();
-  cmd->add_flag("--wireframe", opt->wireframe, "Draw the triangle edges over the shading");
-  cmd->add_option("--color", opt->color, "Mesh colour R,G,B (0-255) or #rrggbb");
-  cmd->add_option("--background", opt->background, "Background colour R,G,B or #rrggbb (default white)");
-  cmd->add_option("--wire-color", opt->wire_color, "Wireframe colour R,G,B or #rrggbb");
+  add_image_options(*cmd, opt->image, "Image size WxH (default 800x600; a sheet's tile, default 256x256)");
   cmd->add_option("--overlay", opt->overlay, "A second mesh drawn in another colour (e.g. the original over its remesh)");
   cmd->add_option("--overlay-color", opt->overlay_color, "Overlay colour R,G,B or #rrggbb");
-  cmd->add_option("--crease", opt->crease, "Crease angle in degrees: sharper edges shade flat")->capture_default_str();
-  cmd->add_option("--supersample", opt->supersample, "S x S samples per pixel, 1..4; 0: 2 up to one megapixel, else 1")->check(CLI::Range(0, 4))->capture_default_str();
-  cmd->add_option("--mode", opt->mode, "Blend mode for a set: relative, average, mean")
-      ->check(CLI::IsMember({"relative", "average", "mean"}))
-      ->capture_default_str();
-  cmd->add_option("--base", opt->base, "Base object by name (relative mode; default: the first)");
-  auto* w = cmd->add_option("--weights", opt->weights, "Set: weights by position '0.25,0.25,0.5' or by name 'cube=0.25,G=0.5'");
-  auto* p = cmd->add_option("--polygon", opt->polygon, "Set: point X,Y of the regular n-gon morphing space");
-  cmd->add_option("--coords", opt->coords, "Polygon coordinates: wachspress (default), mean-value, discrete-harmonic");
-  cmd->add_flag("--clamp", opt->clamp, "Move a --polygon point outside the space to its nearest boundary point");
+  const std::vector<CLI::Option*> weight_choices = add_weight_options(*cmd, opt->weights);
   auto* s = cmd->add_option("--sheet", opt->sheet, "Contact sheet of a set: polygon (the n-gon space) or pairs (a row per pair)")
                 ->check(CLI::IsMember({"polygon", "pairs"}));
   cmd->add_option("--grid", opt->grid, "Sheet: polygon K x K cells, pairs K steps")->capture_default_str();
   cmd->add_flag("--no-labels", opt->no_labels, "Sheet: no weights printed on the tiles");
-  w->excludes(p);
-  s->excludes(w)->excludes(p);
+  cmd->add_flag("--timings", opt->timings, "Print the seconds of each stage (read, normals, BVH, rays, PNG)");
+  for (auto* w : weight_choices) s->excludes(w);
 
   cmd->callback([opt, &result] {
     std::vector<fs::path> inputs(opt->inputs.begin(), opt->inputs.end());
     if (!opt->overlay.empty()) inputs.push_back(opt->overlay);
+    for (const fs::path& f : opt->weights.files()) inputs.push_back(f);
     refuse_overwriting_inputs(opt->output, inputs);
     const bool sheet = !opt->sheet.empty();
-    RenderOptions ro;
-    if (!opt->size.empty()) std::tie(ro.width, ro.height) = parse_size(opt->size);
-    else if (sheet) ro.width = ro.height = 256;
-    const auto view = parse_point(opt->view, 2, "--view");
-    ro.azimuth_deg = view[0];
-    ro.elevation_deg = view[1];
-    if (!opt->color.empty()) ro.color = parse_color(opt->color);
-    if (!opt->background.empty()) ro.background = parse_color(opt->background);
+    RenderOptions ro = sheet ? render_options(opt->image, 256, 256) : render_options(opt->image, 800, 600);
     if (!opt->overlay_color.empty()) ro.overlay_color = parse_color(opt->overlay_color);
-    if (!opt->wire_color.empty()) ro.wire_color = parse_color(opt->wire_color);
-    ro.wireframe = opt->wireframe;
-    ro.crease_angle_deg = opt->crease;
-    ro.supersample = opt->supersample;
-    (void)fit_camera({}, ro);  // option errors before any file is read
 
     const bool is_set = opt->inputs.size() > 1 || is_gltf(opt->inputs[0]);
-    const bool have_weights = !opt->weights.empty() || !opt->polygon.empty();
-    if (!is_set && (have_weights || sheet))
-      throw InvalidInput("--weights, --polygon and --sheet need a set (a .glb or several compatible meshes)");
-    if (!opt->coords.empty() && opt->polygon.empty() && opt->sheet != "polygon")
-      throw InvalidInput("--coords applies to --polygon and --sheet polygon");
-    if (opt->clamp && opt->polygon.empty()) throw InvalidInput("--clamp applies to --polygon");
+    if (!is_set && (opt->weights.given() || sheet || !opt->weights.masks.empty()))
+      throw InvalidInput("weights, masks and --sheet need a set (a .glb or several compatible meshes)");
     if (sheet && !opt->overlay.empty()) throw InvalidInput("--overlay does not apply to a sheet");
 
+    Stopwatch watch;
     if (!is_set) {
       const TriMesh mesh = load_mesh(opt->inputs[0]);
       TriMesh overlay;
       if (!opt->overlay.empty()) overlay = load_mesh(opt->overlay);
-      const Image image = render(mesh, ro, opt->overlay.empty() ? nullptr : &overlay);
-      write_png(opt->output, image);
+      const double read_seconds = watch.lap();
+      const Image image = render_and_write(mesh, opt->overlay.empty() ? nullptr : &overlay, ro, opt->output, opt->timings,
+                                           "read", read_seconds);
       std::printf("wrote %s (%dx%d, %d faces%s)\n", opt->output.c_str(), image.width, image.height, mesh.num_faces(),
                   opt->overlay.empty() ? "" : (", overlay " + std::to_string(overlay.num_faces()) + " faces").c_str());
       result = kOk;
@@ -117,40 +96,30 @@ void add_render_command(CLI::App& app, int& result) {
     }
 
     const CompatibleSet set = load_set(opt->inputs);
-    const int n = set.num_objects();
-    BlendOptions bo;
-    bo.mode = parse_blend_mode(opt->mode);
-    bo.base = opt->base.empty() ? 0 : set.index_of(opt->base);
+    const BlendOptions bo = blend_options(opt->weights, set);
     if (sheet) {
       SheetOptions so{.tile = ro, .grid = opt->grid, .blend = bo, .labels = !opt->no_labels};
-      if (!opt->coords.empty()) so.coordinates = parse_polygon_coordinates(opt->coords);
+      if (!opt->weights.coords.empty()) {
+        if (opt->sheet != "polygon") throw InvalidInput("--coords applies to --polygon, --polyhedron and --sheet polygon");
+        so.coordinates = parse_polygon_coordinates(opt->weights.coords);
+      }
+      if (opt->weights.clamp) throw InvalidInput("--clamp does not apply to a sheet");
       const Image image = opt->sheet == "polygon" ? polygon_sheet(set, so) : pairs_sheet(set, so);
       write_png(opt->output, image);
-      std::printf("wrote %s (%s sheet of %d objects, %dx%d)\n", opt->output.c_str(), opt->sheet.c_str(), n, image.width,
-                  image.height);
+      std::printf("wrote %s (%s sheet of %d objects, %dx%d)\n", opt->output.c_str(), opt->sheet.c_str(), set.num_objects(),
+                  image.width, image.height);
       result = kOk;
       return;
     }
-    std::vector<double> weights(n, 0.0);
-    if (!opt->weights.empty()) {
-      weights = parse_weights(opt->weights, set.names, bo.mode == BlendMode::relative ? bo.base : -1);
-    } else if (!opt->polygon.empty()) {
-      const auto xy = parse_point(opt->polygon, 2, "--polygon");
-      MorphingSpaceOptions mo{.clamp = opt->clamp};
-      if (!opt->coords.empty()) mo.coordinates = parse_polygon_coordinates(opt->coords);
-      weights = polygon_weights(n, {xy[0], xy[1]}, mo).weights;
-    } else if (bo.mode != BlendMode::mean) {
-      weights[bo.base] = 1.0;  // no weights: the base object
-    }
+    const std::vector<double> weights = resolve_weights(opt->weights, set, bo, true);
     TriMesh overlay;
     if (!opt->overlay.empty()) overlay = load_mesh(opt->overlay);
     const TriMesh mesh = blend(set, weights, bo);
-    const Image image = render(mesh, ro, opt->overlay.empty() ? nullptr : &overlay);
-    write_png(opt->output, image);
-    std::string line = "weights (" + to_string(bo.mode) + "):";
-    for (int i = 0; i < n; ++i) line += " " + set.names[i] + "=" + fmt(weights[i]);
-    std::printf("%s\nwrote %s (%dx%d, %d faces)\n", line.c_str(), opt->output.c_str(), image.width, image.height,
-                mesh.num_faces());
+    const double read_seconds = watch.lap();
+    print_weights(opt->weights, set, bo, weights);
+    const Image image = render_and_write(mesh, opt->overlay.empty() ? nullptr : &overlay, ro, opt->output, opt->timings,
+                                         "read and blend", read_seconds);
+    std::printf("wrote %s (%dx%d, %d faces)\n", opt->output.c_str(), image.width, image.height, mesh.num_faces());
     result = kOk;
   });
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "multimorph/blend/weights.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
 
@@ -58,6 +59,162 @@ CompatibleSet load_set(const std::vector<std::string>& inputs) {
     set.names[i] = name;
   }
   return set;
+}
+
+namespace {
+
+// NAME=FILE pairs of --mask. \throw InvalidInput for another form.
+std::vector<std::pair<std::string, std::string>> mask_files(const WeightArgs& args) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const std::string& m : args.masks) {
+    const size_t eq = m.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
+      throw InvalidInput("--mask expects NAME=FILE, got '" + m + "'");
+    files.push_back({m.substr(0, eq), m.substr(eq + 1)});
+  }
+  return files;
+}
+
+// Values for the entries of a list: N (one per object) or, in relative mode, N-1 (the targets).
+std::vector<double> per_object(const std::vector<double>& values, const CompatibleSet& set, const BlendOptions& bo,
+                               const std::string& what) {
+  const int n = set.num_objects();
+  if (static_cast<int>(values.size()) == n) return values;
+  if (bo.mode == BlendMode::relative && !bo.base_weight_counts && static_cast<int>(values.size()) == n - 1) {
+    std::vector<double> w(n, 0.0);
+    for (int i = 0, j = 0; i < n; ++i)
+      if (i != bo.base) w[i] = values[j++];
+    return w;
+  }
+  throw InvalidInput(what + ": " + std::to_string(values.size()) + " entries for " + std::to_string(n) +
+                     " objects (give one per object" +
+                     (bo.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") + ")");
+}
+
+}  // namespace
+
+bool WeightArgs::given() const {
+  return !weights.empty() || !polygon.empty() || !tetra.empty() || !polyhedron.empty() || !csv.empty();
+}
+
+std::vector<fs::path> WeightArgs::files() const {
+  std::vector<fs::path> out;
+  if (!csv.empty()) out.push_back(csv);
+  for (const auto& [name, file] : mask_files(*this)) out.push_back(file);
+  return out;
+}
+
+std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
+  cmd.add_option("--mode", a.mode, "relative: base + sum w_i (T_i - base); average: sum w_i T_i / sum w_i; mean: weights ignored")
+      ->check(CLI::IsMember({"relative", "average", "mean"}))
+      ->capture_default_str();
+  cmd.add_option("--base", a.base, "Base object by name (relative mode; default: the first)");
+  cmd.add_flag("--base-weight-counts", a.base_weight_counts,
+               "Relative mode: the base's weight counts, weights normalized over all objects");
+  auto* w = cmd.add_option("--weights", a.weights, "Weights by position '0.25,0.25,0.5' or by name 'cube=0.25,G=0.5'");
+  auto* p = cmd.add_option("--polygon", a.polygon, "Point X,Y of the regular n-gon morphing space (object i at 90+360i/n degrees)");
+  auto* t = cmd.add_option("--tetra", a.tetra, "Point X,Y,Z of the tetrahedron morphing space (4 objects; object 0 at (0,0,1))");
+  auto* h = cmd.add_option("--polyhedron", a.polyhedron, "Point X,Y,Z of the regular-solid morphing space (4, 6, 8, 12 or 20 objects)");
+  auto* c = cmd.add_option("--csv", a.csv, "Weights from one record of a CSV table (header line of column names)");
+  cmd.add_option("--coords", a.coords, "Coordinates: wachspress (default), mean-value, discrete-harmonic (2D only)");
+  cmd.add_flag("--clamp", a.clamp, "Move a point outside the morphing space to its nearest boundary point");
+  auto* r = cmd.add_option("--row", a.row, "CSV record, counted from 0 after the header")->check(CLI::NonNegativeNumber);
+  auto* cols = cmd.add_option("--columns", a.columns, "CSV columns, one per object (or per target), '-' for none");
+  cmd.add_flag("--raw", a.raw, "CSV: use the values as they are instead of min/max normalizing each column");
+  cmd.add_option("--mask", a.masks, "NAME=FILE: limit a target to the vertices of a mask file (repeatable)")
+      ->expected(1)
+      ->take_all();
+  const std::vector<CLI::Option*> choices = {w, p, t, h, c};
+  for (auto* x : choices)
+    for (auto* y : choices)
+      if (x != y) x->excludes(y);
+  c->needs(r)->needs(cols);
+  r->needs(c);
+  cols->needs(c);
+  return choices;
+}
+
+BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
+  BlendOptions bo;
+  bo.mode = parse_blend_mode(a.mode);
+  bo.base = a.base.empty() ? 0 : set.index_of(a.base);
+  bo.base_weight_counts = a.base_weight_counts;
+  if (bo.base_weight_counts && bo.mode != BlendMode::relative)
+    throw InvalidInput("--base-weight-counts applies to relative mode only");
+  for (const auto& [name, file] : mask_files(a)) {
+    const int i = set.index_of(name);
+    if (bo.masks.empty()) bo.masks.resize(set.num_objects());
+    if (!bo.masks[i].empty()) throw InvalidInput("--mask: two masks for '" + name + "'");
+    bo.masks[i] = vertex_mask(set.mesh(bo.base), read_mask(file));
+  }
+  return bo;
+}
+
+std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
+                                    bool base_when_none) {
+  const int n = set.num_objects();
+  std::vector<double> weights(n, 0.0);
+  if (!a.coords.empty() && a.polygon.empty() && a.polyhedron.empty())
+    throw InvalidInput("--coords applies to --polygon and --polyhedron");
+  if (a.clamp && a.polygon.empty() && a.tetra.empty() && a.polyhedron.empty())
+    throw InvalidInput("--clamp applies to --polygon, --tetra and --polyhedron");
+  if (!a.weights.empty()) {
+    weights = parse_weights(a.weights, set.names, bo.mode == BlendMode::relative && !bo.base_weight_counts ? bo.base : -1);
+  } else if (!a.polygon.empty()) {
+    const auto xy = parse_point(a.polygon, 2, "--polygon");
+    MorphingSpaceOptions mo{.clamp = a.clamp};
+    if (!a.coords.empty()) mo.coordinates = parse_polygon_coordinates(a.coords);
+    const auto sw = polygon_weights(n, {xy[0], xy[1]}, mo);
+    weights = sw.weights;
+    std::printf("point %s in the %s, %s coordinates", point_text(xy).c_str(),
+                n == 2 ? "segment of 2 objects" : (std::to_string(n) + "-gon").c_str(), to_string(mo.coordinates).c_str());
+    if (sw.clamped) std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y()}).c_str());
+    std::printf("\n");
+  } else if (!a.tetra.empty() || !a.polyhedron.empty()) {
+    const bool tetra = !a.tetra.empty();
+    const auto xyz = parse_point(tetra ? a.tetra : a.polyhedron, 3, tetra ? "--tetra" : "--polyhedron");
+    if (tetra && n != 4)
+      throw InvalidInput("--tetra needs exactly 4 objects, the set has " + std::to_string(n) + " (see --polyhedron)");
+    PolyhedronSpaceOptions po{.clamp = a.clamp};
+    if (!a.coords.empty()) po.coordinates = parse_polyhedron_coordinates(a.coords);
+    const auto sw = polyhedron_weights(n, {xyz[0], xyz[1], xyz[2]}, po);
+    weights = sw.weights;
+    std::printf("point %s in the %s", point_text(xyz).c_str(),
+                n == 4 ? "tetrahedron" : ("regular solid of " + std::to_string(n) + " vertices, " + to_string(po.coordinates) +
+                                          " coordinates").c_str());
+    if (sw.clamped) std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y(), sw.point.z()}).c_str());
+    std::printf("\n");
+  } else if (!a.csv.empty()) {
+    const DataTable table = read_csv(a.csv);
+    std::vector<std::string> columns;
+    std::stringstream s(a.columns);
+    for (std::string col; std::getline(s, col, ',');) columns.push_back(col);
+    const auto values = record_weights(table, a.row, columns, {.normalize = !a.raw});
+    weights = per_object(values, set, bo, "--columns");
+    std::printf("record %d of %s, %s\n", a.row, a.csv.c_str(), a.raw ? "raw values" : "min/max normalized");
+  } else if (bo.mode != BlendMode::mean) {
+    if (!base_when_none)
+      throw InvalidInput("no weights: give --weights, --polygon, --tetra, --polyhedron or --csv (or --mode mean)");
+    weights[bo.base] = 1.0;  // the base object alone
+  }
+  return weights;
+}
+
+void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo, const std::vector<double>& weights) {
+  const int n = set.num_objects();
+  const bool have_weights = a.given();
+  std::string line = "weights (" + to_string(bo.mode);
+  if (bo.mode == BlendMode::relative) line += ", base " + set.names[bo.base];
+  if (bo.base_weight_counts) line += ", base weight counts";
+  line += "):";
+  if (bo.mode == BlendMode::mean && !have_weights) line += " every object 1/" + std::to_string(n);
+  for (int i = 0; i < n && (have_weights || bo.mode != BlendMode::mean); ++i) {
+    line += " " + set.names[i] + "=" + fmt(weights[i]);
+    if (bo.mode == BlendMode::relative && i == bo.base && !bo.base_weight_counts) line += " (base, ignored)";
+  }
+  if (bo.mode == BlendMode::mean && have_weights) line += " (ignored in mean mode)";
+  std::printf("%s\n", line.c_str());
+  for (const auto& [name, file] : mask_files(a)) std::printf("mask %s: %s\n", name.c_str(), file.c_str());
 }
 
 std::string fmt(double x) {

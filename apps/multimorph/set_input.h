@@ -1,9 +1,11 @@
 #pragma once
 // Pieces shared by the commands that read a compatible set and weights (blend, render).
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "multimorph/blend/blend.h"
 #include "multimorph/core/compatible_set.h"
 
 namespace mm::cli {
@@ -17,6 +19,45 @@ bool is_gltf(const std::filesystem::path& p);
 //! One set file, or mesh files that must share one connectivity (names: file stems, made unique).
 //! \throw IoError for a file problem, TopologyError when the meshes are not compatible.
 CompatibleSet load_set(const std::vector<std::string>& inputs);
+
+//! The options that say how a set is blended: mode, base, masks and one way of giving weights
+//! (--weights, --polygon, --tetra, --polyhedron, --csv). blend and render register them with
+//! add_weight_options, so they mean the same in both.
+struct WeightArgs {
+  std::string mode = "relative";
+  std::string base;
+  bool base_weight_counts = false;
+  std::string weights, polygon, tetra, polyhedron, coords;
+  bool clamp = false;
+  std::string csv, columns;
+  int row = -1;
+  bool raw = false;
+  std::vector<std::string> masks;  //!< NAME=FILE
+
+  //! Whether one of the ways of giving weights was used.
+  [[nodiscard]] bool given() const;
+  //! The files these options read (the CSV table, the mask files): outputs must not overwrite them.
+  [[nodiscard]] std::vector<std::filesystem::path> files() const;
+};
+
+//! Registers the WeightArgs options on `cmd`, the weight choices mutually exclusive.
+//! Returns the options that give weights (for a command's own excludes()).
+std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& args);
+
+//! Mode, base, base-weight-counts and masks (mask files read) for `set`.
+//! \throw InvalidInput for an unknown base, a mask option that is not NAME=FILE, two masks for one
+//! object, --base-weight-counts outside relative mode; IoError for a mask file.
+BlendOptions blend_options(const WeightArgs& args, const CompatibleSet& set);
+
+//! #N weights from the weight options; a point of a morphing space or a CSV record is reported
+//! with one line on stdout. With none given: the base object alone when `base_when_none`, else an
+//! error (mean mode needs none). \throw InvalidInput for bad values or options that do not apply.
+std::vector<double> resolve_weights(const WeightArgs& args, const CompatibleSet& set, const BlendOptions& blend,
+                                    bool base_when_none);
+
+//! Prints "weights (MODE, base NAME): a=... b=..." and one line per mask on stdout.
+void print_weights(const WeightArgs& args, const CompatibleSet& set, const BlendOptions& blend,
+                   const std::vector<double>& weights);
 
 //! %.6g
 std::string fmt(double x);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/io/atomic_file.h"
@@ -12,14 +13,68 @@
 
 namespace mm::detail {
 
-void write_gltf(const std::filesystem::path& path, const TriMesh& mesh, bool binary) {
-  if (mesh.positions.empty() || mesh.triangles.empty()) {
+namespace {
+
+// The mesh glTF stores when it has normals: vertex v keeps its number with the normal of its
+// first corner; each other normal met at v gets a copy of v, appended. `normal_of` is filled
+// with the normal index of every vertex written.
+TriMesh split_by_normal(const TriMesh& mesh, const IndexedNormals& normals, std::vector<int>& normal_of) {
+  TriMesh split = mesh;
+  normal_of.assign(mesh.positions.size(), -1);
+  std::vector<int> next_copy(mesh.positions.size(), -1);
+  for (std::size_t c = 0; c < normals.corner.size(); ++c) {
+    int& corner = split.triangles[c / 3][c % 3];
+    const int n = normals.corner[c];
+    int w = corner;
+    while (normal_of[w] != -1 && normal_of[w] != n) {
+      if (next_copy[w] == -1) {
+        next_copy[w] = split.num_vertices();
+        split.positions.push_back(mesh.positions[corner]);
+        normal_of.push_back(-1);
+        next_copy.push_back(-1);
+      }
+      w = next_copy[w];
+    }
+    normal_of[w] = n;
+    corner = w;
+  }
+  for (int& n : normal_of)
+    if (n == -1) n = 0;  // an unused vertex: any unit normal will do
+  return split;
+}
+
+// `bytes` bytes of buffer 0 from `offset`.
+tinygltf::BufferView buffer_view(std::size_t offset, std::size_t bytes, int target) {
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = offset;
+  view.byteLength = bytes;
+  view.target = target;
+  return view;
+}
+
+tinygltf::Accessor accessor(int view, int component_type, int type, std::size_t count) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.componentType = component_type;
+  a.type = type;
+  a.count = count;
+  return a;
+}
+
+}  // namespace
+
+void write_gltf(const std::filesystem::path& path, const TriMesh& input, bool binary, const IndexedNormals* normals) {
+  if (input.positions.empty() || input.triangles.empty()) {
     throw IoError(path.string() + ": glTF cannot hold an empty mesh (accessor counts must be at least 1)");
   }
+  std::vector<int> normal_of;
+  const TriMesh split = normals != nullptr ? split_by_normal(input, *normals, normal_of) : TriMesh{};
+  const TriMesh& mesh = normals != nullptr ? split : input;
   const std::size_t nv = mesh.positions.size();
   const std::size_t ni = 3 * mesh.triangles.size();
 
-  // Positions first (12 bytes each keeps the indices 4-aligned), then indices.
+  // Positions first (12 bytes each keeps the indices 4-aligned), normals, then indices.
   std::vector<float> xyz(3 * nv);
   std::vector<double> lo(3, std::numeric_limits<double>::infinity());
   std::vector<double> hi(3, -std::numeric_limits<double>::infinity());
@@ -34,7 +89,11 @@ void write_gltf(const std::filesystem::path& path, const TriMesh& mesh, bool bin
       hi[k] = std::max(hi[k], static_cast<double>(x));
     }
   }
+  std::vector<float> nxyz(normals != nullptr ? 3 * nv : 0);
+  for (std::size_t v = 0; v < nxyz.size() / 3; ++v)
+    for (int k = 0; k < 3; ++k) nxyz[3 * v + k] = static_cast<float>(normals->normals[normal_of[v]][k]);
   const std::size_t position_bytes = xyz.size() * sizeof(float);
+  const std::size_t normal_bytes = nxyz.size() * sizeof(float);
   const std::size_t index_bytes = ni * sizeof(std::uint32_t);
 
   tinygltf::Model model;
@@ -42,43 +101,30 @@ void write_gltf(const std::filesystem::path& path, const TriMesh& mesh, bool bin
   model.asset.generator = "multimorph";
 
   tinygltf::Buffer buffer;
-  buffer.data.resize(position_bytes + index_bytes);
+  buffer.data.resize(position_bytes + normal_bytes + index_bytes);
   std::memcpy(buffer.data.data(), xyz.data(), position_bytes);
-  std::uint32_t* indices = reinterpret_cast<std::uint32_t*>(buffer.data.data() + position_bytes);
+  if (normal_bytes > 0) std::memcpy(buffer.data.data() + position_bytes, nxyz.data(), normal_bytes);
+  std::uint32_t* indices = reinterpret_cast<std::uint32_t*>(buffer.data.data() + position_bytes + normal_bytes);
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<std::uint32_t>(mesh.triangles[f][k]);
   }
   model.buffers.push_back(std::move(buffer));
 
-  tinygltf::BufferView positions_view;
-  positions_view.buffer = 0;
-  positions_view.byteOffset = 0;
-  positions_view.byteLength = position_bytes;
-  positions_view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
-  tinygltf::BufferView indices_view;
-  indices_view.buffer = 0;
-  indices_view.byteOffset = position_bytes;
-  indices_view.byteLength = index_bytes;
-  indices_view.target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
-  model.bufferViews = {positions_view, indices_view};
-
-  tinygltf::Accessor positions;
-  positions.bufferView = 0;
-  positions.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  positions.type = TINYGLTF_TYPE_VEC3;
-  positions.count = nv;
+  model.bufferViews = {buffer_view(0, position_bytes, TINYGLTF_TARGET_ARRAY_BUFFER),
+                       buffer_view(position_bytes + normal_bytes, index_bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER)};
+  tinygltf::Accessor positions = accessor(0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
   positions.minValues = lo;
   positions.maxValues = hi;
-  tinygltf::Accessor index_accessor;
-  index_accessor.bufferView = 1;
-  index_accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-  index_accessor.type = TINYGLTF_TYPE_SCALAR;
-  index_accessor.count = ni;
-  model.accessors = {positions, index_accessor};
+  model.accessors = {positions, accessor(1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, ni)};
 
   tinygltf::Primitive primitive;
   primitive.attributes["POSITION"] = 0;
   primitive.indices = 1;
+  if (normal_bytes > 0) {
+    model.bufferViews.push_back(buffer_view(position_bytes, normal_bytes, TINYGLTF_TARGET_ARRAY_BUFFER));
+    model.accessors.push_back(accessor(2, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv));
+    primitive.attributes["NORMAL"] = 2;
+  }
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
   tinygltf::Mesh gltf_mesh;
   gltf_mesh.name = path.stem().string();

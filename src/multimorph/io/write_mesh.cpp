@@ -7,8 +7,11 @@
 #include <cctype>
 #include <charconv>
 #include <cstring>
+#include <optional>
+#include <unordered_map>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/detail/writers.h"
 
@@ -34,6 +37,12 @@ class Out {
     const auto r = std::to_chars(tmp, tmp + sizeof tmp, x);
     buffer_.append(tmp, r.ptr);
     return *this;
+  }
+  //! "x y z"
+  Out& numbers(const Vec3& x) {
+    number(x.x()) << ' ';
+    number(x.y()) << ' ';
+    return number(x.z());
   }
   Out& integer(long long x) {
     char tmp[24];
@@ -65,36 +74,62 @@ class Out {
   std::string buffer_;
 };
 
-void write_obj(AtomicFile& file, const TriMesh& mesh) {
+// core/normals.h gives unit normals, or zero / NaN where there is none.
+bool has_direction(const Vec3& n) { return n.allFinite() && n.squaredNorm() > 0.5; }
+
+// Per-vertex normals for PLY and OFF (empty when not asked for).
+std::vector<Vec3> file_vertex_normals(const TriMesh& mesh, const WriteOptions& options) {
+  if (!options.crease_angle_deg) return {};
+  std::vector<Vec3> normals = vertex_normals(mesh);
+  for (Vec3& n : normals)
+    if (!has_direction(n)) n = Vec3::UnitZ();
+  return normals;
+}
+
+void write_obj(AtomicFile& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
   Out out(file);
   out << "# multimorph: " << std::to_string(mesh.num_vertices()) << " vertices, "
       << std::to_string(mesh.num_faces()) << " triangles\n";
   for (const Vec3& x : mesh.positions) {
     out << "v ";
-    out.number(x.x()) << ' ';
-    out.number(x.y()) << ' ';
-    out.number(x.z()) << '\n';
+    out.numbers(x) << '\n';
     out.spill();
   }
-  for (const Tri& t : mesh.triangles) {
-    out << "f ";
-    out.integer(t[0] + 1) << ' ';
-    out.integer(t[1] + 1) << ' ';
-    out.integer(t[2] + 1) << '\n';
+  if (normals != nullptr) {
+    for (const Vec3& n : normals->normals) {
+      out << "vn ";
+      out.numbers(n) << '\n';
+      out.spill();
+    }
+  }
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    out << "f";
+    for (int k = 0; k < 3; ++k) {
+      out << ' ';
+      out.integer(mesh.triangles[f][k] + 1);
+      if (normals != nullptr) {
+        out << "//";
+        out.integer(normals->corner[3 * f + k] + 1);
+      }
+    }
+    out << '\n';
     out.spill();
   }
   out.finish();
 }
 
-void write_off(AtomicFile& file, const TriMesh& mesh) {
+void write_off(AtomicFile& file, const TriMesh& mesh, const std::vector<Vec3>& normals) {
   Out out(file);
-  out << "OFF\n# multimorph\n";
+  out << (normals.empty() ? "OFF" : "NOFF") << "\n# multimorph\n";
   out.integer(mesh.num_vertices()) << ' ';
   out.integer(mesh.num_faces()) << " 0\n";
-  for (const Vec3& x : mesh.positions) {
-    out.number(x.x()) << ' ';
-    out.number(x.y()) << ' ';
-    out.number(x.z()) << '\n';
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    out.numbers(mesh.positions[v]);
+    if (!normals.empty()) {
+      out << ' ';
+      out.numbers(normals[v]);
+    }
+    out << '\n';
     out.spill();
   }
   for (const Tri& t : mesh.triangles) {
@@ -107,21 +142,25 @@ void write_off(AtomicFile& file, const TriMesh& mesh) {
   out.finish();
 }
 
-void write_ply(AtomicFile& file, const TriMesh& mesh, bool ascii) {
+void write_ply(AtomicFile& file, const TriMesh& mesh, bool ascii, const std::vector<Vec3>& normals) {
   Out out(file);
   out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\ncomment multimorph\n";
   out << "element vertex " << std::to_string(mesh.num_vertices()) << '\n';
   out << "property double x\nproperty double y\nproperty double z\n";
+  if (!normals.empty()) out << "property double nx\nproperty double ny\nproperty double nz\n";
   out << "element face " << std::to_string(mesh.num_faces()) << '\n';
   out << "property list uchar int vertex_indices\nend_header\n";
-  for (const Vec3& x : mesh.positions) {
-    if (ascii) {
-      out.number(x.x()) << ' ';
-      out.number(x.y()) << ' ';
-      out.number(x.z()) << '\n';
-    } else {
-      out.raw(x.x()).raw(x.y()).raw(x.z());
+  const auto vec = [&](const Vec3& x) {
+    if (ascii) out.numbers(x);
+    else out.raw(x.x()).raw(x.y()).raw(x.z());
+  };
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    vec(mesh.positions[v]);
+    if (!normals.empty()) {
+      if (ascii) out << ' ';
+      vec(normals[v]);
     }
+    if (ascii) out << '\n';
     out.spill();
   }
   for (const Tri& t : mesh.triangles) {
@@ -145,14 +184,10 @@ void write_stl(AtomicFile& file, const TriMesh& mesh) {
   std::memcpy(header.data(), kTitle.data(), kTitle.size());
   out << std::string_view(header.data(), header.size());
   out.raw(static_cast<std::uint32_t>(mesh.num_faces()));
-  for (const Tri& t : mesh.triangles) {
-    const Vec3& a = mesh.positions[t[0]];
-    const Vec3& b = mesh.positions[t[1]];
-    const Vec3& c = mesh.positions[t[2]];
-    Vec3 n = (b - a).cross(c - a);
-    const double length = n.norm();
-    n = length > 0 ? Vec3(n / length) : Vec3::Zero();
-    for (const Vec3* x : std::array<const Vec3*, 4>{&n, &a, &b, &c}) {
+  const std::vector<Vec3> normals = face_normals(mesh);  // zero for a degenerate face, as STL allows
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Tri& t = mesh.triangles[f];
+    for (const Vec3* x : {&normals[f], &mesh.positions[t[0]], &mesh.positions[t[1]], &mesh.positions[t[2]]}) {
       out.raw(static_cast<float>(x->x())).raw(static_cast<float>(x->y())).raw(static_cast<float>(x->z()));
     }
     out.raw(std::uint16_t{0});
@@ -161,26 +196,43 @@ void write_stl(AtomicFile& file, const TriMesh& mesh) {
   out.finish();
 }
 
-void write_wrl(AtomicFile& file, const TriMesh& mesh) {
+// Points or vectors of an MFVec3f, one a line.
+void write_vrml_vectors(Out& out, const std::vector<Vec3>& vectors) {
+  for (const Vec3& x : vectors) {
+    out << "        ";
+    out.numbers(x) << ",\n";
+    out.spill();
+  }
+}
+
+// Three indices a face, index(f, k) for corner k of face f, each face ended by -1.
+template <class Index>
+void write_vrml_faces(Out& out, std::size_t faces, const Index& index) {
+  for (std::size_t f = 0; f < faces; ++f) {
+    out << "      ";
+    out.integer(index(f, 0)) << ", ";
+    out.integer(index(f, 1)) << ", ";
+    out.integer(index(f, 2)) << ", -1,\n";
+    out.spill();
+  }
+}
+
+void write_wrl(AtomicFile& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
   Out out(file);
   out << "#VRML V2.0 utf8\n# multimorph\n";
   out << "Shape {\n  geometry IndexedFaceSet {\n    coord Coordinate {\n      point [\n";
-  for (const Vec3& x : mesh.positions) {
-    out << "        ";
-    out.number(x.x()) << ' ';
-    out.number(x.y()) << ' ';
-    out.number(x.z()) << ",\n";
-    out.spill();
-  }
+  write_vrml_vectors(out, mesh.positions);
   out << "      ]\n    }\n    coordIndex [\n";
-  for (const Tri& t : mesh.triangles) {
-    out << "      ";
-    out.integer(t[0]) << ", ";
-    out.integer(t[1]) << ", ";
-    out.integer(t[2]) << ", -1,\n";
-    out.spill();
+  write_vrml_faces(out, mesh.triangles.size(), [&](std::size_t f, int k) { return mesh.triangles[f][k]; });
+  out << "    ]\n";
+  if (normals != nullptr) {
+    out << "    normal Normal {\n      vector [\n";
+    write_vrml_vectors(out, normals->normals);
+    out << "      ]\n    }\n    normalIndex [\n";
+    write_vrml_faces(out, mesh.triangles.size(), [&](std::size_t f, int k) { return normals->corner[3 * f + k]; });
+    out << "    ]\n    normalPerVertex TRUE\n";
   }
-  out << "    ]\n    solid TRUE\n    ccw TRUE\n  }\n}\n";
+  out << "    solid TRUE\n    ccw TRUE\n  }\n}\n";
   out.finish();
 }
 
@@ -191,6 +243,40 @@ std::string format_list() {
 }
 
 }  // namespace
+
+namespace detail {
+
+IndexedNormals indexed_corner_normals(const TriMesh& mesh, double crease_angle_deg) {
+  const CornerNormalGroups groups = corner_normal_groups(mesh, crease_angle_deg);
+  std::vector<Vec3> smooth;  // computed only when a group has no normal of its own
+  // Equal normals hash alike (std::hash<double> gives 0.0 and -0.0 one hash).
+  const auto hash = [](const std::array<double, 3>& x) {
+    const std::hash<double> h;
+    return (h(x[0]) * 0x9E3779B97F4A7C15ull ^ h(x[1])) * 0x9E3779B97F4A7C15ull ^ h(x[2]);
+  };
+  std::unordered_map<std::array<double, 3>, int, decltype(hash)> index_of(groups.normals.size(), hash);
+  std::vector<int> index_of_group(groups.normals.size(), -1);
+  IndexedNormals out;
+  out.corner.resize(groups.corner_group.size());
+  for (std::size_t c = 0; c < out.corner.size(); ++c) {
+    int& index = index_of_group[groups.corner_group[c]];
+    if (index == -1) {
+      Vec3 n = groups.normals[groups.corner_group[c]];
+      if (!has_direction(n)) {
+        if (smooth.empty()) smooth = vertex_normals(mesh);
+        n = smooth[mesh.triangles[c / 3][c % 3]];
+        if (!has_direction(n)) n = Vec3::UnitZ();
+      }
+      const auto [at, added] = index_of.try_emplace({n.x(), n.y(), n.z()}, static_cast<int>(out.normals.size()));
+      if (added) out.normals.push_back(n);
+      index = at->second;
+    }
+    out.corner[c] = index;
+  }
+  return out;
+}
+
+}  // namespace detail
 
 std::vector<std::string> writable_formats() { return {"glb", "gltf", "obj", "off", "ply", "stl", "wrl"}; }
 
@@ -215,13 +301,22 @@ void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const Wr
       }
     }
   }
-  if (format == "gltf" || format == "glb") return detail::write_gltf(path, mesh, format == "glb");
+  if (options.crease_angle_deg && !(*options.crease_angle_deg >= 0.0 && *options.crease_angle_deg <= 180.0)) {
+    throw InvalidInput("write_mesh " + path.string() + ": crease angle " + std::to_string(*options.crease_angle_deg) +
+                       " is not in [0, 180] degrees");
+  }
+  std::optional<detail::IndexedNormals> corner;
+  if (options.crease_angle_deg && (format == "gltf" || format == "glb" || format == "obj" || format == "wrl")) {
+    corner = detail::indexed_corner_normals(mesh, *options.crease_angle_deg);
+  }
+  const detail::IndexedNormals* normals = corner ? &*corner : nullptr;
+  if (format == "gltf" || format == "glb") return detail::write_gltf(path, mesh, format == "glb", normals);
   AtomicFile file(path);
-  if (format == "obj") return write_obj(file, mesh);
-  if (format == "off") return write_off(file, mesh);
-  if (format == "ply") return write_ply(file, mesh, options.ascii);
+  if (format == "obj") return write_obj(file, mesh, normals);
+  if (format == "off") return write_off(file, mesh, file_vertex_normals(mesh, options));
+  if (format == "ply") return write_ply(file, mesh, options.ascii, file_vertex_normals(mesh, options));
   if (format == "stl") return write_stl(file, mesh);
-  write_wrl(file, mesh);
+  write_wrl(file, mesh, normals);
 }
 
 }  // namespace mm

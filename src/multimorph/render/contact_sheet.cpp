@@ -11,14 +11,19 @@
 namespace mm {
 namespace {
 
-BoundingBox union_box(const CompatibleSet& set) {
-  BoundingBox box = bounding_box(set.mesh(0));
-  for (int i = 1; i < set.num_objects(); ++i) {
-    const BoundingBox b = bounding_box(set.mesh(i));
-    box.min = box.min.cwiseMin(b.min);
-    box.max = box.max.cwiseMax(b.max);
+
+// Lines of text at the top left of a tile, in the font size that suits the tile.
+void draw_label(Image& tile, const std::vector<std::string>& lines, Color color) {
+  const int scale = tile.width >= 400 ? 2 : 1;
+  int y = 3 * scale;
+  for (const std::string& line : lines) {
+    draw_text(tile, 3 * scale, y, line, color, scale);
+    y += glyph_height(scale) + 2 * scale;
   }
-  return box;
+}
+
+BoundingBox union_box(const BoundingBox& a, const BoundingBox& b) {
+  return {a.min.cwiseMin(b.min), a.max.cwiseMax(b.max)};
 }
 
 // Renders tiles one after another (each tile's pixels are parallel inside render()).
@@ -28,7 +33,9 @@ class TileRenderer {
       : set_(set), options_(o), blender_(set, {.blend = o.blend}) {
     if (set.num_objects() < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
     tile_ = o.tile;
-    tile_.frame = union_box(set);
+    BoundingBox box = bounding_box(set.mesh(0));
+    for (int i = 1; i < set.num_objects(); ++i) box = union_box(box, bounding_box(set.mesh(i)));
+    tile_.frame = box;
   }
   [[nodiscard]] int tile_width() const { return tile_.width; }
   [[nodiscard]] int tile_height() const { return tile_.height; }
@@ -37,15 +44,14 @@ class TileRenderer {
     blender_.set_weights(weights);
     Image tile = MeshRenderer(blender_.mesh(), nullptr, tile_.crease_angle_deg).render(tile_);
     if (options_.labels) {  // drawn on the tile, so a long label is clipped to it
-      const int scale = tile_.width >= 400 ? 2 : 1;
-      int y = 3 * scale;
+      std::vector<std::string> lines;
       for (int i = 0; i < set_.num_objects(); ++i) {
         if (std::abs(weights[i]) < 0.005) continue;
         char value[32];
         std::snprintf(value, sizeof value, " %.2f", weights[i]);
-        draw_text(tile, 3 * scale, y, set_.names[i].substr(0, 12) + value, options_.label_color, scale);
-        y += glyph_height(scale) + 2 * scale;
+        lines.push_back(set_.names[i].substr(0, 12) + value);
       }
+      draw_label(tile, lines, options_.label_color);
     }
     blit(sheet, tile, column * tile_.width, row * tile_.height);
   }
@@ -122,6 +128,28 @@ Image polygon_sheet(const CompatibleSet& set, const SheetOptions& o) {
       }
       tiles.draw(sheet, c, r, w);
     }
+  return sheet;
+}
+
+Image labelled_sheet(const std::vector<std::vector<LabelledTile>>& rows, const SheetOptions& o) {
+  if (rows.empty()) throw InvalidInput("a labelled sheet needs at least one row");
+  size_t columns = 0;
+  for (const auto& row : rows) {
+    if (row.empty()) throw InvalidInput("a labelled sheet has an empty row");
+    columns = std::max(columns, row.size());
+  }
+  Image sheet(static_cast<int>(columns) * o.tile.width, static_cast<int>(rows.size()) * o.tile.height, o.tile.background);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    RenderOptions tile = o.tile;
+    BoundingBox box = bounding_box(rows[r][0].mesh);
+    for (const LabelledTile& t : rows[r]) box = union_box(box, bounding_box(t.mesh));
+    tile.frame = box;
+    for (size_t c = 0; c < rows[r].size(); ++c) {
+      Image image = MeshRenderer(rows[r][c].mesh, nullptr, tile.crease_angle_deg).render(tile);
+      if (o.labels) draw_label(image, rows[r][c].label, o.label_color);
+      blit(sheet, image, static_cast<int>(c) * tile.width, static_cast<int>(r) * tile.height);
+    }
+  }
   return sheet;
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 //! Contact sheets of a compatible set: many blends in one picture, each tile labelled with its
 //! weights. All tiles share one camera framing (the set's union bounding box), so sizes compare.
+#include <string>
+#include <vector>
+
 #include "multimorph/blend/blend.h"
 #include "multimorph/blend/weights.h"
 #include "multimorph/core/compatible_set.h"
@@ -31,5 +34,19 @@ struct SheetOptions {
 //! Image: K·tile.width × (n(n−1)/2)·tile.height.
 //! \throw InvalidInput for fewer than 2 objects, K < 2, options as render.
 [[nodiscard]] Image pairs_sheet(const CompatibleSet& set, const SheetOptions& options = {});
+
+//! One tile of a labelled sheet: a mesh and the lines printed on it (top left).
+struct LabelledTile {
+  TriMesh mesh;
+  std::vector<std::string> label;
+};
+
+//! Rows of labelled tiles, e.g. an original and its remeshes with their errors. Each row is framed
+//! by the box of its own tiles (one scale per row, so tiles of one row compare); a row shorter
+//! than the longest leaves background. options.tile is the tile, options.label_color the text
+//! (options.labels false: none); grid, blend and coordinates are not used.
+//! Image: (longest row) · tile.width × rows · tile.height.
+//! \throw InvalidInput for no rows or an empty one, options as render; TopologyError as render.
+[[nodiscard]] Image labelled_sheet(const std::vector<std::vector<LabelledTile>>& rows, const SheetOptions& options = {});
 
 }  // namespace mm

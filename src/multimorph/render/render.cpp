@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -15,6 +16,7 @@
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
+#include "multimorph/core/stopwatch.h"
 
 namespace mm {
 
@@ -54,40 +56,42 @@ Camera fit_camera(const BoundingBox& box, const RenderOptions& o) {
 namespace {
 
 struct Layer {
-  std::vector<float> vertices;   // 3V (+1 padding float that Embree's SSE loads may touch)
-  std::vector<unsigned> indices; // 3F
-  std::vector<float> normals;    // 9F: corner normals, corner 3f+k
-  std::vector<float> heights;    // 3F: distance of corner k to the opposite edge (wireframe)
+  std::vector<float> vertices;    // 3V (+1 padding float that Embree's SSE loads may touch)
+  std::vector<unsigned> indices;  // 3F
+  std::vector<float> normals;     // 3G: corner-normal groups (core/normals.h)
+  std::vector<int> corner_group;  // 3F: group of corner 3f+k
 };
 
 Layer make_layer(const TriMesh& mesh, double crease_deg, const char* what) {
   if (mesh.empty()) throw TopologyError(std::string(what) + " has no triangles");
   const int nv = mesh.num_vertices();
+  const size_t nf = mesh.triangles.size();
   Layer l;
   l.vertices.resize(3 * static_cast<size_t>(nv) + 1, 0.0f);
-  for (int i = 0; i < nv; ++i) {
-    const Vec3& p = mesh.positions[i];
-    if (!p.allFinite()) throw TopologyError(std::string(what) + ": vertex " + std::to_string(i) + " is not finite");
-    for (int c = 0; c < 3; ++c) l.vertices[3 * i + c] = static_cast<float>(p[c]);
-  }
-  const size_t nf = mesh.triangles.size();
   l.indices.resize(3 * nf);
-  l.heights.resize(3 * nf);
-  for (size_t f = 0; f < nf; ++f) {
-    const Tri& t = mesh.triangles[f];
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] < 0 || t[k] >= nv) throw TopologyError(std::string(what) + ": triangle " + std::to_string(f) + " has an index out of range");
-      l.indices[3 * f + k] = static_cast<unsigned>(t[k]);
+  std::atomic<bool> finite = true, in_range = true;
+  tbb::parallel_for(tbb::blocked_range<int>(0, nv, 8192), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i != r.end(); ++i) {
+      const Vec3& p = mesh.positions[i];
+      if (!p.allFinite()) finite = false;
+      for (int c = 0; c < 3; ++c) l.vertices[3 * i + c] = static_cast<float>(p[c]);
     }
-    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    const double twice_area = (b - a).cross(c - a).norm();
-    const double e[3] = {(c - b).norm(), (a - c).norm(), (b - a).norm()};  // edge opposite corner k
-    for (int k = 0; k < 3; ++k) l.heights[3 * f + k] = e[k] > 0.0 ? static_cast<float>(twice_area / e[k]) : 0.0f;
-  }
-  const std::vector<Vec3> n = corner_normals(mesh, crease_deg);
-  l.normals.resize(3 * n.size());
-  for (size_t i = 0; i < n.size(); ++i)
-    for (int c = 0; c < 3; ++c) l.normals[3 * i + c] = static_cast<float>(n[i][c]);
+  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t f = r.begin(); f != r.end(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[f][k];
+        if (v < 0 || v >= nv) in_range = false;
+        l.indices[3 * f + k] = static_cast<unsigned>(v);
+      }
+  });
+  if (!finite) throw TopologyError(std::string(what) + " has a vertex that is not finite");
+  if (!in_range) throw TopologyError(std::string(what) + " has a triangle index out of range");
+  CornerNormalGroups groups = corner_normal_groups(mesh, crease_deg);
+  l.corner_group = std::move(groups.corner_group);
+  l.normals.resize(3 * groups.normals.size());
+  for (size_t i = 0; i < groups.normals.size(); ++i)
+    for (int c = 0; c < 3; ++c) l.normals[3 * i + c] = static_cast<float>(groups.normals[i][c]);
   return l;
 }
 
@@ -98,6 +102,7 @@ struct MeshRenderer::Impl {
   RTCScene scene = nullptr;
   std::vector<Layer> layers;  // index = Embree geometry id: 0 the mesh, 1 the overlay
   BoundingBox box;
+  std::vector<std::pair<std::string, double>> stage_seconds;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -106,6 +111,7 @@ struct MeshRenderer::Impl {
 
 MeshRenderer::MeshRenderer(const TriMesh& mesh, const TriMesh* overlay, double crease_angle_deg)
     : impl_(std::make_unique<Impl>()) {
+  Stopwatch watch;
   impl_->layers.push_back(make_layer(mesh, crease_angle_deg, "the mesh to render"));
   impl_->box = bounding_box(mesh);
   if (overlay) {
@@ -114,10 +120,14 @@ MeshRenderer::MeshRenderer(const TriMesh& mesh, const TriMesh* overlay, double c
     impl_->box.min = impl_->box.min.cwiseMin(b.min);
     impl_->box.max = impl_->box.max.cwiseMax(b.max);
   }
+  impl_->stage_seconds.push_back({"corner normals", watch.lap()});
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw SolverError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  // A renderer casts a few million rays at most: Embree's fast (Morton) build beats the default
+  // one there (1M triangles: about 0.2 s instead of 0.6 s, rays barely slower).
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_LOW);
   for (size_t id = 0; id < impl_->layers.size(); ++id) {
     Layer& l = impl_->layers[id];
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -125,12 +135,14 @@ MeshRenderer::MeshRenderer(const TriMesh& mesh, const TriMesh* overlay, double c
                                (l.vertices.size() - 1) / 3);
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, l.indices.data(), 0, 3 * sizeof(unsigned),
                                l.indices.size() / 3);
+    rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(id));
     rtcReleaseGeometry(g);
   }
   rtcCommitScene(impl_->scene);
   if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE) throw SolverError("Embree could not build the scene");
+  impl_->stage_seconds.push_back({"ray-tracing structure", watch.lap()});
 }
 
 MeshRenderer::~MeshRenderer() = default;
@@ -138,6 +150,7 @@ MeshRenderer::MeshRenderer(MeshRenderer&&) noexcept = default;
 MeshRenderer& MeshRenderer::operator=(MeshRenderer&&) noexcept = default;
 
 BoundingBox MeshRenderer::bounds() const { return impl_->box; }
+const std::vector<std::pair<std::string, double>>& MeshRenderer::stage_seconds() const { return impl_->stage_seconds; }
 
 Image MeshRenderer::render(const RenderOptions& o) const {
   if (o.supersample < 0 || o.supersample > 4) throw InvalidInput("supersample must be in 0..4");
@@ -168,7 +181,7 @@ Image MeshRenderer::render(const RenderOptions& o) const {
     const size_t f = prim;
     const float b[3] = {1.0f - u - v, u, v};
     Eigen::Vector3f n = Eigen::Vector3f::Zero();
-    for (int k = 0; k < 3; ++k) n += b[k] * Eigen::Map<const Eigen::Vector3f>(&l.normals[9 * f + 3 * k]);
+    for (int k = 0; k < 3; ++k) n += b[k] * Eigen::Map<const Eigen::Vector3f>(&l.normals[3 * l.corner_group[3 * f + k]]);
     if (n.squaredNorm() < 1e-20f) n = ng;
     n.normalize();
     const Eigen::Vector3f view = -d.normalized();
@@ -178,8 +191,15 @@ Image MeshRenderer::render(const RenderOptions& o) const {
     Eigen::Vector3f c = albedo[std::min<unsigned>(geom, 1)] * (0.22f + 0.78f * diffuse) + Eigen::Vector3f::Constant(0.18f * spec);
     if (o.wireframe) {
       const float px = t * inv_f;  // world size of one pixel at this depth
+      // Distance to the nearest edge: b_k times the height over the edge opposite corner k.
+      Eigen::Vector3f p[3];
+      for (int k = 0; k < 3; ++k) p[k] = Eigen::Map<const Eigen::Vector3f>(&l.vertices[3 * l.indices[3 * f + k]]);
+      const float twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
       float dist = std::numeric_limits<float>::infinity();
-      for (int k = 0; k < 3; ++k) dist = std::min(dist, b[k] * l.heights[3 * f + k]);
+      for (int k = 0; k < 3; ++k) {
+        const float edge = (p[(k + 2) % 3] - p[(k + 1) % 3]).norm();
+        if (edge > 0.0f) dist = std::min(dist, b[k] * twice_area / edge);
+      }
       if (dist <= half_wire * px) c = wire;
     }
     return c;

@@ -14,6 +14,9 @@
 //! same input gives the same bytes on every run and any thread count.
 #include <memory>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "multimorph/core/tri_mesh.h"
 #include "multimorph/render/image.h"
@@ -71,6 +74,8 @@ class MeshRenderer {
 
   //! Bounding box of the mesh and the overlay together.
   [[nodiscard]] BoundingBox bounds() const;
+  //! Wall-clock seconds of the construction's stages ("corner normals", "ray-tracing structure").
+  [[nodiscard]] const std::vector<std::pair<std::string, double>>& stage_seconds() const;
   //! \throw InvalidInput as fit_camera, or for supersample outside 0..4. options.crease_angle_deg
   //! is ignored here (it was fixed at construction).
   [[nodiscard]] Image render(const RenderOptions& options) const;
