@@ -53,8 +53,8 @@ TEST(Align, RotatedCopyGetsTheSameAlignedMap) {
   std::vector<Vec3> other = b.directions;
   const Mat3 q = Eigen::AngleAxisd(1.1, Vec3(0, 1, 1).normalized()).toRotationMatrix();
   for (Vec3& d : other) d = q * d;
-  const auto a0 = align_to_shape(b.mesh, b.directions);
-  const auto a1 = align_to_shape(turned, other);
+  const auto a0 = align_to_shape(b.mesh, b.directions, AlignFrame::Principal);
+  const auto a1 = align_to_shape(turned, other, AlignFrame::Principal);
   double worst = 0;
   for (size_t v = 0; v < a0.size(); ++v) worst = std::max(worst, (a0[v] - a1[v]).norm());
   EXPECT_LT(worst, 1e-9);

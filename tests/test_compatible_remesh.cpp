@@ -19,6 +19,7 @@ TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
   CompatOptions options;
   options.grid = "ico:4";
   options.measure = false;
+  options.align = AlignMode::Principal;  // arbitrary orientations: the principal frame
   const CompatibleSet set = remesh_compatible({pin, turned}, {"pin", "turned"}, options);
   ASSERT_EQ(set.num_objects(), 2);
   const double diag = bounding_box(pin).diagonal();
@@ -26,6 +27,26 @@ TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
   for (int v = 0; v < set.num_vertices(); ++v)
     worst = std::max(worst, (set.shapes[1][v] - (r * set.shapes[0][v] + Vec3(3, 0, -1))).norm());
   EXPECT_LT(worst, 1e-6 * diag);
+}
+
+// The default alignment takes shapes as they stand: an upright mushroom and an upright wine glass
+// correspond top to top, foot to foot (the cup's inner wall takes part of the upper map: not 1).
+TEST(CompatibleRemesh, DefaultAlignmentKeepsUprightShapesUpright) {
+  const std::vector<std::string> names = {"mushroom", "wine_glass"};
+  std::vector<TriMesh> meshes;
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 16}));
+  CompatOptions options;
+  options.grid = "ico:4";
+  options.measure = false;
+  const CompatibleSet set = remesh_compatible(meshes, names, options);
+  // Pearson correlation of the corresponding vertices' heights (the shapes are y-up).
+  auto heights = [&](int i) {
+    Eigen::VectorXd h(set.num_vertices());
+    for (int v = 0; v < set.num_vertices(); ++v) h[v] = set.shapes[i][v].y();
+    return Eigen::VectorXd(h.array() - h.mean());
+  };
+  const Eigen::VectorXd a = heights(0), b = heights(1);
+  EXPECT_GT(a.dot(b) / (a.norm() * b.norm()), 0.6);  // principal frames: about 0 (the cap is wider than tall)
 }
 
 TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {

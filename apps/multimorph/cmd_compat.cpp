@@ -93,8 +93,10 @@ void add_compat_command(CLI::App& app, int& result) {
                   "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
       ->check(CLI::Range(4, std::numeric_limits<int>::max()));
   cmd->add_option("-g,--grid", opt->grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str();
-  cmd->add_option("--align", opt->align, "Map alignment: auto (principal frames) or none")
-      ->check(CLI::IsMember({"auto", "none"}))->capture_default_str();
+  cmd->add_option("--align", opt->align,
+                  "Map alignment: auto (shapes as they stand, about their centroids), principal (principal frames: "
+                  "inputs in arbitrary orientations) or none")
+      ->check(CLI::IsMember({"auto", "principal", "none"}))->capture_default_str();
   cmd->add_option("--landmarks", opt->landmarks, "JSON file of corresponding landmarks per input");
   cmd->add_option("-f,--format", opt->format, "Format of the per-input meshes (file extension)")->capture_default_str();
   cmd->add_flag("--normalize", opt->normalize, "Centre each output and scale it to bounding-box diagonal 1");
@@ -114,7 +116,7 @@ void add_compat_command(CLI::App& app, int& result) {
     for (const auto& p : paths) meshes.push_back(load_morph_input(p));
     CompatOptions options;
     options.grid = opt->grid;
-    options.align = opt->align == "none" ? AlignMode::None : AlignMode::Auto;
+    options.align = opt->align == "none" ? AlignMode::None : opt->align == "principal" ? AlignMode::Principal : AlignMode::Auto;
     options.normalize = opt->normalize;
     if (opt->simplify > 0) {
       if (opt->method != "overlay") throw InvalidInput("--simplify applies to --method overlay");

@@ -99,8 +99,9 @@ Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, co
   return svd.matrixV() * d * svd.matrixU().transpose();
 }
 
-std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions) {
-  const ShapeFrame frame = principal_frame(mesh);
+std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions, AlignFrame mode) {
+  ShapeFrame frame = principal_frame(mesh);
+  if (mode == AlignFrame::World) frame.axes = Mat3::Identity();
   std::vector<double> weight(mesh.positions.size(), 0.0);
   for (const Tri& t : mesh.triangles) {
     const auto& P = mesh.positions;

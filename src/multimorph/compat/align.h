@@ -22,10 +22,17 @@ struct ShapeFrame {
 //! The rotation R minimizing Σ w_i |R from_i - to_i|² (weighted Kabsch, det R = +1).
 [[nodiscard]] Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const std::vector<double>& weights);
 
-//! `--align auto`: rotates the map so that, in the shape's principal frame, each vertex's map
-//! direction best matches the direction of its centred position (area-weighted). Two shapes that
-//! look alike then get maps that agree; a rotated copy of a mesh gets the same map.
-[[nodiscard]] std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions);
+//! The frame a map is aligned in.
+enum class AlignFrame {
+  World,      //!< the shape's own axes about its centroid: inputs modelled in one frame (all upright) correspond as they stand
+  Principal,  //!< the shape's principal frame: inputs in arbitrary orientations; a rotated copy gets the same map
+};
+
+//! Rotates the map so that each vertex's map direction best matches the direction of its
+//! position about the centroid, in `frame` (area-weighted Kabsch). Two shapes that look alike in
+//! that frame then get maps that agree.
+[[nodiscard]] std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions,
+                                               AlignFrame frame = AlignFrame::World);
 
 struct LandmarkFit {
   std::vector<Vec3> directions;  //!< the aligned map

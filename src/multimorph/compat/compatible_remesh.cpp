@@ -126,7 +126,9 @@ std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& m
     SphereMap map = sphere_map(meshes[i], map_options);
     r.sphere_map = map.report;
     r.stage_seconds.push_back({"sphere map", watch.lap()});
-    maps[i] = options.align == AlignMode::Auto ? align_to_shape(meshes[i], map.directions) : std::move(map.directions);
+    maps[i] = options.align == AlignMode::None ? std::move(map.directions)
+              : align_to_shape(meshes[i], map.directions,
+                               options.align == AlignMode::Principal ? AlignFrame::Principal : AlignFrame::World);
     r.stage_seconds.push_back({"align", watch.lap()});
   });
   if (!options.landmarks.empty()) {

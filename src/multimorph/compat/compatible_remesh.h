@@ -14,7 +14,8 @@
 namespace mm {
 
 enum class AlignMode {
-  Auto,  //!< each map rotated into its shape's principal frame (align_to_shape)
+  Auto,       //!< each map rotated to match its shape as it stands (align_to_shape, AlignFrame::World)
+  Principal,  //!< each map rotated to match its shape in the shape's principal frame (inputs in arbitrary orientations)
   None,  //!< the raw maps
 };
 
