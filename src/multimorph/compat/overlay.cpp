@@ -167,14 +167,6 @@ std::vector<int> walk(const Host& h, const Predicates& pr, int f, const Vec3& p,
   throw SolverError("overlay: an arc walk did not end (the map is not a valid triangulation)");
 }
 
-// Barycentric coordinates of direction d in the flat chord triangle (a, b, c), by a ray from the
-// centre (the same convention as SphereLocator); clamped to the triangle.
-Vec3 chord_bary(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  Vec3 w(std::max(0.0, d.dot(b.cross(c))), std::max(0.0, a.dot(d.cross(c))), std::max(0.0, a.dot(b.cross(d))));
-  const double s = w.sum();
-  return s > 0 ? Vec3(w / s) : Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
-}
-
 // Where the chord p0 -> p1 meets the plane through the centre and the arc q0 -> q1, in [0, 1].
 double chord_parameter(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
   const Vec3 n = q0.cross(q1);
@@ -322,7 +314,7 @@ MappedShapes overlay(const MappedShapes& a, const MappedShapes& b, OverlayStats*
   out.shapes.assign(sa + sb, std::vector<Vec3>(nv));
   auto sample = [](const MappedShapes& m, int f, const Vec3& d, std::vector<std::vector<Vec3>>& dst, size_t first, int v) {
     const Tri& t = m.triangles[f];
-    const Vec3 w = chord_bary(m.directions[t[0]], m.directions[t[1]], m.directions[t[2]], d);
+    const Vec3 w = chord_barycentric(m.directions[t[0]], m.directions[t[1]], m.directions[t[2]], d);
     for (size_t s = 0; s < m.shapes.size(); ++s)
       dst[first + s][v] = w[0] * m.shapes[s][t[0]] + w[1] * m.shapes[s][t[1]] + w[2] * m.shapes[s][t[2]];
   };

@@ -34,13 +34,7 @@ struct SphereLocator::Impl {
 
   SphereLocation finish(int f, const Vec3& d) const {
     const Tri& t = (*triangles)[f];
-    const Vec3 &a = (*directions)[t[0]], &b = (*directions)[t[1]], &c = (*directions)[t[2]];
-    // Barycentric coordinates of the ray's hit on the chord triangle: ratios of the three
-    // sub-determinants (each proportional to a sub-triangle's area).
-    Vec3 w(std::max(0.0, d.dot(b.cross(c))), std::max(0.0, d.dot(c.cross(a))), std::max(0.0, d.dot(a.cross(b))));
-    const double sum = w.sum();
-    if (sum > 0.0 && std::isfinite(sum)) return {f, w / sum};
-    return {f, Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3)};  // a degenerate sliver: any point of it will do
+    return {f, chord_barycentric((*directions)[t[0]], (*directions)[t[1]], (*directions)[t[2]], d)};
   }
 
   // Visibility walk from face f; alternates the edge tried first so it cannot cycle.
@@ -88,6 +82,13 @@ struct SphereLocator::Impl {
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? 0 : static_cast<int>(rh.hit.primID);
   }
 };
+
+Vec3 chord_barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 w(std::max(0.0, d.dot(b.cross(c))), std::max(0.0, d.dot(c.cross(a))), std::max(0.0, d.dot(a.cross(b))));
+  const double sum = w.sum();
+  if (sum > 0.0 && std::isfinite(sum)) return w / sum;
+  return Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);  // a degenerate sliver: any point of it will do
+}
 
 SphereLocator::SphereLocator(const std::vector<Tri>& triangles, const std::vector<Vec3>& directions)
     : impl_(std::make_unique<Impl>()) {

@@ -16,6 +16,11 @@ struct SphereLocation {
   Vec3 bary;      //!< barycentric coordinates w.r.t. its corners, >= 0, sum 1
 };
 
+//! Barycentric coordinates of the point where the ray from the centre along `d` meets the flat
+//! chord triangle (a, b, c): ratios of the three sub-determinants, clamped to the triangle
+//! (a degenerate sliver gives its centroid). The convention every sampling of a map follows.
+[[nodiscard]] Vec3 chord_barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 class SphereLocator {
  public:
   //! \pre `directions` (unit vectors) is a bijective sphere map of `triangles`: every det > 0.
