@@ -2,7 +2,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <complex>
 
 #include <cmath>
@@ -27,6 +26,22 @@ Vec3 to_sphere(const Complex& w) {
   const double r2 = std::norm(w);
   return Vec3(2 * w.real(), 2 * w.imag(), r2 - 1.0) / (r2 + 1.0);
 }
+// m^t = exp(t log m) for a 2x2 matrix with det 1, in closed form (the general matrix functions
+// cost a minute of compile time for this one use). Distinct eigenvalues l1, l2: Sylvester's
+// formula; one double eigenvalue s = ±1 (parabolic): m = s (I + N) with N nilpotent, m^t = s^t (I + t N).
+Mobius mobius_power(const Mobius& m, double t) {
+  const Complex half_trace = 0.5 * m.trace();
+  const Complex root = std::sqrt(half_trace * half_trace - 1.0);
+  const Complex l1 = half_trace + root, l2 = half_trace - root;
+  const Mobius id = Mobius::Identity();
+  auto power = [t](const Complex& l) { return std::exp(t * std::log(l)); };
+  if (std::abs(l1 - l2) < 1e-9 * (1.0 + std::abs(l1))) {
+    const Complex s = half_trace;
+    return power(s) * (id + t * (m / s - id));
+  }
+  return (power(l1) * (m - l2 * id) - power(l2) * (m - l1 * id)) / (l1 - l2);
+}
+
 Complex mobius_apply(const Mobius& m, const Complex& z) {
   if (!std::isfinite(std::abs(z))) return m(0, 0) / m(1, 0);
   return (m(0, 0) * z + m(0, 1)) / (m(1, 0) * z + m(1, 1));
@@ -165,9 +180,8 @@ LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<V
     }
     const Mobius m = normalized(cross_ratio(w[0], w[1], w[2]).inverse() * cross_ratio(z[0], z[1], z[2]));
     // Walk from the identity towards m (geodesic in SL(2,C)); keep the longest bijective step.
-    const Mobius log_m = m.log();
     auto transformed = [&](double t) {
-      const Mobius mt = (t * log_m).exp();
+      const Mobius mt = mobius_power(m, t);
       std::vector<Vec3> d(fit.directions.size());
       for (size_t v = 0; v < d.size(); ++v) d[v] = frame.transpose() * to_sphere(mobius_apply(mt, to_plane(frame * fit.directions[v])));
       return d;
