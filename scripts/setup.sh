@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package multimorph needs to build, test and benchmark, and the npm
-# packages of the real-client tests (tools/clients: glTF-Validator, three.js).
+# packages of the real-client tests (tools/clients: glTF-Validator, three.js) and of the
+# browser viewer (tools/viewer: three.js, esbuild, playwright-core).
 # Idempotent and non-interactive; run as root (or with sudo available).
 set -euo pipefail
 
@@ -17,8 +18,10 @@ packages=(
   libcgal-demo assimp-testmodels
   # real clients of our files (tests/clients) and video encoding
   blender python3-numpy ffmpeg  # Blender's glTF importer needs numpy (not a Depends)
+  # multimorph view: its HTTP server, and the browser of its end-to-end tests (tests/viewer)
+  libcpp-httplib-dev chromium
 )
-# Node and npm for tools/clients: Debian's unless the machine already has them (a nodejs
+# Node and npm for tools/clients and tools/viewer: Debian's unless the machine already has them (a nodejs
 # package from elsewhere ships its own npm, which Debian's npm would conflict with).
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
@@ -36,13 +39,18 @@ if ((${#missing[@]})); then
 fi
 echo "setup: all ${#packages[@]} packages present" >&2
 
-# npm packages at the versions of the committed lock file; skipped when node_modules was
-# installed from this very lock file (a copy of it is kept there as a stamp).
-clients="$(cd "$(dirname "$0")/.." && pwd)/tools/clients"
-if cmp -s "$clients/package-lock.json" "$clients/node_modules/.multimorph-lock"; then
-  echo "setup: npm packages in tools/clients up to date" >&2
-else
-  echo "setup: npm ci in tools/clients" >&2
-  (cd "$clients" && npm ci --no-audit --no-fund --loglevel=error)
-  cp "$clients/package-lock.json" "$clients/node_modules/.multimorph-lock"
-fi
+# npm packages at the versions of each folder's committed lock file (tools/clients: the real
+# clients; tools/viewer: the viewer's bundler and browser driver); a folder is skipped when its
+# node_modules was installed from this very lock file (a copy of it is kept there as a stamp).
+npm_install() {
+  local dir="$1"
+  if cmp -s "$dir/package-lock.json" "$dir/node_modules/.multimorph-lock"; then
+    echo "setup: npm packages in ${dir##*/tools/} up to date" >&2
+  else
+    echo "setup: npm ci in ${dir##*/tools/}" >&2
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    cp "$dir/package-lock.json" "$dir/node_modules/.multimorph-lock"
+  fi
+}
+tools="$(cd "$(dirname "$0")/.." && pwd)/tools"
+for dir in "$tools/clients" "$tools/viewer"; do npm_install "$dir"; done

@@ -32,14 +32,19 @@ endif()
 # Real clients of the glTF files we export (tests/clients, installed by scripts/setup.sh): the
 # Khronos glTF-Validator, three.js's GLTFLoader and Blender's importer. The sanitizer build skips
 # Blender (seconds of startup, and it tests the same files as the release build).
-set(MM_CLIENT_TESTS GltfValidator validator ThreeJsLoader threejs)
+#
+# multimorph view (tests/viewer, label `viewer`): its server's security checks, and the page in
+# headless Chromium (Debian's chromium and tools/viewer's playwright-core, from scripts/setup.sh).
+# Each entry: test name, folder (its run.sh, and the label), what run.sh checks.
+set(MM_SCRIPT_TESTS GltfValidator clients validator ThreeJsLoader clients threejs)
 if(NOT MM_SANITIZE)
-  list(APPEND MM_CLIENT_TESTS BlenderImport blender)
+  list(APPEND MM_SCRIPT_TESTS BlenderImport clients blender)
 endif()
-while(MM_CLIENT_TESTS)
-  list(POP_FRONT MM_CLIENT_TESTS test_name client)
+list(APPEND MM_SCRIPT_TESTS ViewerSecurity viewer security ViewerBrowser viewer browser)
+while(MM_SCRIPT_TESTS)
+  list(POP_FRONT MM_SCRIPT_TESTS test_name folder check)
   add_test(NAME ${test_name}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/run.sh ${client} $<TARGET_FILE:multimorph_cli>
-                   ${CMAKE_BINARY_DIR}/clients-test/${client})
-  set_tests_properties(${test_name} PROPERTIES TIMEOUT 120 LABELS clients)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/run.sh ${check} $<TARGET_FILE:multimorph_cli>
+                   ${CMAKE_BINARY_DIR}/${folder}-test/${check})
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 180 LABELS ${folder})
 endwhile()

@@ -57,7 +57,7 @@ TEST(Distance, MaximumInsideAFaceIsFound) {
 }
 
 TEST(Distance, BadInputThrows) {
-  EXPECT_THROW(surface_distance(TriMesh{}, test::cube()), InvalidInput);
+  EXPECT_THROW((void)surface_distance(TriMesh{}, test::cube()), InvalidInput);
 }
 
 }  // namespace

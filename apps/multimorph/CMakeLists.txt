@@ -5,5 +5,6 @@ set_target_properties(multimorph_cli PROPERTIES OUTPUT_NAME multimorph RUNTIME_O
 target_link_libraries(multimorph_cli PRIVATE multimorph::multimorph CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(multimorph_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(multimorph_cli PRIVATE MM_VERSION="${PROJECT_VERSION}")
+include(view/viewer.cmake)  # multimorph view: the embedded browser viewer and its server
 # The installed tool finds the installed library next to it.
 set_target_properties(multimorph_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

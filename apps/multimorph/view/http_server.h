@@ -1,0 +1,48 @@
+#pragma once
+// The local HTTP server of `multimorph view`: serves a fixed set of resources (the page's assets
+// and the files it was given) and nothing else, on loopback.
+//
+// Security (issue 9): only the listed paths exist (anything else, ../ and absolute paths
+// included, is 404); a request whose Host, or Origin when present, is not this server's own
+// address is refused with 403 (a DNS-rebinding guard); a request body over max_body_bytes is
+// (or sent chunked, without a length) is refused with 413; only GET and HEAD are served.
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace mm::cli::view {
+
+struct Resource {
+  std::string content_type;  //!< "text/..." types are sent as UTF-8
+  std::string bytes;
+};
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";       //!< the address bound
+  int port = 0;                         //!< 0: a free port chosen by the system
+  std::size_t max_body_bytes = 64 * 1024;
+};
+
+class ViewServer {
+ public:
+  //! Binds at once. `resources` maps URL paths ("/index.html") to what they serve; "/" serves
+  //! "/index.html". \throw IoError when the address cannot be bound (e.g. the port is taken).
+  ViewServer(std::map<std::string, Resource> resources, const ServerOptions& options = {});
+  ~ViewServer();
+  ViewServer(const ViewServer&) = delete;
+  ViewServer& operator=(const ViewServer&) = delete;
+
+  [[nodiscard]] int port() const;
+  //! "http://127.0.0.1:PORT/"
+  [[nodiscard]] std::string url() const;
+  //! Serves until stop() (from another thread). \throw IoError when serving fails.
+  void run();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mm::cli::view
