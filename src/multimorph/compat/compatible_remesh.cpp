@@ -230,7 +230,16 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
     std::vector<OverlayStats> stats(pairs);
     std::vector<int> cleaned(pairs);
     tbb::parallel_for(size_t{0}, pairs, [&](size_t p) {
-      merged[p] = overlay(groups[2 * p], groups[2 * p + 1], &stats[p]);
+      try {
+        merged[p] = overlay(groups[2 * p], groups[2 * p + 1], &stats[p]);
+      } catch (const SolverError& e) {  // say which inputs were being merged
+        auto list = [&](const std::vector<int>& m) {
+          std::string s;
+          for (int i : m) s += (s.empty() ? "" : "+") + names[i];
+          return s;
+        };
+        throw SolverError(list(members[2 * p]) + " with " + list(members[2 * p + 1]) + ": " + e.what());
+      }
       cleaned[p] = clean_up(merged[p]);
       merged_members[p] = members[2 * p];
       merged_members[p].insert(merged_members[p].end(), members[2 * p + 1].begin(), members[2 * p + 1].end());
