@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "scratch_dir.h"
 
 namespace mm::test {
 
@@ -26,7 +27,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 //! Runs `multimorph ARGS` (ARGS are passed through the shell as written) with no stdin.
 inline CliResult run_cli(const std::string& args) {
   static int counter = 0;
-  const auto dir = std::filesystem::temp_directory_path() / ("mm_cli_" + std::to_string(::getpid()));
+  const auto dir = mm::test::scratch_root("cli");
   std::filesystem::create_directories(dir);
   const auto out = dir / ("out" + std::to_string(counter));
   const auto err = dir / ("err" + std::to_string(counter++));

@@ -14,6 +14,7 @@
 #include "multimorph/io/anim_gltf.h"
 #include "multimorph/io/set_gltf.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -116,7 +117,7 @@ std::vector<double> sample(const Glb& g, double t) {
 }
 
 fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mm_anim_gltf_" + std::to_string(::getpid()));
+  const fs::path dir = mm::test::scratch_root("anim_gltf");
   fs::create_directories(dir);
   return dir / name;
 }

@@ -12,6 +12,7 @@
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/render/video.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -26,7 +27,7 @@ struct Dir {
 
 Dir make_dir(const std::string& name, int objects = 3) {
   Dir d;
-  d.dir = fs::temp_directory_path() / ("mm_animate_cli_" + std::to_string(::getpid())) / name;
+  d.dir = mm::test::scratch_root("animate_cli") / name;
   fs::remove_all(d.dir);
   fs::create_directories(d.dir);
   const TriMesh base = grid_torus(10, 6);

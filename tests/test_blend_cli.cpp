@@ -10,6 +10,7 @@
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -31,7 +32,7 @@ struct Files {
 
 Files make_files(const std::string& name, int count = 4) {
   Files f;
-  f.dir = fs::temp_directory_path() / ("mm_blend_cli_" + std::to_string(::getpid())) / name;
+  f.dir = mm::test::scratch_root("blend_cli") / name;
   fs::remove_all(f.dir);
   fs::create_directories(f.dir);
   const TriMesh base = grid_torus(12, 8);

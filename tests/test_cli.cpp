@@ -11,6 +11,7 @@
 #include "cli_runner.h"
 #include "ffmpeg_tools.h"
 #include "multimorph/render/video.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -18,7 +19,7 @@ namespace mm::test {
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mm_cli_test_" + std::to_string(::getpid())) / name;
+  const fs::path d = mm::test::scratch_root("cli_test") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -9,6 +9,7 @@
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/param/sphere_map.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -18,7 +19,7 @@ namespace {
 class CompatCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("mm_compat_cli_" + std::to_string(::getpid()));
+    dir_ = mm::test::scratch_root("compat_cli");
     fs::remove_all(dir_);
     ASSERT_EQ(run_cli("shapes sphere cube cone capsule torus -r 10 -o '" + (dir_ / "in").string() + "'").exit_code, 0);
   }

@@ -16,6 +16,7 @@
 #include "multimorph/io/detail/readers.h"
 #include "multimorph/io/write_mesh.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -28,7 +29,7 @@ struct TempDir {
   fs::path path;
   TempDir() {
     static int counter = 0;
-    path = fs::temp_directory_path() / ("mm_read_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    path = mm::test::scratch_root("read_test") / std::to_string(counter++);
     fs::remove_all(path);
     fs::create_directories(path);
   }

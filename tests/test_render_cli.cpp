@@ -9,6 +9,7 @@
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
 #include "multimorph/shapes/shapes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -17,7 +18,7 @@ namespace {
 
 struct Dir {
   fs::path dir;
-  explicit Dir(const std::string& name) : dir(fs::temp_directory_path() / ("mm_render_cli_" + std::to_string(::getpid())) / name) {
+  explicit Dir(const std::string& name) : dir(mm::test::scratch_root("render_cli") / name) {
     fs::remove_all(dir);
     fs::create_directories(dir);
   }

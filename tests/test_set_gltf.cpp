@@ -14,6 +14,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/io/write_mesh.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +22,7 @@ namespace mm {
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mm_set_gltf_" + std::to_string(::getpid()));
+  const fs::path d = mm::test::scratch_root("set_gltf");
   fs::create_directories(d);
   return d / name;
 }

@@ -7,6 +7,7 @@
 #include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -55,7 +56,7 @@ TEST(Settings, XmlAndJsonRoundTrip) {
 }
 
 TEST(Settings, FilesByExtension) {
-  const fs::path dir = fs::temp_directory_path() / ("mm_settings_" + std::to_string(::getpid()));
+  const fs::path dir = mm::test::scratch_root("settings");
   fs::create_directories(dir);
   const Animation a = sample();
   write_settings(dir / "a.xml", a);

@@ -11,6 +11,7 @@
 #include "ffmpeg_tools.h"
 #include "multimorph/core/errors.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +22,7 @@ using test::fake_ffmpeg;
 using test::probed_frames;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mm_video_" + std::to_string(::getpid())) / name;
+  const fs::path dir = mm::test::scratch_root("video") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

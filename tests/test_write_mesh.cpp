@@ -20,6 +20,7 @@
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/read_mesh.h"
 #include "test_meshes.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -29,7 +30,7 @@ struct TempDir {
   fs::path path;
   TempDir() {
     static int counter = 0;
-    path = fs::temp_directory_path() / ("mm_write_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    path = mm::test::scratch_root("write_test") / std::to_string(counter++);
     fs::remove_all(path);
     fs::create_directories(path);
   }
