@@ -7,6 +7,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/shapes/shapes.h"
+#include "test_meshes.h"
 
 namespace mm {
 namespace {
@@ -33,8 +34,7 @@ TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
 // correspond top to top, foot to foot (the cup's inner wall takes part of the upper map: not 1).
 TEST(CompatibleRemesh, DefaultAlignmentKeepsUprightShapesUpright) {
   const std::vector<std::string> names = {"mushroom", "wine_glass"};
-  std::vector<TriMesh> meshes;
-  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 16}));
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 16);
   CompatOptions options;
   options.grid = "ico:4";
   options.measure = false;
@@ -50,9 +50,8 @@ TEST(CompatibleRemesh, DefaultAlignmentKeepsUprightShapesUpright) {
 }
 
 TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
-  std::vector<TriMesh> meshes;
   const std::vector<std::string> names = {"cube", "hose", "mushroom"};
-  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 12}));
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
   CompatReport report;
   const CompatibleSet set = remesh_compatible(meshes, names, {}, &report);
   ASSERT_EQ(report.inputs.size(), 3u);
@@ -68,8 +67,7 @@ TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
 // fold figures are consistent (a fraction, zero exactly when no face folds).
 TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
   const std::vector<std::string> names = {"sphere", "capsule", "hose"};
-  std::vector<TriMesh> meshes;
-  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 12}));
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
   CompatOptions options;
   options.grid = "ico:4";
   CompatReport report;
@@ -87,8 +85,7 @@ TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
 // The inputs are mapped and remeshed in parallel: the result must not depend on scheduling.
 TEST(CompatibleRemesh, ParallelInputsGiveTheSameResultEveryRun) {
   const std::vector<std::string> names = {"cube", "cone", "mushroom", "capsule"};
-  std::vector<TriMesh> meshes;
-  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 10}));
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 10);
   CompatOptions options;
   options.grid = "ico:3";
   options.measure = false;

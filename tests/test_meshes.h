@@ -1,9 +1,20 @@
 #pragma once
 // Small meshes made in code for the unit tests.
+#include <string>
+#include <vector>
+
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/tri_mesh.h"
+#include "multimorph/shapes/shapes.h"
 
 namespace mm::test {
+
+//! The named built-in shapes at one resolution, in order.
+inline std::vector<TriMesh> built_in_shapes(const std::vector<std::string>& names, int resolution) {
+  std::vector<TriMesh> meshes;
+  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = resolution}));
+  return meshes;
+}
 
 //! Icosahedron subdivided `levels` times, on the unit sphere, outward faces.
 inline TriMesh icosphere(int levels) { return ico_grid(levels).mesh(); }

@@ -101,8 +101,7 @@ TEST(Overlay, VertexOnArcDegeneracies) {
 // N objects, n not a power of two: all share one connectivity and each reproduces its input.
 TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
   const std::vector<std::string> names = {"cube", "cylinder", "cone", "bowling_pin", "capsule"};
-  std::vector<TriMesh> meshes;
-  for (const auto& n : names) meshes.push_back(make_shape(n, {.resolution = 5}));
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 5);
   CompatOptions options;
   options.measure = false;
   CompatReport report;

@@ -76,15 +76,16 @@ void measure(const TriMesh& input, const SphereLocator& locator, const TriMesh& 
   normal_deviation(input, locator, output, directions, r);
 }
 
-// The exact clean-up of a merge: collapses that change no shape (coincident vertices and zero-area
-// cells where the maps were degenerate). Returns how many vertices went.
-int clean_up(MappedShapes& m) {
+// Compatible simplification of a supermesh with its map. The default options are the exact
+// clean-up of a merge: collapses that change no shape (regions flat in every shape, coincident
+// vertices and zero-area cells where the maps were degenerate).
+SimplifyReport simplify_supermesh(MappedShapes& m, const SimplifyOptions& options = {}) {
   CompatibleSet set{{}, std::move(m.triangles), std::move(m.shapes)};
   SimplifyReport r;
-  simplify_compatible(set, m.directions, {}, &r);
+  simplify_compatible(set, m.directions, options, &r);
   m.triangles = std::move(set.triangles);
   m.shapes = std::move(set.shapes);
-  return r.vertices_before - r.vertices_after;
+  return r;
 }
 
 void normalize_in_place(std::vector<Vec3>& positions) {
@@ -240,7 +241,8 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
         };
         throw SolverError(list(members[2 * p]) + " with " + list(members[2 * p + 1]) + ": " + e.what());
       }
-      cleaned[p] = clean_up(merged[p]);
+      const SimplifyReport r = simplify_supermesh(merged[p]);
+      cleaned[p] = r.vertices_before - r.vertices_after;
       merged_members[p] = members[2 * p];
       merged_members[p].insert(merged_members[p].end(), members[2 * p + 1].begin(), members[2 * p + 1].end());
     });
@@ -265,10 +267,7 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
   if (options.simplify.target_vertices > 0 || options.simplify.max_error != SimplifyOptions{}.max_error) {
     Stopwatch watch;
     report_progress(options.progress, "simplify", 0.0);
-    CompatibleSet all{{}, std::move(super.triangles), std::move(super.shapes)};
-    simplify_compatible(all, super.directions, options.simplify, &report.simplify);
-    super.triangles = std::move(all.triangles);
-    super.shapes = std::move(all.shapes);
+    report.simplify = simplify_supermesh(super, options.simplify);
     report.stage_seconds.push_back({"simplify", watch.lap()});
   }
   report.vertices = static_cast<int>(super.directions.size());
