@@ -276,9 +276,9 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
 
   CompatibleSet set;
   set.names = names;
-  set.triangles = super.triangles;
+  set.triangles = std::move(super.triangles);  // only super.directions is needed from here on
   set.shapes.resize(n);
-  for (size_t s = 0; s < n; ++s) set.shapes[members[0][s]] = super.shapes[s];
+  for (size_t s = 0; s < n; ++s) set.shapes[members[0][s]] = std::move(super.shapes[s]);
   SerializedProgress progress(options.progress);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     if (options.measure) {
