@@ -98,6 +98,58 @@ TEST(Overlay, VertexOnArcDegeneracies) {
   EXPECT_NEAR(signed_volume(TriMesh{s.shapes[1], s.triangles}), signed_volume(turned), 1e-12);
 }
 
+// Four maps, three of them one octahedron and the fourth turned 45 degrees: coincident vertices,
+// shared arcs and three arcs on one great circle, which only the perturbation's third-order term
+// orders. The arrangement is still a valid closed subdivision that reproduces every shape.
+TEST(Overlay, ThreeCopiesOfAMapAndATurnedOne) {
+  const TriMesh octa = test::octahedron();
+  TriMesh turned = octa;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(3.14159265358979323846 / 4, Vec3::UnitZ()).toRotationMatrix();
+  for (Vec3& p : turned.positions) p = r * p;
+  const MappedShapes m{octa.triangles, octa.positions, {octa.positions}};
+  const std::vector<MappedShapes> maps = {m, m, {turned.triangles, turned.positions, {turned.positions}}, m};
+  OverlayStats stats;
+  const MappedShapes s = overlay(maps, OverlaySchedule::direct, &stats);
+  EXPECT_GT(stats.degenerate_tests, 0);
+  EXPECT_EQ(static_cast<int>(s.directions.size()), 4 * octa.num_vertices() + stats.crossings);
+  EXPECT_EQ(s.triangles.size(), 2 * s.directions.size() - 4);
+  ASSERT_EQ(s.shapes.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const TriMesh out{s.shapes[i], s.triangles};
+    const MeshReport rep = analyze(out);
+    EXPECT_TRUE(rep.closed() && rep.manifold() && rep.genus == 0 && rep.components == 1) << i;
+    EXPECT_NEAR(surface_area(out), surface_area(octa), 1e-12) << i;
+    EXPECT_NEAR(signed_volume(out), signed_volume(octa), 1e-12) << i;
+  }
+}
+
+// The direct overlay and the pairwise schedule build the same arrangement: the same vertices and
+// triangles, not only the same counts — the order of the crossings along an edge must not depend
+// on the order they were merged in (the three-map order test is a consistent total order).
+TEST(Overlay, DirectAndPairwiseSchedulesAgree) {
+  const std::vector<std::string> names = {"cube", "cylinder", "cone", "bowling_pin", "capsule"};
+  std::vector<MappedShapes> maps;
+  for (const TriMesh& m : test::built_in_shapes(names, 5)) maps.push_back(mapped(m));
+  OverlayStats direct_stats, pairwise_stats;
+  const MappedShapes direct = overlay(maps, OverlaySchedule::direct, &direct_stats);
+  const MappedShapes pairwise = overlay(maps, OverlaySchedule::pairwise, &pairwise_stats);
+  ASSERT_EQ(pairwise_stats.passes.size(), 3u);  // 5 -> 3 -> 2 -> 1, the odd one carried
+  EXPECT_EQ(pairwise_stats.passes[0].merges, 2);
+  ASSERT_EQ(direct_stats.passes.size(), 1u);
+  EXPECT_EQ(direct_stats.passes[0].vertices, std::vector<int>{static_cast<int>(direct.directions.size())});
+  EXPECT_EQ(pairwise_stats.passes.back().vertices, direct_stats.passes[0].vertices);
+  EXPECT_EQ(pairwise_stats.crossings, direct_stats.crossings);
+  EXPECT_EQ(direct.directions.size(), pairwise.directions.size());
+  EXPECT_EQ(direct.triangles.size(), pairwise.triangles.size());
+  EXPECT_TRUE(direct.triangles == pairwise.triangles);
+  EXPECT_TRUE(direct.directions == pairwise.directions);
+  EXPECT_EQ(direct.triangles.size(), 2 * direct.directions.size() - 4);
+  for (size_t i = 0; i < maps.size(); ++i) {
+    const MeshReport rep = analyze(TriMesh{direct.shapes[i], direct.triangles});
+    EXPECT_TRUE(rep.closed() && rep.manifold() && rep.genus == 0 && rep.components == 1) << names[i];
+  }
+}
+
 // N objects, n not a power of two: all share one connectivity and each reproduces its input.
 TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
   const std::vector<std::string> names = {"cube", "cylinder", "cone", "bowling_pin", "capsule"};
@@ -107,7 +159,7 @@ TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
   CompatReport report;
   const CompatibleSet set = overlay_compatible(meshes, names, options, &report);
   ASSERT_EQ(set.num_objects(), 5);
-  EXPECT_EQ(report.passes.size(), 3u);  // 5 -> 3 -> 2 -> 1
+  EXPECT_EQ(report.passes.size(), 1u);  // direct: all pairs at once
   for (int i = 0; i < 5; ++i) expect_reproduces(set.mesh(i), meshes[i], names[i]);
 }
 

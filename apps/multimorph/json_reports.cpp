@@ -41,11 +41,13 @@ nlohmann::json compat_report_json(const CompatReport& r) {
   nlohmann::json passes = nlohmann::json::array();
   for (const OverlayPass& p : r.passes)
     passes.push_back({{"merges", p.merges}, {"supermesh_vertices", p.vertices}, {"crossings", p.crossings},
-                      {"degenerate_tests", p.degenerate_tests}, {"removed_by_cleanup", p.removed_by_cleanup},
                       {"seconds", p.seconds}});
   return {{"method", r.method},
           {"grid", r.grid},
+          {"schedule", r.schedule},
           {"passes", passes},
+          {"degenerate_tests", r.degenerate_tests},
+          {"cleanup", {{"vertices_before", r.cleanup.vertices_before}, {"vertices_after", r.cleanup.vertices_after}}},
           {"simplify", {{"vertices_before", r.simplify.vertices_before},
                         {"vertices_after", r.simplify.vertices_after},
                         {"worst_quadric_error", r.simplify.worst_error}}},

@@ -77,7 +77,7 @@ void measure(const TriMesh& input, const SphereLocator& locator, const TriMesh& 
 }
 
 // Compatible simplification of a supermesh with its map. The default options are the exact
-// clean-up of a merge: collapses that change no shape (regions flat in every shape, coincident
+// clean-up: collapses that change no shape (regions flat in every shape, coincident
 // vertices and zero-area cells where the maps were degenerate).
 SimplifyReport simplify_supermesh(MappedShapes& m, const SimplifyOptions& options = {}) {
   CompatibleSet set{{}, std::move(m.triangles), std::move(m.shapes)};
@@ -214,71 +214,34 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
   const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report);
   total.lap();
 
-  // Groups of inputs that share a connectivity; each pass overlays neighbouring pairs.
   const size_t n = meshes.size();
-  std::vector<MappedShapes> groups(n);
-  std::vector<std::vector<int>> members(n);
-  for (size_t i = 0; i < n; ++i) {
-    groups[i] = {meshes[i].triangles, maps[i], {meshes[i].positions}};
-    members[i] = {static_cast<int>(i)};
+  report.schedule = options.schedule == OverlaySchedule::direct ? "direct" : "pairwise";
+  report_progress(options.progress, "overlay", 0.0);
+  MappedShapes super;
+  {
+    std::vector<MappedShapes> mapped(n);
+    for (size_t i = 0; i < n; ++i) mapped[i] = {meshes[i].triangles, maps[i], {meshes[i].positions}};
+    OverlayStats stats;
+    super = overlay(mapped, options.schedule, &stats);
+    report.passes = std::move(stats.passes);
+    report.degenerate_tests = stats.degenerate_tests;
   }
-  while (groups.size() > 1) {
-    Stopwatch watch;
-    report_progress(options.progress, "overlay pass " + std::to_string(report.passes.size() + 1), 0.0);
-    const size_t pairs = groups.size() / 2;
-    std::vector<MappedShapes> merged(pairs + groups.size() % 2);
-    std::vector<std::vector<int>> merged_members(merged.size());
-    std::vector<OverlayStats> stats(pairs);
-    std::vector<int> cleaned(pairs);
-    tbb::parallel_for(size_t{0}, pairs, [&](size_t p) {
-      try {
-        merged[p] = overlay(groups[2 * p], groups[2 * p + 1], &stats[p]);
-      } catch (const SolverError& e) {  // say which inputs were being merged
-        auto list = [&](const std::vector<int>& m) {
-          std::string s;
-          for (int i : m) s += (s.empty() ? "" : "+") + names[i];
-          return s;
-        };
-        throw SolverError(list(members[2 * p]) + " with " + list(members[2 * p + 1]) + ": " + e.what());
-      }
-      const SimplifyReport r = simplify_supermesh(merged[p]);
-      cleaned[p] = r.vertices_before - r.vertices_after;
-      merged_members[p] = members[2 * p];
-      merged_members[p].insert(merged_members[p].end(), members[2 * p + 1].begin(), members[2 * p + 1].end());
-    });
-    if (groups.size() % 2) {  // the odd one out waits for the next pass
-      merged.back() = std::move(groups.back());
-      merged_members.back() = std::move(members.back());
-    }
-    OverlayPass pass;
-    pass.merges = static_cast<int>(pairs);
-    for (size_t p = 0; p < pairs; ++p) {
-      pass.vertices.push_back(static_cast<int>(merged[p].directions.size()));
-      pass.crossings += stats[p].crossings;
-      pass.degenerate_tests += stats[p].degenerate_tests;
-      pass.removed_by_cleanup += cleaned[p];
-    }
-    pass.seconds = watch.lap();
-    report.passes.push_back(pass);
-    groups = std::move(merged);
-    members = std::move(merged_members);
-  }
-  MappedShapes& super = groups[0];
+  report.stage_seconds.push_back({"overlay", total.lap()});
+  report_progress(options.progress, "clean-up", 0.0);
+  report.cleanup = simplify_supermesh(super);
+  report.stage_seconds.push_back({"clean-up", total.lap()});
   if (options.simplify.target_vertices > 0 || options.simplify.max_error != SimplifyOptions{}.max_error) {
-    Stopwatch watch;
     report_progress(options.progress, "simplify", 0.0);
     report.simplify = simplify_supermesh(super, options.simplify);
-    report.stage_seconds.push_back({"simplify", watch.lap()});
+    report.stage_seconds.push_back({"simplify", total.lap()});
   }
   report.vertices = static_cast<int>(super.directions.size());
   report.faces = static_cast<int>(super.triangles.size());
-  report.stage_seconds.push_back({"overlay", total.lap()});
 
   CompatibleSet set;
   set.names = names;
   set.triangles = std::move(super.triangles);  // only super.directions is needed from here on
-  set.shapes.resize(n);
-  for (size_t s = 0; s < n; ++s) set.shapes[members[0][s]] = std::move(super.shapes[s]);
+  set.shapes = std::move(super.shapes);
   SerializedProgress progress(options.progress);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     if (options.measure) {

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "multimorph/compat/overlay.h"
 #include "multimorph/compat/simplify.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/progress.h"
@@ -25,8 +26,10 @@ struct CompatOptions {
   AlignMode align = AlignMode::Auto;
   //! Optional landmarks: one list of vertex indices per input (all the same length), or empty.
   std::vector<std::vector<int>> landmarks;
-  //! Method B: compatible simplification of the final supermesh (the default removes only what
-  //! changes no shape; every merge gets that clean-up).
+  //! Method B: how the maps are merged (overlay.h; both give the same supermesh).
+  OverlaySchedule schedule = OverlaySchedule::direct;
+  //! Method B: compatible simplification of the supermesh after its exact clean-up (the default
+  //! adds nothing to that clean-up, which removes only what changes no shape).
   SimplifyOptions simplify;
   bool normalize = false;     //!< centre each output at the origin, bounding-box diagonal 1
   bool measure = true;        //!< compute the quality report (distances, normal deviation)
@@ -50,21 +53,14 @@ struct CompatInputReport {
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
-//! One pass of the overlay's merge schedule.
-struct OverlayPass {
-  int merges = 0;
-  std::vector<int> vertices;  //!< vertex count of each supermesh the pass made
-  int crossings = 0;          //!< new crossing vertices, all merges
-  int degenerate_tests = 0;   //!< orientation tests resolved by the symbolic perturbation
-  int removed_by_cleanup = 0; //!< vertices that changed no shape (coincident, in flat regions)
-  double seconds = 0;
-};
-
 struct CompatReport {
   std::string method = "remesh";  //!< "remesh" or "overlay"
   std::string grid;               //!< the grid name ("overlay" for method B)
-  std::vector<OverlayPass> passes; //!< method B
-  SimplifyReport simplify;         //!< method B: the final simplification
+  std::string schedule;             //!< method B: "direct" or "pairwise"
+  std::vector<OverlayPass> passes; //!< method B: the schedule's passes
+  int degenerate_tests = 0;        //!< method B: sign tests resolved by the symbolic perturbation
+  SimplifyReport cleanup;          //!< method B: the exact clean-up (what changes no shape)
+  SimplifyReport simplify;         //!< method B: the requested simplification (after the clean-up)
   int vertices = 0, faces = 0;
   bool grid_reached_tolerance = true;  //!< adaptive grids: every input within EPS
   double grid_worst_error = 0;         //!< adaptive grids: estimated worst deviation (fraction of diagonal)
@@ -78,12 +74,9 @@ struct CompatReport {
 [[nodiscard]] CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                               const CompatOptions& options = {}, CompatReport* report = nullptr);
 
-//! Method B: the supermesh of all inputs' maps. Reproduces every input exactly (sharp edges
-//! included) at the price of size. Merge schedule: the thesis's pairwise passes (log2 n of them),
-//! with its defect for n not a power of two fixed — an object without a partner in a pass is
-//! carried to the next pass instead of being left with its own connectivity — and one overlay
-//! per pair (the overlay is symmetric, so A⊕B and B⊕A are one supermesh). Same preconditions
-//! and errors as remesh_compatible.
+//! Method B: the supermesh of all inputs' maps (overlay.h, options.schedule), cleaned up exactly
+//! (collapses that change no shape), then simplified if asked. Reproduces every input exactly
+//! (sharp edges included) at the price of size. Same preconditions and errors as remesh_compatible.
 [[nodiscard]] CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                                const CompatOptions& options = {}, CompatReport* report = nullptr);
 

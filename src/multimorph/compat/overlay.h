@@ -1,14 +1,25 @@
 #pragma once
-//! Method B (REFERENCE §3): the supermesh of two sphere maps. Its vertices are every vertex of A,
-//! every vertex of B and every crossing of an A edge with a B edge (great arcs); its faces are the
-//! cells of the overlay (convex spherical polygons), triangulated. Every vertex gets a position on
-//! each input's surface, so the result reproduces A and B exactly, sharp edges included.
+//! Method B (REFERENCE §3): the supermesh of N sphere maps — the arrangement of all their edges
+//! (great arcs). Its vertices are every vertex of every map and every crossing of two edges of
+//! different maps; its faces are the cells of the arrangement (convex spherical polygons),
+//! triangulated. Every vertex gets a position on each input's surface, so the result reproduces
+//! every input exactly, sharp edges included.
 //!
-//! Robustness: every topological decision is an orientation test decided exactly, and degenerate
-//! configurations (a vertex of one map on an arc of the other, coincident vertices, shared arcs)
-//! are resolved by symbolic perturbation — B's map is taken as rotated by an infinitesimal angle
-//! about a fixed generic axis — so the overlay is always a valid subdivision: closed, manifold,
-//! genus 0, no holes, no T-junctions. Exactly coincident inputs give zero-area cells there.
+//! Robustness: every topological decision is an exact sign test, and degenerate configurations
+//! (a vertex of one map on an arc of another, coincident vertices, shared arcs, three arcs through
+//! one point) are resolved by symbolic perturbation — map k is taken as rotated by the
+//! infinitesimal angle k·eps about one fixed generic axis — so the arrangement is always a valid
+//! subdivision: closed, manifold, genus 0, no holes, no T-junctions. Exactly coincident inputs give
+//! zero-area cells there.
+//!
+//! Schedules. `direct` computes the crossings of every pair of maps and sorts each edge's
+//! crossings at once. `pairwise` is the thesis's schedule — log2 n passes, neighbouring groups
+//! merged in each, an odd group carried to the next pass (the thesis left it out) — but it keeps
+//! the cells polygonal between passes: the thesis triangulated every intermediate supermesh, and
+//! the next pass's arcs then crossed those diagonals, adding vertices that no input asks for. So
+//! both schedules build the same arrangement; they differ in the order the crossings along an edge
+//! are merged (a check of the predicates' consistency) and in what they can report per pass.
+#include <span>
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
@@ -23,16 +34,31 @@ struct MappedShapes {
   std::vector<std::vector<Vec3>> shapes;    //!< each #V positions with these triangles
 };
 
-struct OverlayStats {
-  int crossings = 0;        //!< A edge x B edge crossings (new vertices)
-  int degenerate_tests = 0; //!< orientation tests that needed the perturbation (exact zeros)
+enum class OverlaySchedule { direct, pairwise };
+
+//! One pass of the pairwise schedule (direct: one pass merging everything).
+struct OverlayPass {
+  int merges = 0;
+  std::vector<int> vertices;  //!< vertex count of each supermesh (group arrangement) the pass made
+  int crossings = 0;          //!< new crossing vertices, all merges
+  double seconds = 0;
 };
 
-//! The supermesh of `a` and `b`: its triangles and directions, and shapes = a.shapes followed by
-//! b.shapes, each sampled at every supermesh vertex by barycentric interpolation in the triangle
-//! of that map which contains it (exact on the map's own edges and vertices).
-//! \pre both maps bijective (every triangle positively oriented on the sphere).
+struct OverlayStats {
+  int crossings = 0;         //!< edge x edge crossings of different maps (new vertices)
+  int degenerate_tests = 0;  //!< sign tests that needed the perturbation (exact zeros)
+  std::vector<OverlayPass> passes;
+};
+
+//! The supermesh of `maps`: its triangles and directions, and shapes = every map's shapes in map
+//! order, each sampled at every supermesh vertex by barycentric interpolation in the triangle of
+//! that map which contains it (exact on the map's own edges and vertices).
+//! \pre at least one map; every map bijective (every triangle positively oriented on the sphere).
 //! \throw SolverError if a map is not a valid spherical triangulation.
+[[nodiscard]] MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedule = OverlaySchedule::direct,
+                                   OverlayStats* stats = nullptr);
+
+//! Two maps (a is map 0, b map 1).
 [[nodiscard]] MappedShapes overlay(const MappedShapes& a, const MappedShapes& b, OverlayStats* stats = nullptr);
 
 }  // namespace mm
