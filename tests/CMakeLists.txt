@@ -1,4 +1,7 @@
-# One GoogleTest executable, one test file per library header; CLI tests run the real binary.
+# Two GoogleTest executables: mm_tests, the library (one test file per library header), and
+# mm_cli_tests, the command-line tool run as a real binary (the test files that include
+# cli_runner.h). The sanitizer build (MM_SANITIZE) builds and runs the library's tests only: the
+# tool is glue over the library, runs in the release build's tests, and its readers are fuzzed.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -11,36 +14,47 @@ if(EXISTS ${MM_CGAL_DATA_TARBALL} AND NOT EXISTS ${MM_CGAL_DATA_DIR})
 endif()
 
 file(GLOB MM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(mm_tests ${MM_TEST_SOURCES})
-target_link_libraries(mm_tests PRIVATE multimorph::multimorph GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(mm_tests PRIVATE
-  MM_CGAL_DATA_DIR="${MM_CGAL_DATA_DIR}"
-  MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models"
-  MM_CLI_PATH="$<TARGET_FILE:multimorph_cli>")
-add_dependencies(mm_tests multimorph_cli)
-gtest_discover_tests(mm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+set(MM_CLI_TEST_SOURCES)
+foreach(source ${MM_TEST_SOURCES})
+  file(STRINGS ${source} runs_cli REGEX "#include \"cli_runner.h\"")
+  if(runs_cli)
+    list(APPEND MM_CLI_TEST_SOURCES ${source})
+  endif()
+endforeach()
+list(REMOVE_ITEM MM_TEST_SOURCES ${MM_CLI_TEST_SOURCES})
 
-# The exported CMake package works for another project (not in sanitizer builds: the consumer
-# is built without the sanitizer runtime).
-if(NOT MM_SANITIZE)
+function(mm_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE multimorph::multimorph GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    MM_CGAL_DATA_DIR="${MM_CGAL_DATA_DIR}"
+    MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+mm_test_executable(mm_tests ${MM_TEST_SOURCES})
+if(MM_SANITIZE)
+  return()
+endif()
+mm_test_executable(mm_cli_tests ${MM_CLI_TEST_SOURCES})
+target_compile_definitions(mm_cli_tests PRIVATE MM_CLI_PATH="$<TARGET_FILE:multimorph_cli>")
+add_dependencies(mm_cli_tests multimorph_cli)
+
+# The exported CMake package works for another project.
 add_test(NAME InstallAndFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
-endif()
 
 # Real clients of the glTF files we export (tests/clients, installed by scripts/setup.sh): the
-# Khronos glTF-Validator, three.js's GLTFLoader and Blender's importer. The sanitizer build skips
-# Blender (seconds of startup, and it tests the same files as the release build).
+# Khronos glTF-Validator, three.js's GLTFLoader and Blender's importer.
 #
-# multimorph view (tests/viewer, label `viewer`): its server's security checks, and the page in
+# multimorph view (tests/viewer, label `viewer`): its server's security checks, its HTTP API
+# (the exports equal the CLI's files), and the page in
 # headless Chromium (Debian's chromium and tools/viewer's playwright-core, from scripts/setup.sh).
 # Each entry: test name, folder (its run.sh, and the label), what run.sh checks.
-set(MM_SCRIPT_TESTS GltfValidator clients validator ThreeJsLoader clients threejs)
-if(NOT MM_SANITIZE)
-  list(APPEND MM_SCRIPT_TESTS BlenderImport clients blender)
-endif()
-list(APPEND MM_SCRIPT_TESTS ViewerSecurity viewer security ViewerBrowser viewer browser)
+set(MM_SCRIPT_TESTS GltfValidator clients validator ThreeJsLoader clients threejs BlenderImport clients blender)
+list(APPEND MM_SCRIPT_TESTS ViewerSecurity viewer security ViewerApi viewer api ViewerBrowser viewer browser)
 while(MM_SCRIPT_TESTS)
   list(POP_FRONT MM_SCRIPT_TESTS test_name folder check)
   add_test(NAME ${test_name}

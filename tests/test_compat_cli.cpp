@@ -50,6 +50,23 @@ TEST_F(CompatCli, ParamRefusesTheTorusAndOverwritingItsInput) {
   EXPECT_EQ(run_cli("param " + in("cone") + " -o " + in("cone")).exit_code, 2);
 }
 
+// view makes plain meshes compatible with compat's options and code: a bad input or option is
+// refused by both alike (same one-line message, same exit code), before any server starts.
+TEST_F(CompatCli, ViewRefusesWhatCompatRefuses) {
+  const std::string out = " -o '" + (dir_ / "refused").string() + "'";
+  for (const std::string& args : {in("cube") + " " + in("torus"), in("cube") + " " + in("sphere") + " --simplify 50",
+                                  in("cube") + " " + in("sphere") + " -g bogus:3",
+                                  in("cube") + " '" + (dir_ / "missing.obj").string() + "'"}) {
+    const CliResult compat = run_cli("compat " + args + out);
+    const CliResult view = run_cli("view " + args);
+    EXPECT_NE(compat.exit_code, 0) << args;
+    EXPECT_EQ(view.exit_code, compat.exit_code) << args << ": " << view.err;
+    EXPECT_EQ(view.err, compat.err) << args;
+    EXPECT_EQ(count_lines(view.err), 1) << view.err;
+  }
+  EXPECT_EQ(run_cli("view " + in("cube") + " --grid ico:2").exit_code, 2);  // one mesh: compat needs two
+}
+
 TEST_F(CompatCli, OverlayReproducesEveryInputAndSimplifies) {
   const fs::path out = dir_ / "overlay";
   const CliResult r = run_cli("compat " + in("cube") + " " + in("cone") + " " + in("capsule") + " --method overlay -o '" +
@@ -57,11 +74,23 @@ TEST_F(CompatCli, OverlayReproducesEveryInputAndSimplifies) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_EQ(j["method"], "overlay");
-  EXPECT_EQ(j["passes"].size(), 2u);
+  EXPECT_EQ(j["schedule"], "direct");
+  EXPECT_EQ(j["passes"].size(), 1u);
   for (const auto& input : j["inputs"]) EXPECT_LT(input["hausdorff_percent"].get<double>(), 1e-7) << input["name"];
   const CompatibleSet set = read_set_glb(out / "set.glb");
   EXPECT_EQ(set.num_objects(), 3);
   EXPECT_EQ(read_mesh(out / "cone.obj").triangles, read_mesh(out / "cube.obj").triangles);
+
+  // The thesis's schedule: two passes for three inputs (one carried), the same supermesh.
+  const fs::path pairwise = dir_ / "overlay_pairwise";
+  const CliResult p = run_cli("compat " + in("cube") + " " + in("cone") + " " + in("capsule") +
+                              " --method overlay --schedule pairwise --no-measure -o '" + pairwise.string() + "'");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const auto jp = nlohmann::json::parse(slurp(pairwise / "report.json"));
+  EXPECT_EQ(jp["passes"].size(), 2u);
+  EXPECT_EQ(jp["passes"][1]["supermesh_vertices"], j["passes"][0]["supermesh_vertices"]);
+  EXPECT_EQ(jp["vertices"], j["vertices"]);
+  EXPECT_EQ(read_mesh(pairwise / "cone.obj").triangles, read_mesh(out / "cone.obj").triangles);
 
   const fs::path small = dir_ / "overlay_small";
   const CliResult s = run_cli("compat " + in("cube") + " " + in("cone") + " --method overlay --simplify 300 -o '" +

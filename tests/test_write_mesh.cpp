@@ -328,6 +328,50 @@ TEST(WriteMesh, GltfEmbedsItsBuffer) {
   }
 }
 
+// Several meshes in one .glb (view's originals.glb): one mesh and one named node per input, in
+// order, each with its own vertices, triangles and coordinates.
+TEST(WriteMesh, MeshesGlbHoldsOneNamedNodePerMesh) {
+  TempDir dir;
+  const std::vector<mm::TriMesh> meshes = {bumpy_icosphere(1), mm::test::cube()};
+  const std::vector<std::string> names = {"ball", "box"};
+  mm::write_meshes_glb(dir / "both.glb", meshes, names);
+  const Glb glb = read_glb(dir / "both.glb");
+  const nlohmann::json& j = glb.json;
+  ASSERT_EQ(j["nodes"].size(), 2u);
+  ASSERT_EQ(j["meshes"].size(), 2u);
+  EXPECT_EQ(j["scenes"][j.value("scene", 0)]["nodes"], nlohmann::json::array({0, 1}));
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const nlohmann::json& node = j["nodes"][i];
+    EXPECT_EQ(node["name"], names[i]);
+    const nlohmann::json& mesh = j["meshes"][node["mesh"].get<int>()];
+    EXPECT_EQ(mesh["name"], names[i]);
+    const nlohmann::json& primitive = mesh["primitives"][0];
+    EXPECT_FALSE(primitive["attributes"].contains("NORMAL"));
+    const auto element = [&](int accessor_index, std::size_t k, std::size_t bytes) {
+      const nlohmann::json& a = j["accessors"][accessor_index];
+      const nlohmann::json& view = j["bufferViews"][a["bufferView"].get<int>()];
+      EXPECT_EQ(view.value("byteOffset", 0u) % 4, 0u);
+      return glb.bin.data() + view.value("byteOffset", 0u) + a.value("byteOffset", 0u) + k * bytes;
+    };
+    const int pos = primitive["attributes"]["POSITION"], idx = primitive["indices"];
+    ASSERT_EQ(j["accessors"][pos]["count"], meshes[i].positions.size());
+    ASSERT_EQ(j["accessors"][idx]["count"], 3 * meshes[i].triangles.size());
+    for (std::size_t v = 0; v < meshes[i].positions.size(); ++v) {
+      float x[3];
+      std::memcpy(x, element(pos, v, 12), 12);
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(x[k], static_cast<float>(meshes[i].positions[v][k]));
+    }
+    for (std::size_t c = 0; c < 3 * meshes[i].triangles.size(); ++c) {
+      std::uint32_t corner;
+      std::memcpy(&corner, element(idx, c, 4), 4);
+      ASSERT_EQ(corner, static_cast<std::uint32_t>(meshes[i].triangles[c / 3][c % 3]));
+    }
+  }
+  EXPECT_THROW(mm::write_meshes_glb(dir / "x.glb", meshes, std::vector<std::string>{"one"}), mm::InvalidInput);
+  EXPECT_THROW(mm::write_meshes_glb(dir / "x.glb", std::vector<mm::TriMesh>{meshes[0], {}}, names), mm::IoError);
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+}
+
 // ---------------------------------------------------------------- normals
 
 // An OBJ's `vn` vectors and, per corner 3f+k, the 0-based normal index of its `f a//n` token.

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "image_options.h"
+#include "set_input.h"
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
@@ -21,7 +22,7 @@ namespace mm::cli {
 void add_animate_command(CLI::App& app, int& result) {
   struct Options {
     std::string set, keys, mode, interpolation, base, output, frames, format = "obj", save, video, gif;
-    double fps = 30.0;
+    double fps = kDefaultFps;
     ImageArgs image;
   };
   auto opt = std::make_shared<Options>();
@@ -75,8 +76,7 @@ void add_animate_command(CLI::App& app, int& result) {
     if (!opt->mode.empty()) anim.set_mode(parse_blend_mode(opt->mode));
     if (!opt->interpolation.empty()) anim.set_interpolation(parse_interpolation(opt->interpolation));
     if (!opt->base.empty()) anim.set_base(set.index_of(opt->base));
-    if (anim.keys().size() < 2)
-      throw InvalidInput(opt->keys + ": an animation needs at least two keys to play, it has " + std::to_string(anim.keys().size()));
+    require_playable(anim, opt->keys);
     const BlendOptions bo = anim.blend_options();
     std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),
                 anim.end_time(), to_string(anim.options().interpolation).c_str(), to_string(bo.mode).c_str());

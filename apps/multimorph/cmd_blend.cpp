@@ -9,7 +9,6 @@
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
-#include "multimorph/io/write_mesh.h"
 
 namespace mm::cli {
 
@@ -19,7 +18,7 @@ void add_blend_command(CLI::App& app, int& result) {
   struct Options {
     std::vector<std::string> inputs;
     WeightArgs weights;
-    double crease = 30.0;
+    double crease = kDefaultCreaseDeg;
     bool no_normals = false;
     std::string output;
   };
@@ -42,12 +41,8 @@ void add_blend_command(CLI::App& app, int& result) {
     const CompatibleSet set = load_set(opt->inputs);
     const BlendOptions bo = blend_options(opt->weights, set);
     const std::vector<double> weights = resolve_weights(opt->weights, set, bo, false);
-    const TriMesh mesh = blend(set, weights, bo);
     print_weights(opt->weights, set, bo, weights);
-
-    WriteOptions wo;
-    if (!opt->no_normals) wo.crease_angle_deg = opt->crease;
-    write_mesh(opt->output, mesh, wo);
+    const TriMesh mesh = write_blend(opt->output, set, weights, bo, opt->no_normals ? std::nullopt : std::optional(opt->crease));
     std::printf("wrote %s (%d vertices, %d faces)\n", opt->output.c_str(), mesh.num_vertices(), mesh.num_faces());
     result = kOk;
   });

@@ -1,7 +1,8 @@
-// multimorph view SET.glb | MESH... [--port P]
-// Serves the browser viewer (web/, embedded at build time) and the set on 127.0.0.1 until
-// SIGINT or SIGTERM; prints the URL and opens no browser.
+// multimorph view SET.glb | MESH... [--port P] [the options of compat_options.h]
+// Serves the browser viewer (web/, embedded at build time), the set and the API of
+// view/view_api.h on 127.0.0.1 until SIGINT or SIGTERM; prints the URL and opens no browser.
 #include <pthread.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,15 +11,19 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstdlib>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "cli.h"
+#include "compat_options.h"
 #include "set_input.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/write_mesh.h"
 #include "view/http_server.h"
+#include "view/view_api.h"
 #include "view/web_assets.h"
 
 namespace mm::cli {
@@ -26,31 +31,78 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (!in || in.bad()) throw IoError(path.string() + ": cannot read the file");
-  return s.str();
+// A private folder for the server's files (the set as read back, the API's outputs), removed
+// when the command ends.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string pattern = (fs::temp_directory_path() / "multimorph-view-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw IoError(pattern + ": cannot create a temporary folder");
+    path_ = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// What the server serves: set.glb, the set as read back from it (what `blend` and `animate`
+// read from that file), and originals.glb when view made the set itself.
+struct Served {
+  std::string set_glb;
+  std::shared_ptr<const CompatibleSet> set;
+  std::string originals_glb;  //!< empty when the inputs were a set
+};
+
+// `given_glb`: the .glb file `set` was read from, served byte for byte.
+Served serve_set(CompatibleSet set, const fs::path& scratch, const fs::path& given_glb = {}) {
+  Served served;
+  const fs::path file = scratch / "set.glb";
+  if (!given_glb.empty()) {
+    served.set_glb = view::read_bytes(given_glb);
+  } else {
+    write_set_glb(file, set);
+    served.set_glb = view::read_bytes(file);
+    set = read_set_glb(file);  // float32, as the served file holds it
+    fs::remove(file);
+  }
+  served.set = std::make_shared<const CompatibleSet>(std::move(set));
+  return served;
 }
 
-// The set as the page loads it: a .glb set as given (after checking that it reads as one),
-// anything else (a .gltf set, compatible meshes) written as set.glb.
-std::string set_glb_bytes(const std::vector<std::string>& inputs) {
-  CompatibleSet set;
-  try {
-    set = load_set(inputs);
-  } catch (const TopologyError& e) {
-    throw TopologyError(std::string(e.what()) + " (make a set first with 'multimorph compat')");
+// A .glb set as given (after checking that it reads as one); a .gltf set or compatible meshes
+// written as set.glb; plain meshes made compatible first as `compat` makes them (always when a
+// compat option is given, else when they do not share one connectivity).
+Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given, const fs::path& scratch) {
+  if (inputs.size() == 1 && is_gltf(inputs[0])) {
+    std::string extension = fs::path(inputs[0]).extension().string();
+    std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (compat_given) throw InvalidInput(inputs[0] + ": a set file is already compatible; the compat options apply to meshes");
+    return serve_set(read_set_glb(inputs[0]), scratch, extension == ".glb" ? fs::path(inputs[0]) : fs::path());
   }
-  std::string extension = fs::path(inputs[0]).extension().string();
-  std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (inputs.size() == 1 && extension == ".glb") return read_bytes(inputs[0]);
-  const fs::path tmp = fs::temp_directory_path() / ("multimorph-view-" + std::to_string(::getpid()) + ".glb");
-  write_set_glb(tmp, set);
-  std::string bytes = read_bytes(tmp);
-  fs::remove(tmp);
-  return bytes;
+  if (!compat_given) {
+    try {  // quiet: meshes that are not compatible are read again by compat, with its notes
+      return serve_set(load_set(inputs, /*quiet=*/inputs.size() > 1), scratch);
+    } catch (const TopologyError&) {
+      if (inputs.size() < 2) throw;  // one mesh is a set of one; compat needs two
+    }
+  }
+  if (inputs.size() < 2) throw InvalidInput("the compat options need two or more meshes to make compatible");
+  const std::vector<fs::path> paths(inputs.begin(), inputs.end());
+  CompatRun run = run_compat(compat, paths);
+  print_compat_report(run.set, run.report, !compat.no_measure);
+  const fs::path originals = scratch / "originals.glb";
+  write_meshes_glb(originals, run.inputs, run.set.names);
+  Served served = serve_set(std::move(run.set), scratch);
+  served.originals_glb = view::read_bytes(originals);
+  fs::remove(originals);
+  return served;
 }
 
 }  // namespace
@@ -59,13 +111,18 @@ void add_view_command(CLI::App& app, int& result) {
   struct Options {
     std::vector<std::string> inputs;
     int port = 0;
+    CompatArgs compat;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("view", "Show a compatible set in the browser: serves the viewer page on 127.0.0.1");
-  cmd->add_option("inputs", opt->inputs, "A set file (.glb from 'compat') or compatible mesh files (one connectivity)")->required();
+  cmd->add_option("inputs", opt->inputs,
+                  "A set file (.glb from 'compat'), compatible mesh files (one connectivity), or meshes to make "
+                  "compatible first (as 'compat' does, with its options)")
+      ->required();
   cmd->add_option("--port", opt->port, "TCP port (0: a free one)")->check(CLI::Range(0, 65535))->capture_default_str();
+  const std::vector<CLI::Option*> compat_options = add_compat_options(*cmd, opt->compat);
 
-  cmd->callback([opt, &result] {
+  cmd->callback([opt, compat_options, &result] {
     // SIGINT/SIGTERM are taken by a thread of their own (sigwait), blocked in every other
     // thread (TBB's workers included, hence first), so stopping never runs in a signal handler.
     sigset_t stop_signals;
@@ -74,21 +131,23 @@ void add_view_command(CLI::App& app, int& result) {
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-    std::map<std::string, view::Resource> resources;
-    for (const view::WebAsset& a : view::web_assets())
-      resources[std::string(a.path)] = {std::string(a.content_type), std::string(a.bytes)};
-    resources["/set.glb"] = {"model/gltf-binary", set_glb_bytes(opt->inputs)};
-
-    view::ViewServer server(std::move(resources), {.port = opt->port});
-    std::printf("multimorph view: serving on %s (Ctrl+C stops)\n", server.url().c_str());
-    std::fflush(stdout);
+    const bool compat_given = std::ranges::any_of(compat_options, [](const CLI::Option* o) { return o->count() > 0; });
+    const ScratchDir scratch;
+    std::atomic<view::ViewServer*> serving = nullptr;
     std::atomic<bool> finished = false;
     std::thread stopper([&] {
       int signal = 0;
       sigwait(&stop_signals, &signal);
       // A signal may come before run() listens, when stop() does nothing yet: repeat.
       while (!finished) {
-        server.stop();
+        view::ViewServer* running = serving;
+        if (running == nullptr) {
+          // Still making the set (compat can take minutes): nothing to serve or stop cleanly yet.
+          std::error_code ec;
+          fs::remove_all(scratch.path(), ec);
+          std::_Exit(128 + signal);
+        }
+        running->stop();
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     });
@@ -97,8 +156,20 @@ void add_view_command(CLI::App& app, int& result) {
       pthread_kill(stopper.native_handle(), SIGTERM);  // wakes its sigwait when no signal came
       stopper.join();
     };
+    std::optional<view::ViewServer> server;  // outlives the stopper, which may be calling stop()
     try {
-      server.run();
+      Served served = prepare(opt->inputs, opt->compat, compat_given, scratch.path());
+      std::map<std::string, view::Resource> resources;
+      for (const view::WebAsset& a : view::web_assets())
+        resources[std::string(a.path)] = {std::string(a.content_type), std::string(a.bytes)};
+      resources["/set.glb"] = {"model/gltf-binary", std::move(served.set_glb)};
+      if (!served.originals_glb.empty()) resources["/originals.glb"] = {"model/gltf-binary", std::move(served.originals_glb)};
+
+      server.emplace(std::move(resources), view::api_handlers(served.set, scratch.path()), view::ServerOptions{.port = opt->port});
+      serving = &*server;
+      std::printf("multimorph view: serving on %s (Ctrl+C stops)\n", server->url().c_str());
+      std::fflush(stdout);
+      server->run();
     } catch (...) {
       join_stopper();
       throw;

@@ -11,6 +11,7 @@
 #include "multimorph/blend/weights.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/write_mesh.h"
 
 namespace mm::cli {
 
@@ -42,10 +43,10 @@ bool is_gltf(const fs::path& p) {
 }
 
 // One set file, or mesh files that must share one connectivity (names: file stems, made unique).
-CompatibleSet load_set(const std::vector<std::string>& inputs) {
+CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet) {
   if (inputs.size() == 1 && is_gltf(inputs[0])) return read_set_glb(inputs[0]);
   std::vector<TriMesh> meshes;
-  for (const std::string& file : inputs) meshes.push_back(load_mesh(file));
+  for (const std::string& file : inputs) meshes.push_back(load_mesh(file, quiet));
   CompatibleSet set;
   try {
     set = make_compatible_set(meshes, inputs);  // labels: the files as given, for the message
@@ -215,6 +216,20 @@ void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOpt
   if (bo.mode == BlendMode::mean && have_weights) line += " (ignored in mean mode)";
   std::printf("%s\n", line.c_str());
   for (const auto& [name, file] : mask_files(a)) std::printf("mask %s: %s\n", name.c_str(), file.c_str());
+}
+
+TriMesh write_blend(const fs::path& output, const CompatibleSet& set, std::span<const double> weights,
+                    const BlendOptions& options, std::optional<double> crease_deg) {
+  TriMesh mesh = blend(set, weights, options);
+  WriteOptions write;
+  write.crease_angle_deg = crease_deg;
+  write_mesh(output, mesh, write);
+  return mesh;
+}
+
+void require_playable(const Animation& animation, const std::string& source) {
+  if (animation.keys().size() < 2)
+    throw InvalidInput(source + ": an animation needs at least two keys to play, it has " + std::to_string(animation.keys().size()));
 }
 
 std::string fmt(double x) {

@@ -1,10 +1,14 @@
 #pragma once
-// Pieces shared by the commands that read a compatible set and weights (blend, render).
+// Pieces shared by the commands that read a compatible set and weights (blend, render, and
+// view, which answers the same requests over HTTP).
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "multimorph/anim/keyframes.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/core/compatible_set.h"
 
@@ -16,9 +20,10 @@ std::vector<double> parse_point(const std::string& text, int dims, const std::st
 //! Whether the path has a glTF extension (.glb, .gltf; any case).
 bool is_gltf(const std::filesystem::path& p);
 
-//! One set file, or mesh files that must share one connectivity (names: file stems, made unique).
+//! One set file, or mesh files that must share one connectivity (names: file stems, made unique);
+//! the readers' notes go to stderr unless quiet.
 //! \throw IoError for a file problem, TopologyError when the meshes are not compatible.
-CompatibleSet load_set(const std::vector<std::string>& inputs);
+CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet = false);
 
 //! The options that say how a set is blended: mode, base, masks and one way of giving weights
 //! (--weights, --polygon, --tetra, --polyhedron, --csv). blend and render register them with
@@ -58,6 +63,21 @@ std::vector<double> resolve_weights(const WeightArgs& args, const CompatibleSet&
 //! Prints "weights (MODE, base NAME): a=... b=..." and one line per mask on stdout.
 void print_weights(const WeightArgs& args, const CompatibleSet& set, const BlendOptions& blend,
                    const std::vector<double>& weights);
+
+//! blend's --crease default: output normals sharp across edges bent by more than this (degrees).
+inline constexpr double kDefaultCreaseDeg = 30.0;
+
+//! What `blend -o OUTPUT` writes: blend(set, weights, options), with normals creased at
+//! `crease_deg` (none: positions and triangles only), in the format of OUTPUT's extension.
+//! Returns the mesh. \throw as blend and write_mesh.
+TriMesh write_blend(const std::filesystem::path& output, const CompatibleSet& set, std::span<const double> weights,
+                    const BlendOptions& options, std::optional<double> crease_deg);
+
+//! animate's --fps default (also the rate an animated glTF is resampled at where it must be).
+inline constexpr double kDefaultFps = 30.0;
+
+//! \throw InvalidInput "<source>: an animation needs at least two keys to play, it has K".
+void require_playable(const Animation& animation, const std::string& source);
 
 //! %.6g
 std::string fmt(double x);

@@ -1,17 +1,38 @@
-// The viewer page in headless Chromium (Debian's, driven by playwright-core): it loads the set;
-// a click in the morphing polygon shows weights that sum to 100 % and agree with
-// `multimorph blend --polygon` for the same point, and changes the picture; the page's blended
-// positions equal blend's output (within 1e-5 of the diagonal) in every interpretation.
+// The viewer page in headless Chromium (Debian's, driven by playwright-core), on a set of four
+// objects: it loads the set; a click in the morphing polygon shows weights that sum to 100 % and
+// agree with `multimorph blend --polygon` for the same point, and changes the picture; the
+// page's blended positions equal blend's output (within 1e-5 of the diagonal) in every
+// interpretation; the tetrahedron picker's weights are `blend --tetra`'s; the key table refuses
+// a duplicate time, plays (the picture changes), and its shapes at the frame times are
+// `animate --frames`' (linear, step, cubic; relative and average); the exports (shape, PNG, animation GLB, settings saved
+// and loaded again) are the CLI's files byte for byte; the original-over-remesh overlay.
 // Screenshots of the main states go to WORK_DIR (and to MM_VIEW_SCREENSHOTS when set, e.g. docs/).
-// Usage: node browser.mjs MULTIMORPH SET.glb WORK_DIR
-import { execFileSync } from "node:child_process";
-import { copyFileSync, readFileSync } from "node:fs";
+// Usage: node browser.mjs MULTIMORPH SET.glb WORK_DIR (WORK_DIR/shapes: the set's plain meshes)
+import { execFileSync, spawn } from "node:child_process";
+import { copyFileSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { startView, openPage, checklist } from "./view_server.mjs";
+
+// `multimorph view ARGS...` on a free port: { url, stop() } once it prints its URL (plain meshes
+// are made compatible first, so this may take a while), or null when it exits without one.
+function startViewOn(args) {
+  const child = spawn(mm, ["view", ...args], { stdio: ["ignore", "pipe", "inherit"] });
+  let out = "";
+  const exited = new Promise((resolve) => child.on("exit", resolve));
+  return new Promise((resolve) => {
+    child.on("exit", () => resolve(null));
+    child.stdout.on("data", (chunk) => {
+      out += chunk;
+      const m = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      if (m) resolve({ url: m[0], stop() { child.kill("SIGTERM"); return exited; } });
+    });
+  });
+}
 
 const TOLERANCE = 1e-5;  // of the bounding-box diagonal: float32 deltas on the GPU's side
 const [mm, set, work] = process.argv.slice(2);
 const { check, finish } = checklist();
+const expectedErrors = [];  // patterns of the errors a check provokes on the page, one each
 
 const server = await startView(mm, set);
 const { browser, page, errors } = await openPage(server.url);
@@ -38,14 +59,31 @@ const changedPixels = () => page.evaluate(async () => {
     if (now[i] !== before[i] || now[i + 1] !== before[i + 1] || now[i + 2] !== before[i + 2]) ++n;
   return n;
 });
-// Clicks the polygon at the space point p ([x, y], y up).
-const clickSpace = async ([x, y]) => {
-  const at = await page.evaluate(([x, y]) => {
-    const svg = document.getElementById("space");
+// Clicks the polygon (or another picker's SVG) at the space point p ([x, y], y up).
+const clickSpace = async ([x, y], id = "space") => {
+  const at = await page.evaluate(([x, y, id]) => {
+    const svg = document.getElementById(id);
     const s = new DOMPoint(x, -y).matrixTransform(svg.getScreenCTM());
     return [s.x, s.y];
-  }, [x, y]);
+  }, [x, y, id]);
   await page.mouse.click(at[0], at[1]);
+};
+// Clicks `selector` and returns the bytes of the download it starts.
+const download = async (selector) => {
+  const [file] = await Promise.all([page.waitForEvent("download", { timeout: 60000 }), page.click(selector)]);
+  return { name: file.suggestedFilename(), bytes: readFileSync(await file.path()) };
+};
+const statusText = () => page.locator("#status").textContent();
+// Whether the server answers POST /`path` (the export API): 404/405 where it has none yet. Asked
+// from here, not from the page: a refused fetch would log an error on the page.
+const served = async (path) => {
+  const r = await fetch(`${server.url}${path}`, { method: "POST", body: "{}", headers: { "Content-Type": "application/json" } });
+  return ![404, 405].includes(r.status);
+};
+const worstDifference = (ref, mine) => {
+  let worst = ref.length * 3 === mine.length ? 0 : Infinity;
+  ref.forEach((p, v) => p.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - mine[3 * v + k])); }));
+  return worst;
 };
 const readObj = (file) => readFileSync(file, "utf8").split("\n").filter((l) => l.startsWith("v "))
   .map((l) => l.split(/\s+/).slice(1, 4).map(Number));
@@ -53,7 +91,8 @@ const readObj = (file) => readFileSync(file, "utf8").split("\n").filter((l) => l
 const cliBlend = (state, names, tag) => {
   const out = join(work, `blend_${tag}.obj`);
   const { mode, base, baseWeightCounts } = state.interpretation;
-  const args = ["blend", set, "--polygon", state.point.join(","), "--mode", mode, "--no-normals", "-o", out];
+  const where = state.tetra ? ["--tetra", state.tetra.point.join(",")] : ["--polygon", state.point.join(",")];
+  const args = ["blend", set, ...where, "--mode", mode, "--no-normals", "-o", out];
   if (mode === "relative") args.push("--base", names[base]);
   if (baseWeightCounts) args.push("--base-weight-counts");
   const printed = execFileSync(mm, args, { encoding: "utf8" });
@@ -98,8 +137,7 @@ try {
     const s = await page.evaluate(() => window.__mm.state());
     const mine = await page.evaluate(() => window.__mm.blendedPositions());
     const ref = cliBlend(s, names, `${mode}_${base}`).positions;
-    let worst = ref.length * 3 === mine.length ? 0 : Infinity;
-    ref.forEach((p, v) => p.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - mine[3 * v + k])); }));
+    const worst = worstDifference(ref, mine);
     const label = `${mode}${mode === "mean" ? "" : `, base ${names[base]}`}${counts ? ", base weight counts" : ""}`;
     check(`page = blend (${label})`, worst <= TOLERANCE * diag, `max |Δ| ${(worst / diag).toExponential(2)} × diagonal`);
   }
@@ -115,6 +153,7 @@ try {
   const slidPixels = await changedPixels();
   check("the slider changes the picture", slidPixels > 500, `${slidPixels} pixels changed`);
 
+  await page.evaluate(() => document.getElementById("panel").scrollTo(0, 0));  // the screenshots show its top
   await page.keyboard.press("F12");
   const wirePixels = await changedPixels();
   check("F12 toggles the wireframe", await page.locator("#wireframe.on").count() === 1 && wirePixels > 500, `${wirePixels} pixels changed`);
@@ -125,9 +164,183 @@ try {
   await screenshot("help");
   await page.keyboard.press("F11");
 
+  // ---- the tetrahedron (four objects): a slice height and a point in the slice triangle
+  check("four objects offer the tetrahedron", await page.locator("#space-choice").isVisible());
+  await page.check('input[name="space"][value="tetra"]');
+  check("the tetrahedron replaces the polygon", await page.locator("#slice").isVisible() && !(await page.locator("#space").isVisible()));
+  await changedPixels();
+  await page.locator("#height").fill("0.2");
+  await clickSpace([0.1, -0.2], "slice");
+  const tetra = await page.evaluate(() => window.__mm.state());
+  const tetraCli = cliBlend(tetra, names, "tetra");
+  check("the slice is at the slider's height", tetra.tetra && Math.abs(tetra.tetra.point[2] - 0.2) < 1e-12, JSON.stringify(tetra.tetra));
+  check("the tetrahedron's weights are blend --tetra's",
+        tetra.weights.every((w, i) => Math.abs(w - tetraCli.weights[i]) <= 1e-6 * Math.max(1, Math.abs(w))),
+        `${tetra.weights.join(",")} vs ${tetraCli.weights.join(",")}`);
+  const tetraWorst = worstDifference(tetraCli.positions, await page.evaluate(() => window.__mm.blendedPositions()));
+  check("page = blend --tetra (positions)", tetraWorst <= TOLERANCE * diag, `max |Δ| ${(tetraWorst / diag).toExponential(2)} × diagonal`);
+  const tetraPixels = await changedPixels();
+  check("the tetrahedron pick changes the picture", tetraPixels > 500, `${tetraPixels} pixels changed`);
+  await screenshot("tetra");
+  await page.locator("#height").fill("1");
+  const top = await page.evaluate(() => window.__mm.state().weights);
+  check("the top of the tetrahedron is the first object alone", top[0] === 1 && top.slice(1).every((w) => w === 0), top.join(","));
+  await page.check('input[name="space"][value="polygon"]');
+
+  // ---- animation: keys from two points and a slider setting, a duplicate time refused
+  const keyCount = () => page.locator("#keys tbody tr").count();
+  const addKey = async (time) => { await page.fill("#key-time", String(time)); await page.click("#add-key"); };
+  await clickSpace([0, 0.6]);
+  await addKey(0);
+  await clickSpace([0.45, -0.35]);
+  await addKey(1);
+  await page.locator('#sliders input[data-object="3"]').fill("70");
+  await addKey(2.5);
+  check("three keys in the table", await keyCount() === 3, String(await keyCount()));
+  await clickSpace([-0.3, 0]);
+  await addKey(1);
+  check("a key at an existing time is refused", await keyCount() === 3 && /exists already/.test(await statusText()),
+        `${await keyCount()} keys, status '${await statusText()}'`);
+  await addKey(-1);
+  check("a negative key time is refused", await keyCount() === 3 && /not a finite number/.test(await statusText()), await statusText());
+  await addKey(3.5);
+  await page.click('#keys tbody tr[data-key="3"] button.remove');
+  const times = await page.evaluate(() => window.__mm.animation.keys().map((k) => k.time));
+  check("× removes its key", JSON.stringify(times) === "[0,1,2.5]", JSON.stringify(times));
+  const keys = await page.evaluate(() => window.__mm.animation.keys());
+  await page.click('#keys tbody tr[data-key="1"]');
+  const preview = await page.evaluate(() => window.__mm.state());
+  check("a click on a row shows its key", JSON.stringify(preview.weights) === JSON.stringify(keys[1].weights) &&
+        JSON.stringify(preview.point) === JSON.stringify(keys[1].point), preview.weights.join(","));
+  await page.fill("#key-time", "3.5");
+  await page.locator("#keys").scrollIntoViewIfNeeded();
+  await screenshot("keys");
+
+  await page.click('#keys tbody tr[data-key="0"]');
+  await changedPixels();
+  await page.click("#play");
+  await page.waitForTimeout(700);
+  const playedPixels = await changedPixels();
+  const playedTime = Number((await page.locator("#time").textContent()).replace(" s", ""));
+  await page.click("#play");
+  check("play animates the shape", playedPixels > 500 && playedTime > 0, `${playedPixels} pixels changed, t = ${playedTime}`);
+  check("pause stops it", !(await page.evaluate(() => window.__mm.animation.playing())));
+  await page.evaluate(() => document.activeElement.blur());
+  await page.keyboard.press(" ");
+  const spacePlays = await page.evaluate(() => window.__mm.animation.playing());
+  await page.keyboard.press(" ");
+  check("Space plays and pauses", spacePlays && !(await page.evaluate(() => window.__mm.animation.playing())));
+  await page.locator("#scrub").fill("1.75");
+  const scrubbed = await page.evaluate(() => window.__mm.state());
+  check("the scrub slider shows the animation at its time", await page.locator("#time").textContent() === "1.75 s" && scrubbed.animated);
+
+  // The page's shape at `animate`'s frame times equals the frames it writes (each
+  // interpolation; average mode normalizes the interpolated weights).
+  const fps = 4;
+  for (const [interpolation, mode] of [["linear", "relative"], ["step", "relative"], ["cubic", "average"], ["cubic", "relative"]]) {
+    await page.selectOption("#interpolation", interpolation);
+    await page.selectOption("#mode", mode);
+    const settingsFile = join(work, `keys_${interpolation}_${mode}.json`);
+    writeFileSync(settingsFile, JSON.stringify(await page.evaluate(() => window.__mm.settings())));
+    const dir = join(work, `frames_${interpolation}_${mode}`);
+    execFileSync(mm, ["animate", set, "--keys", settingsFile, "--fps", String(fps), "--frames", dir], { encoding: "utf8" });
+    const frames = readdirSync(dir).filter((f) => f.endsWith(".obj")).sort();
+    let worst = frames.length === 11 ? 0 : Infinity;
+    for (const [f, file] of frames.entries()) {
+      const t = (2.5 * f) / (frames.length - 1);  // frame_times(): the range split evenly
+      const mine = await page.evaluate((t) => { window.__mm.animation.seek(t); return window.__mm.blendedPositions(); }, t);
+      worst = Math.max(worst, worstDifference(readObj(join(dir, file)), mine));
+    }
+    check(`page = animate --frames (${interpolation}, ${mode}, ${frames.length} frames)`, worst <= TOLERANCE * diag,
+          `max |Δ| ${(worst / diag).toExponential(2)} × diagonal`);
+  }
+
+  // ---- exports: PNG from the canvas; the rest through the server, compared with the CLI's files
+  const png = await download("#export-png");
+  check("PNG export is a PNG of the canvas", png.name === "view.png" && png.bytes.subarray(1, 4).toString() === "PNG" &&
+        png.bytes.readUInt32BE(16) === await page.evaluate(() => document.getElementById("canvas").width), png.name);
+  const settingsFile = join(work, "keys_cubic_relative.json");  // the page's settings now
+  mkdirSync(join(work, "cli"));
+  if (await served("api/animation")) {
+    const glb = await download("#export-anim");
+    const cliGlb = join(work, "cli", "anim.glb");
+    execFileSync(mm, ["animate", set, "--keys", settingsFile, "-o", cliGlb], { encoding: "utf8" });
+    check("animation GLB export = animate -o, byte for byte", glb.bytes.equals(readFileSync(cliGlb)), `${glb.bytes.length} vs ${readFileSync(cliGlb).length} bytes`);
+  } else console.log("SKIPPED - animation GLB export: the server has no POST /api/animation");
+  if (await served("api/blend")) {
+    await clickSpace([0.2, -0.1]);
+    const s = await page.evaluate(() => window.__mm.state());
+    for (const format of ["obj", "glb"]) {
+      const file = await download(`#export-${format}`);
+      const out = join(work, "cli", `blend.${format}`);  // a glTF's mesh is named after the file
+      execFileSync(mm, ["blend", set, "--weights", s.weights.join(","), "-o", out], { encoding: "utf8" });
+      check(`shape ${format.toUpperCase()} export = blend's file, byte for byte`, file.bytes.equals(readFileSync(out)), file.name);
+    }
+  } else console.log("SKIPPED - shape export: the server has no POST /api/blend");
+  if (await served("api/settings") && await served("api/settings/parse")) {
+    for (const format of ["xml", "json"]) {
+      const saved = await download(`#save-${format}`);
+      const cliSaved = join(work, `settings_cli.${format}`);
+      execFileSync(mm, ["animate", set, "--keys", settingsFile, "--save-settings", cliSaved], { encoding: "utf8" });
+      check(`settings ${format.toUpperCase()} = animate --save-settings's`, saved.bytes.equals(readFileSync(cliSaved)), saved.name);
+      const file = join(work, `saved.${format}`);
+      writeFileSync(file, saved.bytes);
+      while (await keyCount() > 0) await page.click('#keys tbody tr[data-key="0"] button.remove');
+      await page.selectOption("#interpolation", "linear");
+      await page.setInputFiles("#load-settings", file);
+      await page.waitForFunction((n) => document.querySelectorAll("#keys tbody tr").length === n, keys.length);
+      const loaded = await page.evaluate(() => ({ keys: window.__mm.animation.keys(), interpolation: window.__mm.animation.interpolation() }));
+      check(`settings ${format.toUpperCase()} load again`, loaded.interpolation === "cubic" &&
+            loaded.keys.every((k, i) => k.time === keys[i].time && k.weights.every((w, j) => Math.abs(w - keys[i].weights[j]) < 1e-12)),
+            JSON.stringify(loaded.keys.map((k) => k.time)));
+    }
+    await page.setInputFiles("#load-settings", { name: "bad.json", mimeType: "application/json", buffer: Buffer.from("{\"keys\": 3") });
+    await page.waitForFunction(() => document.getElementById("status").textContent !== "");
+    check("a bad settings file: the server's message in the status line, the keys kept",
+          /^load settings: ./.test(await statusText()) && await keyCount() === keys.length, await statusText());
+    expectedErrors.push(/status of 400/);  // the refused parse request
+  } else console.log("SKIPPED - settings save/load: the server has no POST /api/settings");
+
+  // ---- the overlay: a set file has no originals (no toggle); plain meshes given to view do
+  check("a set file shows no overlay toggle", !(await page.locator("#overlay").isVisible()) &&
+        !(await page.evaluate(() => window.__mm.hasOriginals)));
+  const meshes = ["cube", "sphere", "cone", "cylinder"].map((name) => join(work, "shapes", `${name}.obj`));
+  const plain = await startViewOn([...meshes, "-g", "octa:16", "--no-measure"]);
+  check("view makes plain meshes compatible", plain !== null);
+  if (plain) {
+    const { browser: b2, page: p2, errors: e2 } = await openPage(plain.url);
+    try {
+      const overlay = () => p2.evaluate(() => window.__mm.overlay());
+      check("plain meshes show the overlay toggle", await p2.locator("#overlay").isVisible() && await overlay() === -1);
+      await p2.keyboard.press("o");
+      check("O draws the original of the object shown alone (the start: the first object)", await overlay() === 0 &&
+            /original cube/.test(await p2.locator("#overlay-note").textContent()), String(await overlay()));
+      await p2.screenshot({ path: join(work, "view_overlay.png") });
+      if (process.env.MM_VIEW_SCREENSHOTS) copyFileSync(join(work, "view_overlay.png"), join(process.env.MM_VIEW_SCREENSHOTS, "view_overlay.png"));
+      await p2.evaluate(() => window.__mm.pick([0.1, 0.1]));
+      check("over a blend no original is drawn, the note says why", await overlay() === -1 &&
+            /one object at 100 %/.test(await p2.locator("#overlay-note").textContent()));
+      await p2.evaluate(() => window.__mm.pick([-1.25, 0]));  // clamped to the sphere's corner
+      check("a corner of the space draws that object's original", await overlay() === 1, String(await overlay()));
+      await p2.click("#overlay");
+      check("the toggle hides it again", await overlay() === -1 && !(await p2.locator("#overlay-note").isVisible()));
+      check("no errors on the page of plain meshes", e2.length === 0, e2.join("; "));
+    } finally {
+      await b2.close();
+      await plain.stop();
+    }
+  }
+
   const ms = await page.evaluate(() => window.__mm.frameTime(30));
   console.log(`# frame time (drag in the polygon, ${await page.evaluate(() => window.__mm.vertexCount)} vertices, software GL): ${ms.toFixed(2)} ms`);
-  check("no errors on the page", errors.length === 0, errors.join("; "));
+  // The page asks for /originals.glb, which a set file does not have: that 404 is expected.
+  if (!(await page.evaluate(() => window.__mm.hasOriginals))) expectedErrors.push(/status of 404/);
+  const unexpected = errors.slice();
+  for (const pattern of expectedErrors) {
+    const i = unexpected.findIndex((e) => pattern.test(e));
+    if (i >= 0) unexpected.splice(i, 1);
+  }
+  check("no other errors on the page", unexpected.length === 0, unexpected.join("; "));
 } finally {
   await browser.close();
   await server.stop();

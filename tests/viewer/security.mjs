@@ -56,11 +56,11 @@ for (const origin of ["http://evil.example", `http://evil.example:${server.port}
 check("its own Origin is served", (await request({ headers: { Origin: `http://127.0.0.1:${server.port}` } })).status === 200);
 
 for (const chunked of [false, true]) {
-  const big = await request({ method: "POST", body: Buffer.alloc(1 << 20), chunked });
-  check(`a 1 MiB request body${chunked ? " sent chunked" : ""} is refused with 413`, big.status === 413, String(big.status));
+  const big = await request({ method: "POST", body: Buffer.alloc((1 << 20) + 1), chunked });
+  check(`a request body over 1 MiB${chunked ? " sent chunked" : ""} is refused with 413`, big.status === 413, String(big.status));
 }
 const post = await request({ method: "POST", body: "x" });
-check("POST is not served (405)", post.status === 405, String(post.status));
+check("POST outside the API is not served (405)", post.status === 405, String(post.status));
 check("responses carry nosniff and a same-origin CSP",
       glb.headers["x-content-type-options"] === "nosniff" && /default-src 'self'/.test(glb.headers["content-security-policy"]));
 

@@ -27,9 +27,10 @@ export async function openPage(url, viewport = { width: 1100, height: 700 }) {
   return { browser, page, errors };
 }
 
-// Starts `multimorph view SET` on a free port and waits for the URL it prints.
+// Starts `multimorph view SET` (or `view ARGS...` for an array) on a free port and waits for the
+// URL it prints.
 export function startView(mm, set) {
-  const child = spawn(mm, ["view", set], { stdio: ["ignore", "pipe", "inherit"] });
+  const child = spawn(mm, ["view", ...[].concat(set)], { stdio: ["ignore", "pipe", "inherit"] });
   let out = "";
   const exited = new Promise((resolve) => child.on("exit", (code, signal) => resolve({ code, signal, out })));
   return new Promise((resolve, reject) => {

@@ -1,68 +1,206 @@
-// multimorph view: the page. Wires the morphing space, the sliders and the interpretation to
-// the canvas; window.__mm is the hook the end-to-end tests read (tests/viewer).
+// multimorph view: the page. Wires the morphing space (n-gon, or tetrahedron for four objects),
+// the sliders, the interpretation, the animation and the exports to the canvas; window.__mm is
+// the hook the end-to-end tests read (tests/viewer).
 import { createScene } from "./scene.js";
 import { createPicker } from "./picker.js";
 import { createSliders, showWeights, createInterpretation } from "./ui.js";
 import { spaceWeights, relativeCoefficients, influences } from "./weights.js";
+import { slicePoint, tetraWeights, SLICE_RANGE } from "./tetra.js";
+import { settingsJson } from "./keys.js";
+import { createAnimation } from "./animation.js";
+import { exportShape, exportPng, exportAnimation, saveSettings, parseSettings } from "./export.js";
+import { loadOriginals, soleObject } from "./overlay.js";
 
 const $ = (id) => document.getElementById(id);
+
+//! Shows `message` (what went wrong) in the status line; "" clears it.
+function status(message) {
+  $("status").textContent = message;
+}
 
 async function main() {
   const view = await createScene($("canvas"), "set.glb");
   const { names } = view;
   const n = names.length;
   document.title = `multimorph view: ${names.join(", ")}`;
-  const state = { weights: names.map((_, i) => (i === 0 ? 1 : 0)), point: null, interpretation: null };
+  // weights: #N shown; point: the n-gon point they came from (or null); tetra: the slice
+  // { z, uv, point } they came from (or null); animated: they are the animation's (its
+  // interpretation ignores "the base's weight counts", as settings files have no such field).
+  const state = { weights: names.map((_, i) => (i === 0 ? 1 : 0)), point: null, tetra: null, interpretation: null,
+                  animated: false };
+  let originals = null, overlayOn = false;
 
   const update = () => {
+    const interpretation = state.animated ? { ...state.interpretation, baseWeightCounts: false } : state.interpretation;
     let c;
     try {
-      c = relativeCoefficients(state.weights, state.interpretation);
-      $("status").textContent = "";
+      c = relativeCoefficients(state.weights, interpretation);
+      status("");
     } catch (e) {
-      $("status").textContent = e.message;  // keeps the last shape
+      status(e.message);  // keeps the last shape
       return;
     }
-    view.setInfluences(influences(c, state.interpretation.base));
+    const a = influences(c, interpretation.base);
+    view.setInfluences(a);
     showWeights($("weights"), names, state.weights);
     sliders.show(state.weights);
     picker.show(state.point);
+    tetraPicker?.show(state.tetra?.uv ?? null);
+    if (state.tetra) $("height").value = state.tetra.z;
+    $("height-value").textContent = Number($("height").value).toFixed(3);
+    showOverlay([1 - a.reduce((s, x) => s + x, 0), ...a]);
+  };
+  const showOverlay = (coefficients) => {
+    if (!originals) return;
+    const k = overlayOn ? soleObject(coefficients) : -1;
+    originals.forEach((o, i) => { o.visible = i === k; });
+    $("overlay-note").hidden = !overlayOn;
+    $("overlay-note").textContent = k >= 0 ? `blue: the original ${names[k]}`
+      : "the original is drawn when the shape is one object at 100 % (a corner)";
+    view.redraw();
+  };
+  // New weights picked by the user: the animation no longer shows a key or a time.
+  const userWeights = (weights, point, tetra) => {
+    Object.assign(state, { weights, point, tetra, animated: false });
+    anim.leave();
+    update();
   };
   const pick = (p) => {
     const r = spaceWeights(n, p);
-    state.weights = r.weights;
-    state.point = r.point;
-    update();
+    userWeights(r.weights, r.point, null);
   };
+  const pickTetra = (z, uv) => {
+    const r = slicePoint(z, uv);
+    userWeights(tetraWeights(r.point), null, r);
+  };
+
   const picker = createPicker($("space"), names, pick);
+  let tetraPicker = null;
+  if (n === 4) {
+    // The thesis's 3D picker: the slider picks a horizontal slice, the triangle a point in it.
+    $("space-choice").hidden = false;
+    $("apex-name").textContent = names[0];
+    Object.assign($("height"), { min: SLICE_RANGE[0], max: SLICE_RANGE[1], value: SLICE_RANGE[0] });
+    tetraPicker = createPicker($("slice"), names.slice(1), (uv) => pickTetra(Number($("height").value), uv));
+    $("height").addEventListener("input", () => pickTetra(Number($("height").value), state.tetra?.uv ?? [0, 0]));
+    for (const radio of document.querySelectorAll('input[name="space"]'))
+      radio.addEventListener("change", () => showSpace(radio.value));
+  }
+  const showSpace = (space) => {
+    if (n !== 4) space = "polygon";
+    $("polygon").hidden = space !== "polygon";  // (an SVG element has no hidden attribute)
+    $("tetra").hidden = space !== "tetra";
+    document.querySelector(`input[name="space"][value="${space}"]`).checked = true;
+  };
   const sliders = createSliders($("sliders"), $("allow-more"), names, (i, w) => {
-    state.weights[i] = w;
-    state.point = null;  // independent weights: no point of the space
-    update();
+    const weights = state.weights.slice();
+    weights[i] = w;
+    userWeights(weights, null, null);  // independent weights: no point of the space
   });
-  state.interpretation = createInterpretation(
+  const readInterpretation = createInterpretation(
     { mode: $("mode"), base: $("base"), baseWeightCounts: $("base-weight-counts") }, names,
-    (interpretation) => { state.interpretation = interpretation; update(); })();
+    (interpretation) => { state.interpretation = interpretation; update(); });
+  state.interpretation = readInterpretation();
+
+  const anim = createAnimation(
+    { time: $("key-time"), add: $("add-key"), tbody: document.querySelector("#keys tbody"),
+      interpolation: $("interpolation"), play: $("play"), scrub: $("scrub"), clock: $("time") },
+    names,
+    {
+      current: () => ({ weights: state.weights.slice(), point: state.point?.slice() ?? null,
+                        tetra: state.tetra ? structuredClone(state.tetra) : null }),
+      show: (key) => {
+        Object.assign(state, { weights: key.weights.slice(), point: key.point ?? null, tetra: key.tetra ?? null, animated: true });
+        if (key.point) showSpace("polygon");  // a key shows its point in the picker it came from
+        else if (key.tetra) showSpace("tetra");
+        update();
+      },
+      status,
+    });
+  // The animation settings as settings.h's JSON: the key table, the interpolation, mode and base.
+  const settings = () => settingsJson(anim.keys(), { interpolation: anim.interpolation(), mode: state.interpretation.mode,
+                                                     base: state.interpretation.base, names });
+
+  // Exports: a failure (the server's one-line message) goes to the status line, after what failed.
+  const guarded = (what, action) => async () => {
+    try {
+      await action();
+      status("");
+    } catch (e) {
+      status(`${what}: ${e.message}`);
+    }
+  };
+  const blendRequest = () => {
+    const i = state.animated ? { ...state.interpretation, baseWeightCounts: false } : state.interpretation;
+    return { weights: state.weights, mode: i.mode, base: i.base, baseWeightCounts: i.baseWeightCounts, normals: $("export-normals").checked };
+  };
+  const needKeys = () => { if (anim.keys().length < 2) throw new Error("the animation needs at least two keys"); };
+  $("export-obj").addEventListener("click", guarded("OBJ export", () => exportShape("obj", blendRequest())));
+  $("export-glb").addEventListener("click", guarded("GLB export", () => exportShape("glb", blendRequest())));
+  $("export-png").addEventListener("click", guarded("PNG export", () => { view.renderNow(); return exportPng($("canvas")); }));
+  $("export-anim").addEventListener("click", guarded("animation export", () => { needKeys(); return exportAnimation(settings()); }));
+  $("save-xml").addEventListener("click", guarded("save settings", () => saveSettings(settings(), "xml")));
+  $("save-json").addEventListener("click", guarded("save settings", () => saveSettings(settings(), "json")));
+  $("load-settings").addEventListener("change", guarded("load settings", async () => {
+    const file = $("load-settings").files[0];
+    if (!file) return;
+    $("load-settings").value = "";  // the same file can be loaded again
+    const s = await parseSettings(await file.text());
+    if (s.objects !== n) throw new Error(`${file.name}: settings for ${s.objects} objects, the set has ${n}`);
+    if (!s.keys.length) throw new Error(`${file.name}: no keys`);
+    $("mode").value = s.mode;
+    $("base").value = String(s.base);
+    $("base-weight-counts").checked = false;
+    $("mode").dispatchEvent(new Event("change"));  // the interpretation panel reads them
+    anim.load(s.keys.map((k) => ({ time: k.time, weights: k.weights, point: k.point ?? null, tetra: null })), s.interpolation);
+  }));
 
   const toggleWireframe = () => $("wireframe").classList.toggle("on", view.toggleWireframe());
   const toggleHelp = () => { $("help").hidden = !$("help").hidden; };
+  const toggleOverlay = () => {
+    if (!originals) return;
+    overlayOn = !overlayOn;
+    $("overlay").classList.toggle("on", overlayOn);
+    update();
+  };
   $("wireframe").addEventListener("click", toggleWireframe);
+  $("overlay").addEventListener("click", toggleOverlay);
   $("help-button").addEventListener("click", toggleHelp);
   $("help-close").addEventListener("click", toggleHelp);
   window.addEventListener("keydown", (event) => {
-    const action = { F12: toggleWireframe, F11: toggleHelp, "+": () => view.zoom(true), "=": () => view.zoom(true),
-                     "-": () => view.zoom(false) }[event.key];
+    const typing = ["INPUT", "SELECT", "TEXTAREA"].includes(event.target.tagName) && event.target.type !== "range";
+    const action = { F12: toggleWireframe, F11: toggleHelp, ...(typing ? {} : {
+      "+": () => view.zoom(true), "=": () => view.zoom(true), "-": () => view.zoom(false),
+      o: toggleOverlay, O: toggleOverlay, " ": () => anim.toggle() }) }[event.key];
     if (!action) return;
     event.preventDefault();
     action();
   });
+  showSpace("polygon");
   update();
+
+  try {
+    originals = await loadOriginals("originals.glb", names);
+  } catch (e) {
+    status(`no overlay: ${e.message}`);
+  }
+  if (originals) {
+    for (const o of originals) view.add(o);
+    $("overlay").hidden = false;
+  }
 
   window.__mm = {
     names,
     vertexCount: view.vertexCount,
+    hasOriginals: originals !== null,
+    //! The object whose original is drawn, −1 for none (null: no originals).
+    overlay: () => (originals ? originals.findIndex((o) => o.visible) : null),
     state: () => structuredClone(state),
     pick,
+    pickTetra,
+    showSpace,
+    settings,
+    animation: anim,
     blendedPositions: () => Array.from(view.blendedPositions()),
     //! Mean milliseconds per frame over `frames` frames, each with new weights (a drag).
     frameTime(frames) {
@@ -79,7 +217,7 @@ async function main() {
 }
 
 main().catch((e) => {
-  $("status").textContent = `cannot show the set: ${e.message}`;
+  status(`cannot show the set: ${e.message}`);
   document.body.dataset.ready = "error";
   throw e;
 });

@@ -4,6 +4,8 @@ import { morphingSpace } from "./weights.js";
 
 const SVG = "http://www.w3.org/2000/svg";
 const LABEL_RADIUS = 1.16;
+const HALF_WIDTH = 1.33;  // of the view box (index.html), less a margin
+const CHAR_WIDTH = 0.075;  // of a name's letter at the 0.13 font size (style.css), about
 
 function element(name, attributes, parent) {
   const e = document.createElementNS(SVG, name);
@@ -19,7 +21,12 @@ export function createPicker(svg, names, onPick) {
   element(names.length === 2 ? "polyline" : "polygon", { points, class: "space" }, svg);
   q.forEach(([x, y], i) => {
     element("circle", { cx: x, cy: -y, r: 0.035, class: "corner" }, svg);
-    const label = element("text", { x: x * LABEL_RADIUS, y: -y * LABEL_RADIUS + 0.04, class: "name" }, svg);
+    // Centred outside the corner where it fits in the view box; a long name at a side corner
+    // (a square's left and right) goes just above the corner, running inward, instead of being cut.
+    const fits = Math.abs(x * LABEL_RADIUS) + (CHAR_WIDTH * names[i].length) / 2 < HALF_WIDTH;
+    const at = fits ? { x: x * LABEL_RADIUS, y: -y * LABEL_RADIUS + 0.04, "text-anchor": "middle" }
+      : { x, y: -y - 0.07, "text-anchor": x < 0 ? "start" : "end" };
+    const label = element("text", { ...at, class: "name" }, svg);
     label.textContent = names[i];
   });
   const marker = element("circle", { r: 0.05, class: "marker", visibility: "hidden" }, svg);

@@ -60,6 +60,13 @@ export async function createScene(canvas, url) {
   return {
     names,
     vertexCount: geometry.attributes.position.count,
+    //! Adds an object to the scene (the overlay); it is drawn from the next frame.
+    add(object) {
+      scene.add(object);
+      render();
+    },
+    //! Draws the scene again on the next frame (after changing an added object).
+    redraw: render,
     setInfluences(a) {
       a.forEach((x, k) => { mesh.morphTargetInfluences[k] = x; });
       render();

@@ -1,5 +1,8 @@
 #include "view/http_server.h"
 
+// Before httplib.h: it brings in <resolv.h>, whose macro _res breaks Eigen (through cli.h).
+#include "cli.h"
+
 #include <httplib.h>
 #include <sys/socket.h>
 
@@ -10,9 +13,26 @@
 
 namespace mm::cli::view {
 
+namespace {
+
+void send(httplib::Response& res, const Resource& r) {
+  res.set_content(r.bytes, r.content_type.starts_with("text/") ? r.content_type + "; charset=utf-8" : r.content_type);
+  if (!r.attachment.empty()) res.set_header("Content-Disposition", "attachment; filename=\"" + r.attachment + "\"");
+}
+
+void send_error(httplib::Response& res, int status, std::string message) {
+  for (char& c : message)
+    if (c == '\n' || c == '\r') c = ' ';  // one line, whatever the exception said
+  res.status = status;
+  res.set_content(message + "\n", "text/plain; charset=utf-8");
+}
+
+}  // namespace
+
 struct ViewServer::Impl {
   httplib::Server server;
   std::map<std::string, Resource> resources;
+  std::map<std::string, ApiHandler> api;
   std::string host;
   int port = 0;
   std::set<std::string> own_hosts;    // Host header values that name this server
@@ -32,15 +52,35 @@ struct ViewServer::Impl {
       res.set_content("not found\n", "text/plain; charset=utf-8");
       return;
     }
-    const Resource& r = it->second;
-    res.set_content(r.bytes, r.content_type.starts_with("text/") ? r.content_type + "; charset=utf-8" : r.content_type);
+    send(res, it->second);
+  }
+
+  void answer(const httplib::Request& req, httplib::Response& res) const {
+    const auto it = api.find(req.path);
+    if (it == api.end()) {
+      res.status = 405;
+      res.set_header("Allow", "GET, HEAD");
+      return;
+    }
+    ApiRequest request;
+    for (const auto& [key, value] : req.params) request.query.try_emplace(key, value);
+    request.body = req.body;
+    try {
+      send(res, it->second(request));
+    } catch (...) {
+      std::string message;
+      const int code = classify_exception(message);
+      send_error(res, code == kInternal ? 500 : 400, message);
+    }
   }
 };
 
-ViewServer::ViewServer(std::map<std::string, Resource> resources, const ServerOptions& options)
+ViewServer::ViewServer(std::map<std::string, Resource> resources, std::map<std::string, ApiHandler> api,
+                       const ServerOptions& options)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.resources = std::move(resources);
+  s.api = std::move(api);
   s.host = options.host;
   s.server.set_payload_max_length(options.max_body_bytes);
   // SO_REUSEADDR only: cpp-httplib's default adds SO_REUSEPORT, which would let a second
@@ -69,11 +109,11 @@ ViewServer::ViewServer(std::map<std::string, Resource> resources, const ServerOp
     return httplib::Server::HandlerResponse::Unhandled;
   });
   s.server.Get(".*", [&s](const httplib::Request& req, httplib::Response& res) { s.serve(req, res); });
+  s.server.Post(".*", [&s](const httplib::Request& req, httplib::Response& res) { s.answer(req, res); });
   const auto refuse = [](const httplib::Request&, httplib::Response& res) {
     res.status = 405;
     res.set_header("Allow", "GET, HEAD");
   };
-  s.server.Post(".*", refuse);
   s.server.Put(".*", refuse);
   s.server.Patch(".*", refuse);
   s.server.Delete(".*", refuse);

@@ -278,6 +278,23 @@ IndexedNormals indexed_corner_normals(const TriMesh& mesh, double crease_angle_d
 
 }  // namespace detail
 
+namespace {
+
+// \throw InvalidInput for a triangle index out of range (the writers' precondition).
+void check_triangles(const std::filesystem::path& path, const TriMesh& mesh) {
+  const auto nv = mesh.num_vertices();
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    for (const int v : mesh.triangles[f]) {
+      if (v < 0 || v >= nv) {
+        throw InvalidInput("write_mesh " + path.string() + ": triangle " + std::to_string(f) + " references vertex " +
+                           std::to_string(v) + " of " + std::to_string(nv));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> writable_formats() { return {"glb", "gltf", "obj", "off", "ply", "stl", "wrl"}; }
 
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
@@ -292,15 +309,7 @@ void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const Wr
     }
     throw IoError(path.string() + ": cannot write '" + format + "' files; writable formats: " + format_list());
   }
-  const auto nv = mesh.num_vertices();
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    for (const int v : mesh.triangles[f]) {
-      if (v < 0 || v >= nv) {
-        throw InvalidInput("write_mesh " + path.string() + ": triangle " + std::to_string(f) + " references vertex " +
-                           std::to_string(v) + " of " + std::to_string(nv));
-      }
-    }
-  }
+  check_triangles(path, mesh);
   if (options.crease_angle_deg && !(*options.crease_angle_deg >= 0.0 && *options.crease_angle_deg <= 180.0)) {
     throw InvalidInput("write_mesh " + path.string() + ": crease angle " + std::to_string(*options.crease_angle_deg) +
                        " is not in [0, 180] degrees");
@@ -310,13 +319,29 @@ void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const Wr
     corner = detail::indexed_corner_normals(mesh, *options.crease_angle_deg);
   }
   const detail::IndexedNormals* normals = corner ? &*corner : nullptr;
-  if (format == "gltf" || format == "glb") return detail::write_gltf(path, mesh, format == "glb", normals);
+  if (format == "gltf" || format == "glb") {
+    const detail::GltfMesh entry{mesh, path.stem().string(), "", normals};
+    return detail::write_gltf(path, std::span(&entry, 1), format == "glb");
+  }
   AtomicFile file(path);
   if (format == "obj") return write_obj(file, mesh, normals);
   if (format == "off") return write_off(file, mesh, file_vertex_normals(mesh, options));
   if (format == "ply") return write_ply(file, mesh, options.ascii, file_vertex_normals(mesh, options));
   if (format == "stl") return write_stl(file, mesh);
   write_wrl(file, mesh, normals);
+}
+
+void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes, std::span<const std::string> names) {
+  if (meshes.empty() || names.size() != meshes.size()) {
+    throw InvalidInput("write_meshes_glb " + path.string() + ": " + std::to_string(meshes.size()) + " meshes and " +
+                       std::to_string(names.size()) + " names");
+  }
+  std::vector<detail::GltfMesh> entries;
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    check_triangles(path, meshes[i]);
+    entries.push_back({meshes[i], names[i], names[i]});
+  }
+  detail::write_gltf(path, entries, /*binary=*/true);
 }
 
 }  // namespace mm

@@ -3,6 +3,7 @@
 //! (a failed write leaves the target as it was).
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ struct WriteOptions {
 //! \throw IoError "<path>: <problem>" for an unknown format (the message lists the writable
 //! ones), a glTF of an empty or non-finite mesh, or when the file cannot be written.
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options = {});
+
+//! Several meshes in one glTF binary, positions and triangles only: one mesh and one node per
+//! entry, both named names[i], in order, in one scene (e.g. the inputs of a compatible set, each
+//! in its own coordinates). \pre names.size() == meshes.size() ≥ 1, triangle indices in range.
+//! \throw InvalidInput otherwise; IoError as write_mesh for glTF.
+void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes, std::span<const std::string> names);
 
 //! Lower-case format names (extensions without the dot) write_mesh accepts, sorted.
 [[nodiscard]] std::vector<std::string> writable_formats();

@@ -1,6 +1,8 @@
 #pragma once
 //! Internal to multimorph's io stage: writers that live in their own translation unit.
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
@@ -17,10 +19,18 @@ struct IndexedNormals {
 //! deduplicated by value (a cube's 36 corners: 6 normals).
 IndexedNormals indexed_corner_normals(const TriMesh& mesh, double crease_angle_deg);
 
-//! glTF 2.0, one mesh, one primitive: float32 POSITION (with min/max), float32 NORMAL when
-//! `normals` is given (vertices split where their corners differ), uint32 indices, one embedded
-//! buffer. \throw IoError for an empty mesh or non-finite positions.
-void write_gltf(const std::filesystem::path& path, const TriMesh& mesh, bool binary,
-                const IndexedNormals* normals = nullptr);
+//! One mesh of a glTF file, with the names its mesh and node get (an empty name is left out).
+struct GltfMesh {
+  const TriMesh& mesh;
+  std::string mesh_name;
+  std::string node_name;
+  const IndexedNormals* normals = nullptr;
+};
+
+//! glTF 2.0 with one mesh (one primitive) and one node per entry, in order, all in one scene:
+//! float32 POSITION (with min/max), float32 NORMAL when the entry has normals (vertices split
+//! where their corners differ), uint32 indices, one embedded buffer.
+//! \throw IoError for an empty mesh or non-finite positions.
+void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> meshes, bool binary);
 
 }  // namespace mm::detail

@@ -1,0 +1,144 @@
+// The options and the run of `compat`, shared with `view` (compat_options.h).
+#include "compat_options.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+#include "cli.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/measure/distance.h"
+#include "progress_bar.h"
+
+namespace mm::cli {
+namespace {
+
+// Landmarks file: {"name or file stem": [vertex index or [x, y, z], ...], ...}, or an array of
+// lists in input order. A point is replaced by the nearest vertex of the closest face.
+std::vector<std::vector<int>> read_landmarks(const std::filesystem::path& file, const std::vector<std::string>& names,
+                                             const std::vector<TriMesh>& meshes) {
+  std::ifstream in(file);
+  if (!in) throw IoError(file.string() + ": cannot open landmarks file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw IoError(file.string() + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  std::vector<std::vector<int>> out(names.size());
+  auto entry = [&](size_t i) -> const nlohmann::json& {
+    if (j.is_array()) {
+      if (i >= j.size()) throw IoError(file.string() + ": no landmark list for input " + std::to_string(i + 1));
+      return j[i];
+    }
+    if (!j.is_object() || !j.contains(names[i])) throw IoError(file.string() + ": no landmarks for '" + names[i] + "'");
+    return j[names[i]];
+  };
+  for (size_t i = 0; i < names.size(); ++i) {
+    const nlohmann::json& list = entry(i);
+    if (!list.is_array()) throw IoError(file.string() + ": landmarks of '" + names[i] + "' must be a list");
+    std::unique_ptr<ClosestPointQuery> query;
+    for (const auto& item : list) {
+      if (item.is_number_integer()) {
+        const int v = item.get<int>();
+        if (v < 0 || v >= meshes[i].num_vertices())
+          throw IoError(file.string() + ": '" + names[i] + "' has no vertex " + std::to_string(v));
+        out[i].push_back(v);
+      } else if (item.is_array() && item.size() == 3 && item[0].is_number() && item[1].is_number() && item[2].is_number()) {
+        if (!query) query = std::make_unique<ClosestPointQuery>(meshes[i]);
+        const Vec3 p(item[0].get<double>(), item[1].get<double>(), item[2].get<double>());
+        const auto hit = query->closest(p);
+        int best = meshes[i].triangles[hit.face][0];
+        for (int v : meshes[i].triangles[hit.face])
+          if ((meshes[i].positions[v] - p).norm() < (meshes[i].positions[best] - p).norm()) best = v;
+        out[i].push_back(best);
+      } else {
+        throw IoError(file.string() + ": a landmark must be a vertex index or [x, y, z]");
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
+  return {
+      cmd.add_option("-m,--method", a.method,
+                     "remesh: every input resampled on a common sphere grid (compact, approximate); overlay: the "
+                     "supermesh of all maps (exact, sharp edges kept, larger)")
+          ->check(CLI::IsMember({"remesh", "overlay"}))
+          ->capture_default_str(),
+      cmd.add_option("--schedule", a.schedule,
+                     "overlay: direct (all maps at once) or pairwise (the thesis's log2 n passes); the same supermesh")
+          ->check(CLI::IsMember({"direct", "pairwise"}))
+          ->capture_default_str(),
+      cmd.add_option("--simplify", a.simplify,
+                     "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
+          ->check(CLI::Range(4, std::numeric_limits<int>::max())),
+      cmd.add_option("-g,--grid", a.grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str(),
+      cmd.add_option("--align", a.align,
+                     "Map alignment: auto (shapes as they stand, about their centroids), principal (principal frames: "
+                     "inputs in arbitrary orientations) or none")
+          ->check(CLI::IsMember({"auto", "principal", "none"}))
+          ->capture_default_str(),
+      cmd.add_option("--landmarks", a.landmarks, "JSON file of corresponding landmarks per input"),
+      cmd.add_flag("--normalize", a.normalize, "Centre each output and scale it to bounding-box diagonal 1"),
+      cmd.add_flag("--no-measure", a.no_measure, "Skip the quality report's distances (faster)"),
+  };
+}
+
+CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::path>& paths) {
+  // Options that cannot apply are refused before any file is read.
+  if (a.simplify > 0 && a.method != "overlay") throw InvalidInput("--simplify applies to --method overlay");
+  CompatRun run;
+  run.names = object_names(paths);
+  for (const auto& p : paths) run.inputs.push_back(load_morph_input(p));
+  CompatOptions options;
+  options.grid = a.grid;
+  options.align = a.align == "none" ? AlignMode::None : a.align == "principal" ? AlignMode::Principal : AlignMode::Auto;
+  options.normalize = a.normalize;
+  options.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
+  if (a.simplify > 0) options.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
+  options.measure = !a.no_measure;
+  if (!a.landmarks.empty()) options.landmarks = read_landmarks(a.landmarks, run.names, run.inputs);
+  ProgressBar bar;
+  options.progress = bar.callback();
+  run.set = a.method == "overlay" ? overlay_compatible(run.inputs, run.names, options, &run.report)
+                                  : remesh_compatible(run.inputs, run.names, options, &run.report);
+  return run;
+}
+
+void print_compat_report(const CompatibleSet& set, const CompatReport& report, bool measured) {
+  std::printf("compatible set: %d objects, %d vertices, %d faces each (%s %s)\n", set.num_objects(), set.num_vertices(),
+              static_cast<int>(set.triangles.size()), report.method == "overlay" ? "supermesh," : "grid",
+              report.method != "overlay" ? report.grid.c_str() : report.simplify.vertices_before > 0 ? "simplified" : "exact");
+  for (size_t p = 0; p < report.passes.size(); ++p) {
+    std::printf("  overlay pass %zu (%s): %d merge(s), %d crossings, supermesh vertices", p + 1, report.schedule.c_str(),
+                report.passes[p].merges, report.passes[p].crossings);
+    for (int v : report.passes[p].vertices) std::printf(" %d", v);
+    std::printf(" (%.2f s)\n", report.passes[p].seconds);
+  }
+  if (report.cleanup.vertices_before > 0)
+    std::printf("  exact clean-up: %d -> %d vertices\n", report.cleanup.vertices_before, report.cleanup.vertices_after);
+  if (report.simplify.vertices_before > 0)
+    std::printf("  simplified: %d -> %d vertices\n", report.simplify.vertices_before, report.simplify.vertices_after);
+  std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
+              "normals", "folded area");
+  for (const CompatInputReport& r : report.inputs) {
+    if (measured)
+      std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f° %10.4f%%\n", r.name.c_str(), r.input_vertices, r.input_faces,
+                  r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms, r.max_normal_deviation_deg,
+                  100 * r.folded_area_fraction);
+    else
+      std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
+  }
+  if (!report.grid_reached_tolerance)
+    std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance "
+                "(worst %.3f%%)\n", 100 * report.grid_worst_error);
+}
+
+}  // namespace mm::cli

@@ -1,0 +1,163 @@
+#include "view/view_api.h"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <fstream>
+#include <sstream>
+
+#include "set_input.h"
+#include "multimorph/anim/settings.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/io/anim_gltf.h"
+
+namespace mm::cli::view {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Where a request's source is named in messages (parse_settings' "<source>: <problem>").
+constexpr const char* kSettingsSource = "settings";
+
+// A folder of its own for one request, removed when the answer is read: requests run on
+// several threads, and the writers are atomic, file-based and name the file (a glTF's mesh is
+// named after the file's stem), so each output gets the name the CLI would write.
+class RequestDir {
+ public:
+  explicit RequestDir(const fs::path& scratch) : path_(scratch / std::to_string(next_++)) { fs::create_directories(path_); }
+  ~RequestDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  RequestDir(const RequestDir&) = delete;
+  RequestDir& operator=(const RequestDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  static inline std::atomic<long> next_ = 0;
+  fs::path path_;
+};
+
+std::string query_value(const ApiRequest& req, const std::string& name, std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+  const auto it = req.query.find(name);
+  if (it == req.query.end()) throw InvalidInput("give ?" + name + "= one of " + list);
+  for (const char* a : allowed)
+    if (it->second == a) return it->second;
+  throw InvalidInput(name + " '" + it->second + "': not one of " + list);
+}
+
+Animation settings_for(const ApiRequest& req, const CompatibleSet& set) {
+  Animation animation = parse_settings(req.body, kSettingsSource);
+  check_applies_to(animation, set);
+  return animation;
+}
+
+// The body of /api/blend: its fields with their types checked (a JSON type error would
+// otherwise pass for an internal error).
+struct BlendRequest {
+  std::vector<double> weights;
+  std::string mode = "relative";
+  int base = 0;
+  bool base_weight_counts = false;
+  bool normals = true;
+};
+
+BlendRequest blend_request(const std::string& body, int objects) {
+  json j;
+  try {
+    j = json::parse(body);
+  } catch (const json::exception& e) {
+    throw InvalidInput(std::string("blend request: not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object()) throw InvalidInput("blend request: expected a JSON object");
+  for (auto it = j.begin(); it != j.end();) it = it->is_null() ? j.erase(it) : std::next(it);  // null: not given
+  BlendRequest r;
+  if (!j.contains("weights") || !j["weights"].is_array()) throw InvalidInput("weights: expected a list of numbers");
+  for (const json& w : j["weights"]) {
+    if (!w.is_number()) throw InvalidInput("weights: expected a list of numbers");
+    r.weights.push_back(w.get<double>());
+  }
+  if (static_cast<int>(r.weights.size()) != objects)
+    throw InvalidInput("weights: " + std::to_string(r.weights.size()) + " values for " + std::to_string(objects) + " objects");
+  if (j.contains("mode")) {
+    if (!j["mode"].is_string()) throw InvalidInput("mode: expected relative, average or mean");
+    r.mode = j["mode"].get<std::string>();
+  }
+  if (j.contains("base")) {
+    if (!j["base"].is_number_integer() || j["base"].get<long long>() < 0 || j["base"].get<long long>() >= objects)
+      throw InvalidInput("base: expected an object index from 0 to " + std::to_string(objects - 1));
+    r.base = j["base"].get<int>();
+  }
+  for (auto [name, field] : {std::pair{"base_weight_counts", &r.base_weight_counts}, {"normals", &r.normals}}) {
+    if (!j.contains(name)) continue;
+    if (!j[name].is_boolean()) throw InvalidInput(std::string(name) + ": expected true or false");
+    *field = j[name].get<bool>();
+  }
+  return r;
+}
+
+}  // namespace
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (!in || in.bad()) throw IoError(path.string() + ": cannot read the file");
+  return s.str();
+}
+
+std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set, fs::path scratch_dir) {
+  std::map<std::string, ApiHandler> api;
+
+  // What `blend SET --weights ... --mode M --base NAME [--base-weight-counts] [--no-normals]
+  // -o blend.FORMAT` writes, through the same functions.
+  api["/api/blend"] = [set, scratch_dir](const ApiRequest& req) {
+    const std::string format = query_value(req, "format", {"obj", "glb", "ply", "stl"});
+    const BlendRequest r = blend_request(req.body, set->num_objects());
+    WeightArgs args;
+    args.mode = r.mode;
+    args.base_weight_counts = r.base_weight_counts;
+    BlendOptions options = blend_options(args, *set);
+    options.base = r.base;  // by index: a set read from a foreign file may repeat a name
+    const RequestDir dir(scratch_dir);
+    const fs::path file = dir.path() / ("blend." + format);
+    (void)write_blend(file, *set, r.weights, options, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt);
+    const char* type = format == "obj" ? "model/obj" : format == "glb" ? "model/gltf-binary" : format == "stl" ? "model/stl"
+                                                                                                            : "application/octet-stream";
+    return Resource{type, read_bytes(file), "blend." + format};
+  };
+
+  // What `animate SET --keys settings -o anim.glb` writes (its default frame rate).
+  api["/api/animation"] = [set, scratch_dir](const ApiRequest& req) {
+    const Animation animation = settings_for(req, *set);
+    require_playable(animation, kSettingsSource);
+    const RequestDir dir(scratch_dir);
+    const fs::path file = dir.path() / "anim.glb";
+    write_animation_glb(file, *set, animation, {.fps = kDefaultFps});
+    return Resource{"model/gltf-binary", read_bytes(file), "animation.glb"};
+  };
+
+  // The settings file `animate --save-settings animation.FORMAT` writes.
+  api["/api/settings"] = [set](const ApiRequest& req) {
+    const bool xml = query_value(req, "format", {"xml", "json"}) == "xml";
+    const Animation animation = settings_for(req, *set);
+    return Resource{xml ? "application/xml" : "application/json",
+                    format_settings(animation, xml ? SettingsFormat::xml : SettingsFormat::json),
+                    xml ? "animation.xml" : "animation.json"};
+  };
+
+  // A settings file loaded by the page: the JSON schema, with the weights of every key (the
+  // page shows and blends weights; a point key keeps its point, so it is saved back as given).
+  api["/api/settings/parse"] = [set](const ApiRequest& req) {
+    const Animation animation = settings_for(req, *set);
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(format_settings(animation, SettingsFormat::json));
+    for (std::size_t k = 0; k < animation.keys().size(); ++k) j["keys"][k]["weights"] = animation.keys()[k].weights;
+    return Resource{"application/json", j.dump(2) + "\n", ""};
+  };
+  return api;
+}
+
+}  // namespace mm::cli::view
