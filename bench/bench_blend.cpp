@@ -80,7 +80,7 @@ void BM_CopySameBytes(benchmark::State& state) { copy_bytes(state, false); }
 void BM_CopySameBytesParallel(benchmark::State& state) { copy_bytes(state, true); }
 
 void BM_Blend8Targets(benchmark::State& state) {
-  mm::Blender blender(dense_set(), {.sparse_fraction = 0.0});
+  mm::Blender blender(dense_set(), {.blend = {}, .sparse_fraction = 0.0});
   const auto control = threads(state);
   std::vector<double> w(kTargets + 1, 0.0);
   int frame = 0;
@@ -98,7 +98,7 @@ void BM_Blend8Targets(benchmark::State& state) {
 }
 
 void local_target(benchmark::State& state, bool sparse, bool scattered) {
-  mm::Blender blender(local_set(scattered), {.sparse_fraction = sparse ? 0.25 : 0.0});
+  mm::Blender blender(local_set(scattered), {.blend = {}, .sparse_fraction = sparse ? 0.25 : 0.0});
   if (blender.is_sparse(1) != sparse) state.SkipWithError("storage not as intended");
   const auto control = threads(state);
   int frame = 0;
