@@ -2,7 +2,6 @@
 // Serves the browser viewer (web/, embedded at build time), the set and the API of
 // view/view_api.h on 127.0.0.1 until SIGINT or SIGTERM; prints the URL and opens no browser.
 #include <pthread.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,25 +32,6 @@ namespace fs = std::filesystem;
 
 // A private folder for the server's files (the set as read back, the API's outputs), removed
 // when the command ends.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "multimorph-view-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw IoError(pattern + ": cannot create a temporary folder");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 // What the server serves: set.glb, the set as read back from it (what `blend` and `animate`
 // read from that file), and originals.glb when view made the set itself.
 struct Served {
@@ -132,7 +112,7 @@ void add_view_command(CLI::App& app, int& result) {
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
     const bool compat_given = std::ranges::any_of(compat_options, [](const CLI::Option* o) { return o->count() > 0; });
-    const ScratchDir scratch;
+    const view::TempDir scratch;
     std::atomic<view::ViewServer*> serving = nullptr;
     std::atomic<bool> finished = false;
     std::thread stopper([&] {

@@ -2,7 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
+#include <stdlib.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -19,25 +20,6 @@ using nlohmann::json;
 
 // Where a request's source is named in messages (parse_settings' "<source>: <problem>").
 constexpr const char* kSettingsSource = "settings";
-
-// A folder of its own for one request, removed when the answer is read: requests run on
-// several threads, and the writers are atomic, file-based and name the file (a glTF's mesh is
-// named after the file's stem), so each output gets the name the CLI would write.
-class RequestDir {
- public:
-  explicit RequestDir(const fs::path& scratch) : path_(scratch / std::to_string(next_++)) { fs::create_directories(path_); }
-  ~RequestDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  RequestDir(const RequestDir&) = delete;
-  RequestDir& operator=(const RequestDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  static inline std::atomic<long> next_ = 0;
-  fs::path path_;
-};
 
 std::string query_value(const ApiRequest& req, const std::string& name, std::initializer_list<const char*> allowed) {
   std::string list;
@@ -101,6 +83,17 @@ BlendRequest blend_request(const std::string& body, int objects) {
 
 }  // namespace
 
+TempDir::TempDir(const fs::path& parent) {
+  std::string pattern = (parent / "multimorph-view-XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw IoError(pattern + ": cannot create a temporary folder");
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -122,7 +115,7 @@ std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleS
     args.base_weight_counts = r.base_weight_counts;
     BlendOptions options = blend_options(args, *set);
     options.base = r.base;  // by index: a set read from a foreign file may repeat a name
-    const RequestDir dir(scratch_dir);
+    const TempDir dir(scratch_dir);
     const fs::path file = dir.path() / ("blend." + format);
     (void)write_blend(file, *set, r.weights, options, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt);
     const char* type = format == "obj" ? "model/obj" : format == "glb" ? "model/gltf-binary" : format == "stl" ? "model/stl"
@@ -134,7 +127,7 @@ std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleS
   api["/api/animation"] = [set, scratch_dir](const ApiRequest& req) {
     const Animation animation = settings_for(req, *set);
     require_playable(animation, kSettingsSource);
-    const RequestDir dir(scratch_dir);
+    const TempDir dir(scratch_dir);
     const fs::path file = dir.path() / "anim.glb";
     write_animation_glb(file, *set, animation, {.fps = kDefaultFps});
     return Resource{"model/gltf-binary", read_bytes(file), "animation.glb"};
