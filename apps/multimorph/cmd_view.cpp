@@ -1,12 +1,12 @@
 // multimorph view SET.glb | MESH... [--port P] [the options of compat_options.h]
 // Serves the browser viewer (web/, embedded at build time), the set and the API of
 // view/view_api.h on 127.0.0.1 until SIGINT or SIGTERM; prints the URL and opens no browser.
-#include <pthread.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -30,8 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A private folder for the server's files (the set as read back, the API's outputs), removed
-// when the command ends.
+int stop_pipe[2] = {-1, -1};  // the stop signals' handler writes to [1], the stopper reads [0]
+
 // What the server serves: set.glb, the set as read back from it (what `blend` and `animate`
 // read from that file), and originals.glb when view made the set itself.
 struct Served {
@@ -103,21 +103,29 @@ void add_view_command(CLI::App& app, int& result) {
   const std::vector<CLI::Option*> compat_options = add_compat_options(*cmd, opt->compat);
 
   cmd->callback([opt, compat_options, &result] {
-    // SIGINT/SIGTERM are taken by a thread of their own (sigwait), blocked in every other
-    // thread (TBB's workers included, hence first), so stopping never runs in a signal handler.
-    sigset_t stop_signals;
-    sigemptyset(&stop_signals);
-    sigaddset(&stop_signals, SIGINT);
-    sigaddset(&stop_signals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+    // SIGINT/SIGTERM may reach any thread (libraries such as OpenBLAS start threads of their own
+    // before main), so their handler only writes the signal's number to a pipe; a thread of ours
+    // reads it and stops the server, outside any signal handler.
+    if (::pipe(stop_pipe) != 0) throw IoError("view: cannot create a pipe for the stop signals");
+    struct sigaction on_stop {};
+    on_stop.sa_handler = [](int signal) {
+      const unsigned char number = static_cast<unsigned char>(signal);
+      (void)!::write(stop_pipe[1], &number, 1);
+    };
+    sigemptyset(&on_stop.sa_mask);
+    on_stop.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &on_stop, nullptr);
+    sigaction(SIGTERM, &on_stop, nullptr);
 
     const bool compat_given = std::ranges::any_of(compat_options, [](const CLI::Option* o) { return o->count() > 0; });
     const view::TempDir scratch;
     std::atomic<view::ViewServer*> serving = nullptr;
     std::atomic<bool> finished = false;
     std::thread stopper([&] {
-      int signal = 0;
-      sigwait(&stop_signals, &signal);
+      unsigned char signal = 0;
+      while (::read(stop_pipe[0], &signal, 1) < 0 && errno == EINTR) {
+      }
+      if (signal == 0) return;  // woken by join_stopper: no signal came
       // A signal may come before run() listens, when stop() does nothing yet: repeat.
       while (!finished) {
         view::ViewServer* running = serving;
@@ -133,7 +141,8 @@ void add_view_command(CLI::App& app, int& result) {
     });
     const auto join_stopper = [&] {
       finished = true;
-      pthread_kill(stopper.native_handle(), SIGTERM);  // wakes its sigwait when no signal came
+      const unsigned char none = 0;
+      (void)!::write(stop_pipe[1], &none, 1);  // wakes the stopper when no signal came
       stopper.join();
     };
     std::optional<view::ViewServer> server;  // outlives the stopper, which may be calling stop()

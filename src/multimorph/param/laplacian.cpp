@@ -68,7 +68,14 @@ struct SparseCholesky::Impl {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
   bool analyzed = false;
 
-  Impl() { solver.cholmod().print = 0; }  // failures are reported by SolverError, not on stderr
+  Impl() {
+    solver.cholmod().print = 0;  // failures are reported by SolverError, not on stderr
+    // AMD ordering only. CHOLMOD's default tries AMD, then METIS when the fill looks high; on
+    // mesh Laplacians that costs more than it saves (conformal map of a 992k-face mesh, same
+    // minute: 7.4-8.1 s with the default, 5.3-6.3 s with AMD alone).
+    solver.cholmod().nmethods = 1;
+    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
+  }
   std::vector<Eigen::Index> outer, inner;  // the analyzed pattern
 
   [[nodiscard]] bool same_pattern(const Eigen::SparseMatrix<double>& A) const {
