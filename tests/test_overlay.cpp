@@ -98,6 +98,23 @@ TEST(Overlay, VertexOnArcDegeneracies) {
   EXPECT_NEAR(signed_volume(TriMesh{s.shapes[1], s.triangles}), signed_volume(turned), 1e-12);
 }
 
+// A map that is not a valid spherical triangulation (two vertices swapped: folded triangles) is
+// reported as a failure of the pair that found it, so that compat can name the inputs.
+TEST(Overlay, AnInvalidMapNamesThePairThatFoundIt) {
+  const TriMesh octa = test::octahedron();
+  std::vector<Vec3> folded = octa.positions;
+  std::swap(folded[0], folded[2]);
+  const std::vector<MappedShapes> maps = {{octa.triangles, octa.positions, {octa.positions}},
+                                          {octa.triangles, folded, {octa.positions}}};
+  try {
+    (void)overlay(maps);
+    ADD_FAILURE() << "no error for a folded map";
+  } catch (const OverlayPairError& e) {
+    EXPECT_EQ(e.first, 0);
+    EXPECT_EQ(e.second, 1);
+  }
+}
+
 // Four maps, three of them one octahedron and the fourth turned 45 degrees: coincident vertices,
 // shared arcs and three arcs on one great circle, which only the perturbation's third-order term
 // orders. The arrangement is still a valid closed subdivision that reproduces every shape.

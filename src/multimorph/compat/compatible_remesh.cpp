@@ -222,7 +222,11 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
     std::vector<MappedShapes> mapped(n);
     for (size_t i = 0; i < n; ++i) mapped[i] = {meshes[i].triangles, maps[i], {meshes[i].positions}};
     OverlayStats stats;
-    super = overlay(mapped, options.schedule, &stats);
+    try {
+      super = overlay(mapped, options.schedule, &stats);
+    } catch (const OverlayPairError& e) {  // say which inputs were being crossed
+      throw SolverError(names[e.first] + " with " + names[e.second] + ": " + e.what());
+    }
     report.passes = std::move(stats.passes);
     report.degenerate_tests = stats.degenerate_tests;
   }

@@ -410,7 +410,11 @@ class Arrangement {
   int cross(const std::vector<std::pair<int, int>>& pairs) {
     tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t k) {
       const auto [i, j] = pairs[k];
-      pairs_[index(i, j)] = std::make_unique<PairCrossings>(cross_pair(*hosts_[i], *hosts_[j]));
+      try {
+        pairs_[index(i, j)] = std::make_unique<PairCrossings>(cross_pair(*hosts_[i], *hosts_[j]));
+      } catch (const SolverError& e) {
+        throw OverlayPairError(i, j, e.what());
+      }
     });
     int count = 0;
     for (const auto& [i, j] : pairs) count += static_cast<int>(pairs_[index(i, j)]->crossings.size());

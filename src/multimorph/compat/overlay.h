@@ -20,8 +20,10 @@
 //! both schedules build the same arrangement; they differ in the order the crossings along an edge
 //! are merged (a check of the predicates' consistency) and in what they can report per pass.
 #include <span>
+#include <string>
 #include <vector>
 
+#include "multimorph/core/errors.h"
 #include "multimorph/core/tri_mesh.h"
 
 namespace mm {
@@ -50,11 +52,20 @@ struct OverlayStats {
   std::vector<OverlayPass> passes;
 };
 
+//! A failure while crossing two maps (one of them is not a valid spherical triangulation): says
+//! which two, so that a caller can name its inputs.
+class OverlayPairError : public SolverError {
+ public:
+  OverlayPairError(int first, int second, const std::string& what) : SolverError(what), first(first), second(second) {}
+  int first, second;  //!< the two maps' indices
+};
+
 //! The supermesh of `maps`: its triangles and directions, and shapes = every map's shapes in map
 //! order, each sampled at every supermesh vertex by barycentric interpolation in the triangle of
 //! that map which contains it (exact on the map's own edges and vertices).
 //! \pre at least one map; every map bijective (every triangle positively oriented on the sphere).
-//! \throw SolverError if a map is not a valid spherical triangulation.
+//! \throw SolverError if a map is not a valid spherical triangulation (OverlayPairError when the
+//! crossing of two maps finds it).
 [[nodiscard]] MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedule = OverlaySchedule::direct,
                                    OverlayStats* stats = nullptr);
 
