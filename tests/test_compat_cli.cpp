@@ -118,6 +118,7 @@ TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
   EXPECT_EQ(set.names, (std::vector<std::string>{"sphere", "cube", "capsule"}));
   const auto report = nlohmann::json::parse(slurp(out / "report.json"));
   ASSERT_EQ(report["inputs"].size(), 3u);
+  EXPECT_EQ(report["angle_weight"].get<double>(), 0.1);  // a uniform grid: equal areas
   for (const auto& in : report["inputs"]) {
     EXPECT_LT(in["hausdorff_percent"].get<double>(), 3.0) << in["name"];
     EXPECT_GT(in["hausdorff_percent"].get<double>(), 0.0) << in["name"];
@@ -126,6 +127,27 @@ TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
   const BoundingBox box = bounding_box(meshes[1]), original = bounding_box(read_mesh(dir_ / "in" / "cube.obj"));
   EXPECT_NEAR((box.min - original.min).norm(), 0.0, 1e-9);
   EXPECT_NEAR((box.max - original.max).norm(), 0.0, 1e-9);
+}
+
+// --angle-weight and --no-fold-repair reach the library; the report says what was used and done.
+TEST_F(CompatCli, AngleWeightAndFoldRepairOptions) {
+  const fs::path plain = dir_ / "plain", repaired = dir_ / "repaired";
+  const std::string inputs = "compat " + in("cone") + " " + in("capsule") + " --grid ico:4 --angle-weight 0.02";
+  ASSERT_EQ(run_cli(inputs + " --no-fold-repair -o '" + plain.string() + "'").exit_code, 0);
+  ASSERT_EQ(run_cli(inputs + " -o '" + repaired.string() + "'").exit_code, 0);
+  const auto a = nlohmann::json::parse(slurp(plain / "report.json"));
+  const auto b = nlohmann::json::parse(slurp(repaired / "report.json"));
+  EXPECT_EQ(a["angle_weight"].get<double>(), 0.02);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a["inputs"][i]["fold_repair"]["moves"].get<int>(), 0);
+    EXPECT_EQ(a["inputs"][i]["fold_repair"]["folded_before"].get<int>(), 0);
+    EXPECT_LE(b["inputs"][i]["folded_faces"].get<int>(), a["inputs"][i]["folded_faces"].get<int>());
+    EXPECT_EQ(b["inputs"][i]["fold_repair"]["folded_before"].get<int>(), a["inputs"][i]["folded_faces"].get<int>());
+  }
+  const CliResult zero = run_cli("compat " + in("cone") + " " + in("capsule") + " --angle-weight 0 -o '" +
+                                 (dir_ / "zero").string() + "'");
+  EXPECT_EQ(zero.exit_code, 2);  // a usage error: the message, then the command's help
+  EXPECT_NE(zero.err.find("--angle-weight: Value 0 not in range 0.001"), std::string::npos) << zero.err;
 }
 
 TEST_F(CompatCli, CompatErrors) {

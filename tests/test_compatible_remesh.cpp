@@ -4,6 +4,9 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
+#include <cstdio>
+
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/shapes/shapes.h"
@@ -79,6 +82,48 @@ TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
     EXPECT_LT(r.folded_area_fraction, 0.05) << r.name;
     EXPECT_EQ(r.folded_faces == 0, r.folded_area_fraction == 0.0) << r.name;
     if (r.folded_faces > 0) EXPECT_GT(r.max_normal_deviation_deg, 90.0) << r.name;
+  }
+}
+
+// The thesis's equal-area maps (α = 0.1) with plain sampling fold 1-2 % of a thin tube's and a wine
+// glass's remesh (their stems). The defaults (angle weight 10 on the adaptive grid, fold repair)
+// leave almost none. Each input's faces are its own: the same connectivity, no face degenerate.
+TEST(CompatibleRemesh, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
+  const std::vector<std::string> names = {"hose", "wine_glass"};
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
+  CompatOptions old;
+  old.angle_weight = 0.1;
+  old.repair_folds = false;
+  CompatReport before, after;
+  (void)remesh_compatible(meshes, names, old, &before);
+  const CompatibleSet set = remesh_compatible(meshes, names, {}, &after);
+  EXPECT_EQ(before.angle_weight, 0.1);
+  EXPECT_EQ(after.angle_weight, 10.0);
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_GT(before.inputs[i].folded_area_fraction, 5e-3) << names[i];
+    EXPECT_EQ(before.inputs[i].folded_before_repair, 0) << names[i];
+    EXPECT_LT(after.inputs[i].folded_area_fraction, 1e-3) << names[i];
+    std::printf("%s: folded area %.4f %% at angle weight 0.1 unrepaired, %.4f %% by default\n", names[i].c_str(),
+                100 * before.inputs[i].folded_area_fraction, 100 * after.inputs[i].folded_area_fraction);
+    EXPECT_GE(after.inputs[i].folded_before_repair, after.inputs[i].folded_faces) << names[i];
+    EXPECT_LT(after.inputs[i].hausdorff, 0.006) << names[i];  // the adaptive grid's 0.3 % target, estimated
+    const MeshReport r = analyze(set.mesh(static_cast<int>(i)));
+    EXPECT_TRUE(r.morphable()) << names[i];
+    EXPECT_EQ(r.degenerate_faces, 0) << names[i];
+  }
+}
+
+TEST(CompatibleRemesh, AngleWeightFollowsTheGridUnlessGiven) {
+  EXPECT_EQ(default_angle_weight(parse_grid_spec("ico:5"), false), 0.1);
+  EXPECT_EQ(default_angle_weight(parse_grid_spec("uv:40x20"), false), 0.1);
+  EXPECT_EQ(default_angle_weight(parse_grid_spec("adaptive:0.01"), false), 10.0);
+  EXPECT_EQ(default_angle_weight(parse_grid_spec("ico:5"), true), 10.0);
+  const std::vector<std::string> names = {"cube", "capsule"};
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 8);
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    CompatOptions options;
+    options.angle_weight = bad;
+    EXPECT_THROW((void)remesh_compatible(meshes, names, options), InvalidInput) << bad;
   }
 }
 

@@ -80,6 +80,12 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
                      "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
           ->check(CLI::Range(4, std::numeric_limits<int>::max())),
       cmd.add_option("-g,--grid", a.grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str(),
+      cmd.add_option("--angle-weight", a.angle_weight,
+                     "The maps' angle weight: higher keeps angles, lower equalizes areas (default 10 for adaptive grids "
+                     "and overlay, 0.1 for uniform grids)")
+          ->check(CLI::Range(1e-3, 1e3)),
+      cmd.add_flag("--no-fold-repair", a.no_fold_repair,
+                   "remesh: keep every vertex at its grid direction exactly, folded faces and all"),
       cmd.add_option("--align", a.align,
                      "Map alignment: auto (shapes as they stand, about their centroids), principal (principal frames: "
                      "inputs in arbitrary orientations) or none")
@@ -100,6 +106,8 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
   CompatOptions options;
   options.grid = a.grid;
   options.align = a.align == "none" ? AlignMode::None : a.align == "principal" ? AlignMode::Principal : AlignMode::Auto;
+  if (a.angle_weight > 0) options.angle_weight = a.angle_weight;
+  options.repair_folds = !a.no_fold_repair;
   options.normalize = a.normalize;
   options.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
   if (a.simplify > 0) options.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
@@ -136,6 +144,12 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     else
       std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
   }
+  int before = 0, after = 0, moves = 0;
+  for (const CompatInputReport& r : report.inputs)
+    before += r.folded_before_repair, after += r.folded_faces, moves += r.repair_moves;
+  if (before > 0 && measured)
+    std::printf("  fold repair: %d folded faces -> %d (%d vertex moves; the grid was split %d time(s) where folds stayed)\n",
+                before, after, moves, report.grid_fold_rounds);
   if (!report.grid_reached_tolerance)
     std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance "
                 "(worst %.3f%%)\n", 100 * report.grid_worst_error);

@@ -19,12 +19,14 @@ struct CompatArgs {
   std::string align = "auto";
   std::string landmarks;
   int simplify = 0;
+  double angle_weight = 0;  //!< 0: default_angle_weight
+  bool no_fold_repair = false;
   bool normalize = false;
   bool no_measure = false;
 };
 
-//! Registers -m/--method, --schedule, --simplify, -g/--grid, --align, --landmarks, --normalize and
-//! --no-measure on `cmd`. Returns them (a command can tell whether any was given).
+//! Registers -m/--method, --schedule, --simplify, -g/--grid, --angle-weight, --no-fold-repair, --align,
+//! --landmarks, --normalize and --no-measure on `cmd`. Returns them (a command can tell whether any was given).
 std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& args);
 
 //! The inputs as read, their object names and the compatible set made of them.

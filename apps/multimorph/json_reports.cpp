@@ -37,6 +37,7 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"mean_normal_deviation_deg", in.mean_normal_deviation_deg},
                       {"folded_faces", in.folded_faces},
                       {"folded_area_percent", 100 * in.folded_area_fraction},
+                      {"fold_repair", {{"folded_before", in.folded_before_repair}, {"moves", in.repair_moves}}},
                       {"seconds", stage_seconds_json(in.stage_seconds)}});
   nlohmann::json passes = nlohmann::json::array();
   for (const OverlayPass& p : r.passes)
@@ -53,7 +54,9 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                         {"worst_quadric_error", r.simplify.worst_error}}},
           {"vertices", r.vertices},
           {"faces", r.faces},
+          {"angle_weight", r.angle_weight},
           {"grid_reached_tolerance", r.grid_reached_tolerance},
+          {"grid_fold_rounds", r.grid_fold_rounds},
           {"grid_worst_error_percent", 100 * r.grid_worst_error},
           {"inputs", inputs},
           {"seconds", stage_seconds_json(r.stage_seconds)}};

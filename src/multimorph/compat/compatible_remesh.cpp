@@ -41,23 +41,15 @@ class SerializedProgress {
 // (`directions`: the output's vertices on the sphere).
 void normal_deviation(const TriMesh& input, const SphereLocator& locator, const TriMesh& output,
                       const std::vector<Vec3>& directions, CompatInputReport& r) {
-  const auto input_normals = face_normals(input);
-  const auto output_normals = face_normals(output);
-  std::vector<Vec3> centres(output.triangles.size());
-  for (size_t f = 0; f < centres.size(); ++f) {
-    const Tri& t = output.triangles[f];
-    centres[f] = directions[t[0]] + directions[t[1]] + directions[t[2]];
-  }
-  const auto where = locator.locate(centres);
+  const std::vector<double> agreement = normal_agreement(input, locator, output.triangles, output.positions, directions);
   double sum = 0, worst = 0, area = 0, folded_area = 0;
-  for (size_t f = 0; f < centres.size(); ++f) {
-    const double c = std::clamp(output_normals[f].dot(input_normals[where[f].face]), -1.0, 1.0);
-    const double angle = std::acos(c) * 180.0 / std::numbers::pi;
+  for (size_t f = 0; f < agreement.size(); ++f) {
+    const double angle = std::acos(agreement[f]) * 180.0 / std::numbers::pi;
     const Tri& t = output.triangles[f];
     const double a = (output.positions[t[1]] - output.positions[t[0]])
                          .cross(output.positions[t[2]] - output.positions[t[0]]).norm();
     worst = std::max(worst, angle);
-    if (angle > 90.0 + 1e-6) ++r.folded_faces, folded_area += a;  // exactly 90 (a cube edge) is no fold
+    if (agreement[f] < kFoldCosine) ++r.folded_faces, folded_area += a;
     sum += a * angle;
     area += a;
   }
@@ -96,8 +88,14 @@ void normalize_in_place(std::vector<Vec3>& positions) {
 
 }  // namespace
 
+double default_angle_weight(const GridSpec& grid, bool overlay) {
+  return overlay || grid.kind == GridSpec::Kind::Adaptive ? 10.0 : SphereMapOptions{}.angle_weight;
+}
+
 std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
-                                                   const CompatOptions& options, CompatReport& report) {
+                                                   const CompatOptions& options, double angle_weight, CompatReport& report) {
+  if (!(angle_weight > 0) || !std::isfinite(angle_weight))
+    throw InvalidInput("the maps' angle weight must be a positive number, not " + std::to_string(angle_weight));
   if (meshes.size() < 2) throw InvalidInput("compat needs at least two meshes");
   if (names.size() != meshes.size()) throw InvalidInput("compat: one name per mesh is needed");
   if (!options.landmarks.empty()) {
@@ -123,6 +121,7 @@ std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& m
     r.input_faces = meshes[i].num_faces();
     Stopwatch watch;
     SphereMapOptions map_options = options.sphere_map;
+    map_options.angle_weight = angle_weight;
     map_options.progress = progress.prefixed("sphere map " + names[i] + ": ");
     SphereMap map = sphere_map(meshes[i], map_options);
     r.sphere_map = map.report;
@@ -156,10 +155,11 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   const GridSpec spec = parse_grid_spec(options.grid);
   CompatReport report;
   report.grid = spec.name;
+  report.angle_weight = options.angle_weight.value_or(default_angle_weight(spec, false));
   Stopwatch total;
   const size_t n = meshes.size();
   // 1. Sphere maps, aligned.
-  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report);
+  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report.angle_weight, report);
   total.lap();
   SerializedProgress progress(options.progress);
 
@@ -169,9 +169,10 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   SphereGrid grid;
   if (spec.kind == GridSpec::Kind::Adaptive) {
     AdaptiveGridReport adaptive;
-    grid = adaptive_grid(surfaces, spec, &adaptive, options.progress);
+    grid = adaptive_grid(surfaces, spec, &adaptive, options.progress, options.repair_folds);
     report.grid_reached_tolerance = adaptive.reached_tolerance;
     report.grid_worst_error = adaptive.worst_error;
+    report.grid_fold_rounds = adaptive.fold_rounds;
   } else {
     grid = make_grid(spec);
   }
@@ -179,7 +180,9 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   report.faces = static_cast<int>(grid.triangles.size());
   report.stage_seconds.push_back({"grid", total.lap()});
 
-  // 3. Remesh each input on it; 4. measure.
+  // 3. Remesh each input on it, unfold; 4. measure. A fold repair move may take a ring as far
+  // from the surface as an adaptive grid's tolerance, or keeps it as close as it was.
+  const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
   CompatibleSet set;
   set.names = names;
   set.triangles = grid.triangles;
@@ -192,9 +195,17 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
     const SphereLocator locator(meshes[i].triangles, maps[i]);
     TriMesh remeshed{sample_surface(surfaces[i], locator, grid.directions), grid.triangles};
     r.stage_seconds.push_back({"remesh", watch.lap()});
+    std::vector<Vec3> directions = grid.directions;  // this input's copy: the fold repair moves some
+    if (options.repair_folds) {
+      const FoldRepairReport repair = repair_folds(surfaces[i], locator, grid.triangles,
+                                                   tolerance * bounding_box(meshes[i]).diagonal(), directions, remeshed.positions);
+      r.folded_before_repair = repair.folded_before;
+      r.repair_moves = repair.moved;
+      r.stage_seconds.push_back({"fold repair", watch.lap()});
+    }
     if (options.measure) {
       report_progress(input_progress, ": measure", 0.0);
-      measure(meshes[i], locator, remeshed, grid.directions, r);
+      measure(meshes[i], locator, remeshed, directions, r);
       r.stage_seconds.push_back({"measure", watch.lap()});
     }
     if (options.normalize) normalize_in_place(remeshed.positions);
@@ -210,8 +221,9 @@ CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::
   CompatReport report;
   report.method = "overlay";
   report.grid = "overlay";
+  report.angle_weight = options.angle_weight.value_or(default_angle_weight({}, true));
   Stopwatch total;
-  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report);
+  const std::vector<std::vector<Vec3>> maps = aligned_sphere_maps(meshes, names, options, report.angle_weight, report);
   total.lap();
 
   const size_t n = meshes.size();

@@ -2,12 +2,14 @@
 //! N closed genus-0 meshes -> N meshes with one connectivity, by either method: sphere map each
 //! input, align the maps, then remesh every input on a common grid (method A, REFERENCE §2) or
 //! overlay the maps into a supermesh (method B, §3); measure how far each output is from its input.
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "multimorph/compat/overlay.h"
 #include "multimorph/compat/simplify.h"
+#include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/progress.h"
 #include "multimorph/param/sphere_map.h"
@@ -31,6 +33,12 @@ struct CompatOptions {
   //! Method B: compatible simplification of the supermesh after its exact clean-up (the default
   //! adds nothing to that clean-up, which removes only what changes no shape).
   SimplifyOptions simplify;
+  //! The maps' angle weight α (SphereMapOptions::angle_weight; it replaces sphere_map.angle_weight).
+  //! Unset: default_angle_weight of the grid and method.
+  std::optional<double> angle_weight;
+  //! Method A: unfold the remeshes (repair_folds in remesh.h). Without it every output vertex is
+  //! the surface point at its grid direction exactly.
+  bool repair_folds = true;
   bool normalize = false;     //!< centre each output at the origin, bounding-box diagonal 1
   bool measure = true;        //!< compute the quality report (distances, normal deviation)
   SphereMapOptions sphere_map;
@@ -44,12 +52,12 @@ struct CompatInputReport {
   double landmark_error_deg = 0;  //!< largest landmark miss after alignment (0 without landmarks)
   double hausdorff = 0, rms = 0;  //!< remesh vs input, fraction of the input's bounding-box diagonal
   double max_normal_deviation_deg = 0, mean_normal_deviation_deg = 0;
-  //! Remesh faces turned more than 90 degrees from the surface under their centre, and their share
-  //! of the remesh's area. Where a map is anisotropic (thin stems, tubes) a grid triangle can span
-  //! several input faces across the thin direction; its remesh is a sliver whose normal is
-  //! meaningless. Their count grows with the grid, their area shrinks: refining does not remove them.
+  //! Remesh faces turned more than 90 degrees from the surface under their centre (kFoldCosine), and
+  //! their share of the remesh's area, after the fold repair.
   int folded_faces = 0;
   double folded_area_fraction = 0;
+  int folded_before_repair = 0;  //!< method A: folded faces of the plain remesh (0 when not repaired)
+  int repair_moves = 0;          //!< method A: vertex moves the repair made
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
@@ -61,8 +69,10 @@ struct CompatReport {
   int degenerate_tests = 0;        //!< method B: sign tests resolved by the symbolic perturbation
   SimplifyReport cleanup;          //!< method B: the exact clean-up (what changes no shape)
   SimplifyReport simplify;         //!< method B: the requested simplification (after the clean-up)
+  double angle_weight = 0;         //!< the maps' α
   int vertices = 0, faces = 0;
   bool grid_reached_tolerance = true;  //!< adaptive grids: every input within EPS
+  int grid_fold_rounds = 0;            //!< adaptive grids: refinement passes for folds the repair left
   double grid_worst_error = 0;         //!< adaptive grids: estimated worst deviation (fraction of diagonal)
   std::vector<CompatInputReport> inputs;
   std::vector<std::pair<std::string, double>> stage_seconds;
@@ -80,10 +90,19 @@ struct CompatReport {
 [[nodiscard]] CompatibleSet overlay_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                                const CompatOptions& options = {}, CompatReport* report = nullptr);
 
-//! Stage 1 of both methods: every input's sphere map, aligned (options.align, options.landmarks);
-//! fills report.inputs' names, sizes, map reports and times. Checks the inputs and landmarks.
+//! The maps' angle weight when CompatOptions::angle_weight is unset. A uniform grid samples the sphere
+//! evenly, so its maps need equal areas: SphereMapOptions' 0.1. An adaptive grid puts vertices where
+//! they are needed and the supermesh (method B) takes every vertex, so there the maps keep angles: 10.
+//! Measured on 22 shapes (README): 5-15x fewer folded remesh faces, a third fewer grid vertices for the
+//! same tolerance, and half the supermesh of camel, fandisk and man.
+[[nodiscard]] double default_angle_weight(const GridSpec& grid, bool overlay);
+
+//! Stage 1 of both methods: every input's sphere map with angle weight `angle_weight`, aligned
+//! (options.align, options.landmarks); fills report.inputs' names, sizes, map reports and times.
+//! Checks the inputs and landmarks.
 [[nodiscard]] std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& meshes,
                                                                  const std::vector<std::string>& names,
-                                                                 const CompatOptions& options, CompatReport& report);
+                                                                 const CompatOptions& options, double angle_weight,
+                                                                 CompatReport& report);
 
 }  // namespace mm

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
 #include "multimorph/core/topology.h"
 
 namespace mm {
@@ -28,6 +30,160 @@ std::vector<Vec3> sample_surface(const MappedSurface& surface, const SphereLocat
 TriMesh remesh(const MappedSurface& surface, const SphereGrid& grid) {
   const SphereLocator locator(surface.mesh->triangles, *surface.directions);
   return {sample_surface(surface, locator, grid.directions), grid.triangles};
+}
+
+std::vector<double> normal_agreement(const TriMesh& input, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                                     const std::vector<Vec3>& positions, const std::vector<Vec3>& directions) {
+  const std::vector<Vec3> input_normals = face_normals(input);
+  std::vector<Vec3> centres(triangles.size());
+  for (size_t f = 0; f < triangles.size(); ++f)
+    centres[f] = directions[triangles[f][0]] + directions[triangles[f][1]] + directions[triangles[f][2]];
+  const auto where = locator.locate(centres);
+  std::vector<double> agreement(triangles.size(), 1.0);
+  tbb::parallel_for(size_t{0}, triangles.size(), [&](size_t f) {
+    const Tri& t = triangles[f];
+    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    if (n.squaredNorm() > 0) agreement[f] = std::clamp(n.normalized().dot(input_normals[where[f].face]), -1.0, 1.0);
+  });
+  return agreement;
+}
+
+namespace {
+
+// The fold repair's view of one vertex's faces: how many fold, and how close the worst is to folding.
+struct RingScore {
+  int folded = 0;
+  double worst = 1.0;
+  [[nodiscard]] bool better_than(const RingScore& o) const {
+    return folded < o.folded || (folded == o.folded && worst > o.worst + 1e-9);
+  }
+};
+
+}  // namespace
+
+FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                              double tolerance, std::vector<Vec3>& directions, std::vector<Vec3>& positions) {
+  constexpr int kRounds = 10;
+  const TriMesh& input = *surface.mesh;
+  const std::vector<Vec3> input_normals = face_normals(input);
+  const int nv = static_cast<int>(directions.size());
+  std::vector<double> agreement = normal_agreement(input, locator, triangles, positions, directions);
+  FoldRepairReport r;
+  for (double a : agreement) r.folded_before += a < kFoldCosine;
+  r.folded_after = r.folded_before;
+  if (r.folded_before == 0) return r;
+
+  std::vector<std::vector<int>> faces_of(nv);  // incident faces
+  for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
+    for (int x : triangles[f]) faces_of[x].push_back(f);
+  // A vertex stays nearer its grid direction than its nearest grid neighbour (cosine of that angle).
+  const std::vector<Vec3> grid_directions = directions;
+  std::vector<double> reach(nv, -1.0);
+  for (const Tri& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const double c = grid_directions[t[k]].dot(grid_directions[t[(k + 1) % 3]]);
+      reach[t[k]] = std::max(reach[t[k]], c);
+      reach[t[(k + 1) % 3]] = std::max(reach[t[(k + 1) % 3]], c);
+    }
+  const auto surface_point = [&](const Vec3& d) {
+    const SphereLocation l = locator.locate(d);
+    const Tri& t = input.triangles[l.face];
+    return Vec3(l.bary[0] * input.positions[t[0]] + l.bary[1] * input.positions[t[1]] + l.bary[2] * input.positions[t[2]]);
+  };
+  const auto face_agreement = [&](int f) {
+    const Tri& t = triangles[f];
+    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    if (!(n.squaredNorm() > 0)) return 1.0;
+    const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
+    return std::clamp(n.normalized().dot(input_normals[l.face]), -1.0, 1.0);
+  };
+  // How far the ring's faces are from the surface: at each face's centre and each edge's midpoint at v.
+  const auto ring_deviation = [&](int v) {
+    double worst = 0;
+    for (int f : faces_of[v]) {
+      const Tri& t = triangles[f];
+      worst = std::max(worst, ((positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3 -
+                               surface_point(directions[t[0]] + directions[t[1]] + directions[t[2]])).norm());
+      for (int x : t)
+        if (x != v)
+          worst = std::max(worst, ((positions[v] + positions[x]) / 2 - surface_point(directions[v] + directions[x])).norm());
+    }
+    return worst;
+  };
+  // The ring's faces with vertex v at direction d (surface point p), or nothing when d would flip a grid triangle.
+  const auto try_ring = [&](int v, const Vec3& d, const Vec3& p, std::vector<double>& out) -> std::optional<RingScore> {
+    const Vec3 d0 = directions[v], p0 = positions[v];
+    directions[v] = d, positions[v] = p;
+    RingScore s;
+    out.clear();
+    for (int f : faces_of[v]) {
+      const Tri& t = triangles[f];
+      if (!(directions[t[0]].dot(directions[t[1]].cross(directions[t[2]])) > 0)) break;
+      out.push_back(face_agreement(f));
+      s.folded += out.back() < kFoldCosine;
+      s.worst = std::min(s.worst, out.back());
+    }
+    directions[v] = d0, positions[v] = p0;
+    if (out.size() < faces_of[v].size()) return std::nullopt;
+    return s;
+  };
+
+  struct Candidate {
+    RingScore score;
+    Vec3 direction, position;
+    std::vector<double> agreement;
+  };
+  std::vector<Candidate> better;
+  std::vector<double> scratch;
+  std::vector<int> stamp(nv, -1);
+  for (int round = 0; round < kRounds && r.folded_after > 0; ++round) {
+    std::vector<int> todo;
+    for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
+      if (agreement[f] < kFoldCosine)
+        for (int x : triangles[f])
+          if (stamp[x] != round) stamp[x] = round, todo.push_back(x);
+    bool improved = false;
+    for (int v : todo) {
+      RingScore current;
+      for (int f : faces_of[v]) current.folded += agreement[f] < kFoldCosine, current.worst = std::min(current.worst, agreement[f]);
+      if (current.folded == 0) continue;
+      // Candidates: towards each neighbour and towards the ring's centre, at three distances.
+      std::vector<Vec3> targets;
+      Vec3 centre = Vec3::Zero();
+      for (int f : faces_of[v])
+        for (int x : triangles[f])
+          if (x != v) targets.push_back(directions[x]), centre += directions[x];
+      targets.push_back(centre.normalized());
+      better.clear();
+      for (const Vec3& target : targets)
+        for (double step : {0.1, 0.25, 0.5}) {
+          const Vec3 d = (directions[v] + step * (target - directions[v])).normalized();
+          if (d.dot(grid_directions[v]) < reach[v]) continue;
+          const Vec3 p = surface_point(d);
+          if (const auto s = try_ring(v, d, p, scratch); s && s->better_than(current)) better.push_back({*s, d, p, scratch});
+        }
+      // The best of them that keeps the ring as close to the surface as `tolerance`, or as it was.
+      std::sort(better.begin(), better.end(), [](const Candidate& a, const Candidate& b) { return a.score.better_than(b.score); });
+      const double allowed = std::max(tolerance, ring_deviation(v));
+      const Vec3 d0 = directions[v], p0 = positions[v];
+      for (const Candidate& c : better) {
+        directions[v] = c.direction, positions[v] = c.position;
+        if (ring_deviation(v) <= allowed) {
+          for (size_t k = 0; k < faces_of[v].size(); ++k) agreement[faces_of[v][k]] = c.agreement[k];
+          ++r.moved;
+          improved = true;
+          break;
+        }
+        directions[v] = d0, positions[v] = p0;
+      }
+    }
+    r.folded_after = 0;
+    for (double a : agreement) r.folded_after += a < kFoldCosine;
+    if (!improved) break;
+  }
+  for (int f = 0; f < static_cast<int>(agreement.size()); ++f)
+    if (agreement[f] < kFoldCosine) r.still_folded.push_back(f);
+  return r;
 }
 
 namespace {
@@ -120,7 +276,8 @@ void bisect(SphereGrid& g, const std::vector<char>& marked) {
 }  // namespace
 
 SphereGrid adaptive_grid(const std::vector<MappedSurface>& surfaces, const GridSpec& spec, AdaptiveGridReport* report,
-                         const ProgressCallback& progress) {
+                         const ProgressCallback& progress, bool refine_folds) {
+  constexpr int kFoldRounds = 2;  // measured: 4 rounds leave 13 folded faces on 22 shapes, 2 leave 19, at 2/3 of the time
   if (surfaces.empty()) throw InvalidInput("adaptive grid needs at least one surface");
   SphereGrid g = ico_grid(spec.start_level);
   g.name = spec.name;
@@ -165,6 +322,23 @@ SphereGrid adaptive_grid(const std::vector<MappedSurface>& surfaces, const GridS
       if (error[f] > spec.epsilon) over.push_back(f);
     r.reached_tolerance = over.empty();
     const int room = spec.max_vertices - static_cast<int>(g.directions.size());
+    if (over.empty() && refine_folds && room > 0 && r.fold_rounds < kFoldRounds) {
+      // (3) within tolerance: split where a remesh stays folded after its repair. Such a fold is a
+      // grid triangle spanning a detail (a finger tip, an ear's edge) that bisection can resolve;
+      // what survives kFoldRounds splits is left to the report.
+      std::vector<FoldRepairReport> repairs(surfaces.size());
+      tbb::parallel_for(size_t{0}, surfaces.size(), [&](size_t i) {
+        std::vector<Vec3> directions = g.directions;
+        std::vector<Vec3> positions = sample_surface(surfaces[i], locators[i], g.directions);
+        repairs[i] = repair_folds(surfaces[i], locators[i], g.triangles, spec.epsilon * diagonal[i], directions, positions);
+      });
+      std::vector<char> folded(nf, 0);
+      for (const FoldRepairReport& repair : repairs)
+        for (int f : repair.still_folded) folded[f] = 1;
+      for (int f = 0; f < nf; ++f)
+        if (folded[f]) over.push_back(f);
+      if (!over.empty()) ++r.fold_rounds;
+    }
     report_progress(progress, "adaptive grid", std::min(1.0, g.directions.size() / double(spec.max_vertices)));
     if (over.empty() || room <= 0) break;
     // Near the budget, split the worst first (closure adds roughly as many vertices again).

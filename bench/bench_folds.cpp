@@ -1,0 +1,72 @@
+// Folded remesh faces (method A), before and after: the baseline is the thesis's setting measured in
+// the same run (equal-area maps, angle weight 0.1, every vertex at its grid direction), against the
+// defaults (angle weight 10 on the adaptive grid, fold repair, fold refinement). One compatible set
+// of the built-in shapes and one of the meshes named on the command line. Prints a Markdown table.
+//   bench_folds [MESH ...]
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/core/stopwatch.h"
+#include "multimorph/io/read_mesh.h"
+#include "multimorph/shapes/shapes.h"
+
+namespace {
+
+struct Run {
+  mm::CompatReport report;
+  double seconds = 0;
+};
+
+Run run(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string>& names, bool baseline) {
+  mm::CompatOptions options;
+  if (baseline) {
+    options.angle_weight = 0.1;
+    options.repair_folds = false;
+  }
+  Run r;
+  mm::Stopwatch watch;
+  (void)mm::remesh_compatible(meshes, names, options, &r.report);
+  r.seconds = watch.lap();
+  return r;
+}
+
+void table(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string>& names) {
+  const Run before = run(meshes, names, true), after = run(meshes, names, false);
+  std::printf("\n%zu inputs on `%s`: baseline %d grid vertices, %.1f s; defaults %d grid vertices, %.1f s (%.2fx the time)\n\n",
+              names.size(), after.report.grid.c_str(), before.report.vertices, before.seconds, after.report.vertices,
+              after.seconds, after.seconds / before.seconds);
+  std::printf("| input | folded area %% (faces), baseline | folded area %% (faces), defaults | Hausdorff %%, baseline → defaults |\n");
+  std::printf("|---|---|---|---|\n");
+  for (size_t i = 0; i < names.size(); ++i) {
+    const mm::CompatInputReport &a = before.report.inputs[i], &b = after.report.inputs[i];
+    std::printf("| %s | %.4f (%d) | %.4f (%d) | %.3f → %.3f |\n", names[i].c_str(), 100 * a.folded_area_fraction,
+                a.folded_faces, 100 * b.folded_area_fraction, b.folded_faces, 100 * a.hausdorff, 100 * b.hausdorff);
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> names;
+  std::vector<mm::TriMesh> meshes;
+  for (const std::string& name : mm::shape_names()) {
+    if (name == "torus") continue;  // genus 1
+    names.push_back(name);
+    meshes.push_back(mm::make_shape(name));
+  }
+  table(meshes, names);
+  if (argc > 2) {
+    names.clear();
+    meshes.clear();
+    for (int i = 1; i < argc; ++i) {
+      names.push_back(std::filesystem::path(argv[i]).stem().string());
+      meshes.push_back(mm::read_mesh(argv[i]));
+    }
+    table(meshes, names);
+  }
+  return 0;
+}
