@@ -65,12 +65,20 @@ void BM_Compat4x100k(benchmark::State& state) {
   mm::CompatOptions options;
   options.grid = "octa:316";  // 99,858 vertices
   options.measure = state.range(0) != 0;
+  options.repair_folds = state.range(1) != 0;  // a uniform grid: the repair's moves may not leave the surface
   for (auto _ : state)
     benchmark::DoNotOptimize(mm::remesh_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options));
   int faces = 0;
   for (const auto& m : inputs) faces += m.num_faces();
   state.counters["input_faces"] = faces;
 }
-BENCHMARK(BM_Compat4x100k)->Arg(0)->Arg(1)->ArgName("measure")->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Compat4x100k)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->ArgNames({"measure", "fold_repair"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace

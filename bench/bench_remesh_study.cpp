@@ -1,12 +1,15 @@
 // The thesis's remesh study redone (issue 4's acceptance table): each shape remeshed on UV,
 // icosahedral, octahedral and adaptive grids, with the Hausdorff and RMS distance of the remesh to
-// the shape as % of its bounding-box diagonal. Prints a Markdown table.
+// the shape as % of its bounding-box diagonal, each with the map and fold repair compat uses for
+// that grid. Prints a Markdown table.
 //   bench_remesh_study [CGAL_MESH.off ...]
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "multimorph/compat/align.h"
+#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/point_location.h"
 #include "multimorph/compat/remesh.h"
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/stopwatch.h"
@@ -33,17 +36,26 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < grids.size(); ++i) std::printf("---|");
   std::printf("\n");
   for (const Input& in : inputs) {
+    // The maps compat would use: equal areas (α 0.1) for uniform grids, α 10 for adaptive ones.
     mm::Stopwatch watch;
-    const mm::SphereMap map = mm::sphere_map(in.mesh);
+    const mm::SphereMap map = mm::sphere_map(in.mesh, {.angle_weight = mm::default_angle_weight({}, false)});
     const std::vector<mm::Vec3> dirs = mm::align_to_shape(in.mesh, map.directions);
     const double map_seconds = watch.lap();
+    const mm::SphereMap angle_map = mm::sphere_map(in.mesh, {.angle_weight = mm::default_angle_weight(mm::parse_grid_spec("adaptive:0.01"), false)});
+    const std::vector<mm::Vec3> angle_dirs = mm::align_to_shape(in.mesh, angle_map.directions);
     const double diag = mm::bounding_box(in.mesh).diagonal();
     std::printf("| %s (%d) | %.3f (%.1f s) | ", in.name.c_str(), in.mesh.num_faces(), map.report.mean_log_area_ratio, map_seconds);
-    const mm::MappedSurface surface{&in.mesh, &dirs};
     for (const std::string& g : grids) {
       const mm::GridSpec spec = mm::parse_grid_spec(g);
-      const mm::SphereGrid grid = spec.kind == mm::GridSpec::Kind::Adaptive ? mm::adaptive_grid({surface}, spec) : mm::make_grid(spec);
-      const mm::TriMesh remeshed = mm::remesh(surface, grid);
+      const bool adaptive = spec.kind == mm::GridSpec::Kind::Adaptive;
+      const mm::MappedSurface surface{&in.mesh, adaptive ? &angle_dirs : &dirs};
+      const mm::SphereGrid grid = adaptive ? mm::adaptive_grid({surface}, spec) : mm::make_grid(spec);
+      // Remeshed and unfolded as compat does (remesh_compatible, one input).
+      const mm::SphereLocator locator(in.mesh.triangles, *surface.directions);
+      std::vector<mm::Vec3> directions = grid.directions;
+      mm::TriMesh remeshed{mm::sample_surface(surface, locator, directions), grid.triangles};
+      (void)mm::repair_folds(surface, locator, grid.triangles, (adaptive ? spec.epsilon : 0.0) * diag, directions,
+                             remeshed.positions);
       const mm::SurfaceDistance d = mm::surface_distance(remeshed, in.mesh, {.face_samples = 200000});
       std::printf("%.3f / %.4f (%zu v) | ", 100 * d.hausdorff() / diag, 100 * d.rms() / diag, grid.directions.size());
       std::fflush(stdout);

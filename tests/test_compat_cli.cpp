@@ -40,6 +40,13 @@ TEST_F(CompatCli, ParamWritesABijectiveMapWithReport) {
   EXPECT_TRUE(check_sphere_map(map.triangles, map.positions).bijective());
   const auto j = nlohmann::json::parse(slurp(report));
   EXPECT_GE(j["mean_log_area_ratio"].get<double>(), 0.0);
+  // A higher angle weight trades equal areas for angles.
+  const fs::path conformal_report = dir_ / "cone_map_10.json";
+  ASSERT_EQ(run_cli("param " + in("cone") + " --angle-weight 10 -o '" + (dir_ / "cone_map_10.ply").string() +
+                    "' --report '" + conformal_report.string() + "'").exit_code, 0);
+  const auto k = nlohmann::json::parse(slurp(conformal_report));
+  EXPECT_GT(k["mean_log_area_ratio"].get<double>(), j["mean_log_area_ratio"].get<double>());
+  EXPECT_LT(k["mean_quasi_conformal"].get<double>(), j["mean_quasi_conformal"].get<double>());
 }
 
 TEST_F(CompatCli, ParamRefusesTheTorusAndOverwritingItsInput) {

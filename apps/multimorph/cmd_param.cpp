@@ -1,4 +1,4 @@
-// multimorph param IN -o OUT [--method ...] [--no-area-balance] [--report FILE.json]
+// multimorph param IN -o OUT [--method ...] [--no-area-balance] [--angle-weight A] [--report FILE.json]
 #include <cstdio>
 
 #include "cli.h"
@@ -15,6 +15,7 @@ void add_param_command(CLI::App& app, int& result) {
     std::string input, output, report;
     std::string method = "auto";
     bool no_area_balance = false;
+    double angle_weight = SphereMapOptions{}.angle_weight;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("param", "Spherical parametrization: write the map as a mesh on the unit sphere");
@@ -23,6 +24,10 @@ void add_param_command(CLI::App& app, int& result) {
   cmd->add_option("-m,--method", opt->method, "auto, conformal, tutte or progressive")
       ->check(CLI::IsMember({"auto", "conformal", "tutte", "progressive"}))->capture_default_str();
   cmd->add_flag("--no-area-balance", opt->no_area_balance, "Skip the area-distortion reduction");
+  cmd->add_option("--angle-weight", opt->angle_weight,
+                  "Area balancing's angle weight: higher keeps angles, lower equalizes areas (compat uses 10 on adaptive grids)")
+      ->check(CLI::Range(1e-3, 1e3))
+      ->capture_default_str();
   cmd->add_option("--report", opt->report, "Write the distortion report as JSON");
   cmd->callback([opt, &result] {
     refuse_overwriting_inputs(opt->output, {opt->input});
@@ -34,6 +39,7 @@ void add_param_command(CLI::App& app, int& result) {
                      : opt->method == "progressive" ? SphereMapMethod::Progressive
                                                     : SphereMapMethod::Auto;
     options.area_balance = !opt->no_area_balance;
+    options.angle_weight = opt->angle_weight;
     ProgressBar bar;
     options.progress = bar.callback();
     const SphereMap map = sphere_map(mesh, options);

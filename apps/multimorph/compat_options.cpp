@@ -147,9 +147,11 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
   int before = 0, after = 0, moves = 0;
   for (const CompatInputReport& r : report.inputs)
     before += r.folded_before_repair, after += r.folded_faces, moves += r.repair_moves;
-  if (before > 0 && measured)
-    std::printf("  fold repair: %d folded faces -> %d (%d vertex moves; the grid was split %d time(s) where folds stayed)\n",
-                before, after, moves, report.grid_fold_rounds);
+  if (before > 0 && measured) {
+    std::printf("  fold repair: %d folded faces -> %d (%d vertex moves", before, after, moves);
+    if (report.grid_fold_rounds > 0) std::printf("; the grid split %d more time(s) where folds stayed", report.grid_fold_rounds);
+    std::printf(")\n");
+  }
   if (!report.grid_reached_tolerance)
     std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance "
                 "(worst %.3f%%)\n", 100 * report.grid_worst_error);

@@ -32,6 +32,16 @@ TriMesh remesh(const MappedSurface& surface, const SphereGrid& grid) {
   return {sample_surface(surface, locator, grid.directions), grid.triangles};
 }
 
+namespace {
+
+// normal_agreement of one face with corners (a, b, c) over a surface face of unit normal n.
+double agreement_of(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
+  const Vec3 m = (b - a).cross(c - a);
+  return m.squaredNorm() > 0 ? std::clamp(m.normalized().dot(n), -1.0, 1.0) : 1.0;
+}
+
+}  // namespace
+
 std::vector<double> normal_agreement(const TriMesh& input, const SphereLocator& locator, const std::vector<Tri>& triangles,
                                      const std::vector<Vec3>& positions, const std::vector<Vec3>& directions) {
   const std::vector<Vec3> input_normals = face_normals(input);
@@ -39,13 +49,12 @@ std::vector<double> normal_agreement(const TriMesh& input, const SphereLocator& 
   for (size_t f = 0; f < triangles.size(); ++f)
     centres[f] = directions[triangles[f][0]] + directions[triangles[f][1]] + directions[triangles[f][2]];
   const auto where = locator.locate(centres);
-  std::vector<double> agreement(triangles.size(), 1.0);
+  std::vector<double> result(triangles.size());
   tbb::parallel_for(size_t{0}, triangles.size(), [&](size_t f) {
     const Tri& t = triangles[f];
-    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    if (n.squaredNorm() > 0) agreement[f] = std::clamp(n.normalized().dot(input_normals[where[f].face]), -1.0, 1.0);
+    result[f] = agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[where[f].face]);
   });
-  return agreement;
+  return result;
 }
 
 namespace {
@@ -92,10 +101,8 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
   };
   const auto face_agreement = [&](int f) {
     const Tri& t = triangles[f];
-    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    if (!(n.squaredNorm() > 0)) return 1.0;
     const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
-    return std::clamp(n.normalized().dot(input_normals[l.face]), -1.0, 1.0);
+    return agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
   };
   // How far the ring's faces are from the surface: at each face's centre and each edge's midpoint at v.
   const auto ring_deviation = [&](int v) {
@@ -147,12 +154,15 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
       RingScore current;
       for (int f : faces_of[v]) current.folded += agreement[f] < kFoldCosine, current.worst = std::min(current.worst, agreement[f]);
       if (current.folded == 0) continue;
-      // Candidates: towards each neighbour and towards the ring's centre, at three distances.
+      // Candidates: towards each neighbour (the corner after v in each face of its fan) and towards
+      // the ring's centre, at three distances.
       std::vector<Vec3> targets;
       Vec3 centre = Vec3::Zero();
-      for (int f : faces_of[v])
-        for (int x : triangles[f])
-          if (x != v) targets.push_back(directions[x]), centre += directions[x];
+      for (int f : faces_of[v]) {
+        const Tri& t = triangles[f];
+        const Vec3& next = directions[t[0] == v ? t[1] : t[1] == v ? t[2] : t[0]];
+        targets.push_back(next), centre += next;
+      }
       targets.push_back(centre.normalized());
       better.clear();
       for (const Vec3& target : targets)
