@@ -1,7 +1,7 @@
 // The thesis's remesh study redone (issue 4's acceptance table): each shape remeshed on UV,
 // icosahedral, octahedral and adaptive grids, with the Hausdorff and RMS distance of the remesh to
-// the shape as % of its bounding-box diagonal, each with the map and fold repair compat uses for
-// that grid. Prints a Markdown table.
+// the shape as % of its bounding-box diagonal, each with the map, crease following and fold repair
+// compat uses for that grid. Prints a Markdown table.
 //   bench_remesh_study [CGAL_MESH.off ...]
 #include <cstdio>
 #include <string>
@@ -36,13 +36,15 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < grids.size(); ++i) std::printf("---|");
   std::printf("\n");
   for (const Input& in : inputs) {
-    // The maps compat would use: equal areas (α 0.1) for uniform grids, α 10 for adaptive ones.
+    // The maps compat uses: equal areas (α 0.1) for uniform grids, α 10 for adaptive ones.
     mm::Stopwatch watch;
-    const mm::SphereMap map = mm::sphere_map(in.mesh, {.angle_weight = mm::default_angle_weight({}, false)});
+    mm::SphereMapOptions map_options;
+    map_options.angle_weight = mm::default_angle_weight(mm::parse_grid_spec("ico:1"), false);
+    const mm::SphereMap map = mm::sphere_map(in.mesh, map_options);
     const std::vector<mm::Vec3> dirs = mm::align_to_shape(in.mesh, map.directions);
     const double map_seconds = watch.lap();
-    const mm::SphereMap angle_map = mm::sphere_map(in.mesh, {.angle_weight = mm::default_angle_weight(mm::parse_grid_spec("adaptive:0.01"), false)});
-    const std::vector<mm::Vec3> angle_dirs = mm::align_to_shape(in.mesh, angle_map.directions);
+    map_options.angle_weight = mm::default_angle_weight(mm::parse_grid_spec("adaptive:0.01"), false);
+    const std::vector<mm::Vec3> angle_dirs = mm::align_to_shape(in.mesh, mm::sphere_map(in.mesh, map_options).directions);
     const double diag = mm::bounding_box(in.mesh).diagonal();
     std::printf("| %s (%d) | %.3f (%.1f s) | ", in.name.c_str(), in.mesh.num_faces(), map.report.mean_log_area_ratio, map_seconds);
     for (const std::string& g : grids) {
@@ -50,12 +52,11 @@ int main(int argc, char** argv) {
       const bool adaptive = spec.kind == mm::GridSpec::Kind::Adaptive;
       const mm::MappedSurface surface{&in.mesh, adaptive ? &angle_dirs : &dirs};
       const mm::SphereGrid grid = adaptive ? mm::adaptive_grid({surface}, spec) : mm::make_grid(spec);
-      // Remeshed and unfolded as compat does (remesh_compatible, one input).
+      // Remeshed as compat does it: creases followed, folds repaired.
       const mm::SphereLocator locator(in.mesh.triangles, *surface.directions);
-      std::vector<mm::Vec3> directions = grid.directions;
-      mm::TriMesh remeshed{mm::sample_surface(surface, locator, directions), grid.triangles};
-      (void)mm::repair_folds(surface, locator, grid.triangles, (adaptive ? spec.epsilon : 0.0) * diag, directions,
-                             remeshed.positions);
+      mm::CompatInputReport report;
+      const mm::TriMesh remeshed{mm::remesh_input(surface, locator, grid, {}, adaptive ? spec.epsilon : 0.0, report).positions,
+                                 grid.triangles};
       const mm::SurfaceDistance d = mm::surface_distance(remeshed, in.mesh, {.face_samples = 200000});
       std::printf("%.3f / %.4f (%zu v) | ", 100 * d.hausdorff() / diag, 100 * d.rms() / diag, grid.directions.size());
       std::fflush(stdout);

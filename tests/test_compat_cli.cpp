@@ -136,7 +136,7 @@ TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
   EXPECT_NEAR((box.max - original.max).norm(), 0.0, 1e-9);
 }
 
-// --angle-weight and --no-fold-repair reach the library; the report says what was used and done.
+// --angle-weight, --no-fold-repair and --crease-angle reach the library; the report says what was used and done.
 TEST_F(CompatCli, AngleWeightAndFoldRepairOptions) {
   const fs::path plain = dir_ / "plain", repaired = dir_ / "repaired";
   const std::string inputs = "compat " + in("cone") + " " + in("capsule") + " --grid ico:4 --angle-weight 0.02";
@@ -151,6 +151,12 @@ TEST_F(CompatCli, AngleWeightAndFoldRepairOptions) {
     EXPECT_LE(b["inputs"][i]["folded_faces"].get<int>(), a["inputs"][i]["folded_faces"].get<int>());
     EXPECT_EQ(b["inputs"][i]["fold_repair"]["folded_before"].get<int>(), a["inputs"][i]["folded_faces"].get<int>());
   }
+  EXPECT_GT(b["inputs"][0]["creases"]["vertices"].get<int>(), 0);  // the cone's rim
+  const fs::path smooth = dir_ / "no_creases";
+  ASSERT_EQ(run_cli(inputs + " --crease-angle 0 -o '" + smooth.string() + "'").exit_code, 0);
+  const auto c = nlohmann::json::parse(slurp(smooth / "report.json"));
+  EXPECT_EQ(c["inputs"][0]["creases"]["vertices"].get<int>(), 0);
+  EXPECT_GT(c["inputs"][0]["hausdorff_percent"].get<double>(), b["inputs"][0]["hausdorff_percent"].get<double>());
   const CliResult zero = run_cli("compat " + in("cone") + " " + in("capsule") + " --angle-weight 0 -o '" +
                                  (dir_ / "zero").string() + "'");
   EXPECT_EQ(zero.exit_code, 2);  // a usage error: the message, then the command's help

@@ -15,22 +15,30 @@
 namespace mm {
 namespace {
 
+// A rotated copy gets the same correspondence: exactly, from the maps; with creases followed, all
+// but the vertices where a crease's choice between two grid corners is a tie within rounding.
 TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
   const TriMesh pin = make_shape("bowling_pin", {.resolution = 16});
   const Eigen::Matrix3d r = Eigen::AngleAxisd(1.3, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   TriMesh turned = pin;
   for (Vec3& p : turned.positions) p = r * p + Vec3(3, 0, -1);
-  CompatOptions options;
-  options.grid = "ico:4";
-  options.measure = false;
-  options.align = AlignMode::Principal;  // arbitrary orientations: the principal frame
-  const CompatibleSet set = remesh_compatible({pin, turned}, {"pin", "turned"}, options);
-  ASSERT_EQ(set.num_objects(), 2);
   const double diag = bounding_box(pin).diagonal();
-  double worst = 0;
-  for (int v = 0; v < set.num_vertices(); ++v)
-    worst = std::max(worst, (set.shapes[1][v] - (r * set.shapes[0][v] + Vec3(3, 0, -1))).norm());
-  EXPECT_LT(worst, 1e-6 * diag);
+  for (const double crease : {0.0, 30.0}) {
+    CompatOptions options;
+    options.grid = "ico:4";
+    options.measure = false;
+    options.align = AlignMode::Principal;  // arbitrary orientations: the principal frame
+    options.crease_angle_deg = crease;
+    const CompatibleSet set = remesh_compatible({pin, turned}, {"pin", "turned"}, options);
+    ASSERT_EQ(set.num_objects(), 2);
+    int differ = 0;
+    for (int v = 0; v < set.num_vertices(); ++v)
+      differ += (set.shapes[1][v] - (r * set.shapes[0][v] + Vec3(3, 0, -1))).norm() > 1e-6 * diag;
+    if (crease == 0)
+      EXPECT_EQ(differ, 0);
+    else
+      EXPECT_LE(differ, set.num_vertices() / 200) << "crease angle " << crease;
+  }
 }
 
 // The default alignment takes shapes as they stand: an upright mushroom and an upright wine glass
@@ -111,6 +119,29 @@ TEST(CompatibleRemesh, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
     EXPECT_TRUE(r.morphable()) << names[i];
     EXPECT_EQ(r.degenerate_faces, 0) << names[i];
   }
+}
+
+// A common grid knows no input's edges; with the creases followed, a cube's and a prism's remeshes
+// on a uniform grid are the shapes themselves, and without, their edges are bevelled.
+TEST(CompatibleRemesh, CreasesMakeBoxShapesExactOnAUniformGrid) {
+  const std::vector<std::string> names = {"cube", "prism", "capsule"};
+  const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
+  CompatOptions options;
+  options.grid = "ico:4";
+  CompatReport with, without;
+  (void)remesh_compatible(meshes, names, options, &with);
+  options.crease_angle_deg = 0;
+  (void)remesh_compatible(meshes, names, options, &without);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(with.inputs[i].hausdorff, 1e-9) << names[i];
+    EXPECT_GT(without.inputs[i].hausdorff, 1e-3) << names[i];
+    EXPECT_GT(with.inputs[i].creases.snapped, 0) << names[i];
+    EXPECT_EQ(without.inputs[i].creases.snapped, 0) << names[i];
+  }
+  EXPECT_EQ(with.inputs[2].creases.sharp_edges, 0);  // the capsule is smooth
+  EXPECT_EQ(with.inputs[2].hausdorff, without.inputs[2].hausdorff);
+  options.crease_angle_deg = 180;
+  EXPECT_THROW((void)remesh_compatible(meshes, names, options), InvalidInput);
 }
 
 TEST(CompatibleRemesh, AngleWeightFollowsTheGridUnlessGiven) {

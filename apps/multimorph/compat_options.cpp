@@ -84,6 +84,10 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
                      "The maps' angle weight: higher keeps angles, lower equalizes areas (default 10 for adaptive grids "
                      "and overlay, 0.1 for uniform grids)")
           ->check(CLI::Range(1e-3, 1e3)),
+      cmd.add_option("--crease-angle", a.crease_angle,
+                     "remesh: put grid vertices on each input's edges sharper than this many degrees (0: off)")
+          ->check(CLI::Range(0.0, 179.0))
+          ->capture_default_str(),
       cmd.add_flag("--no-fold-repair", a.no_fold_repair,
                    "remesh: keep every vertex at its grid direction exactly, folded faces and all"),
       cmd.add_option("--align", a.align,
@@ -108,6 +112,7 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
   options.align = a.align == "none" ? AlignMode::None : a.align == "principal" ? AlignMode::Principal : AlignMode::Auto;
   if (a.angle_weight > 0) options.angle_weight = a.angle_weight;
   options.repair_folds = !a.no_fold_repair;
+  options.crease_angle_deg = a.crease_angle;
   options.normalize = a.normalize;
   options.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
   if (a.simplify > 0) options.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
@@ -144,9 +149,12 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     else
       std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
   }
-  int before = 0, after = 0, moves = 0;
-  for (const CompatInputReport& r : report.inputs)
+  int before = 0, after = 0, moves = 0, on_creases = 0, creases = 0;
+  for (const CompatInputReport& r : report.inputs) {
     before += r.folded_before_repair, after += r.folded_faces, moves += r.repair_moves;
+    on_creases += r.creases.snapped, creases += r.creases.creases - r.creases.rejected_creases;
+  }
+  if (on_creases > 0) std::printf("  creases: %d vertices put on %d crease(s)\n", on_creases, creases);
   if (before > 0 && measured) {
     std::printf("  fold repair: %d folded faces -> %d (%d vertex moves", before, after, moves);
     if (report.grid_fold_rounds > 0) std::printf("; the grid split %d more time(s) where folds stayed", report.grid_fold_rounds);

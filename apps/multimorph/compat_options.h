@@ -21,11 +21,12 @@ struct CompatArgs {
   int simplify = 0;
   double angle_weight = 0;  //!< 0: default_angle_weight
   bool no_fold_repair = false;
+  double crease_angle = CompatOptions{}.crease_angle_deg;
   bool normalize = false;
   bool no_measure = false;
 };
 
-//! Registers -m/--method, --schedule, --simplify, -g/--grid, --angle-weight, --no-fold-repair, --align,
+//! Registers -m/--method, --schedule, --simplify, -g/--grid, --angle-weight, --crease-angle, --no-fold-repair, --align,
 //! --landmarks, --normalize and --no-measure on `cmd`. Returns them (a command can tell whether any was given).
 std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& args);
 

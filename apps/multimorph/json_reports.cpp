@@ -38,6 +38,10 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"folded_faces", in.folded_faces},
                       {"folded_area_percent", 100 * in.folded_area_fraction},
                       {"fold_repair", {{"folded_before", in.folded_before_repair}, {"moves", in.repair_moves}}},
+                      {"creases", {{"sharp_edges", in.creases.sharp_edges},
+                                   {"creases", in.creases.creases},
+                                   {"undone", in.creases.rejected_creases},
+                                   {"vertices", in.creases.snapped}}},
                       {"seconds", stage_seconds_json(in.stage_seconds)}});
   nlohmann::json passes = nlohmann::json::array();
   for (const OverlayPass& p : r.passes)

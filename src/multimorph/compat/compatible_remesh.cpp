@@ -150,9 +150,31 @@ std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& m
   return maps;
 }
 
+InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
+                         const CompatOptions& options, double tolerance, CompatInputReport& r) {
+  Stopwatch watch;
+  InputRemesh out{sample_surface(surface, locator, grid.directions), grid.directions};
+  r.stage_seconds.push_back({"remesh", watch.lap()});
+  const double distance = tolerance * bounding_box(*surface.mesh).diagonal();
+  if (options.crease_angle_deg > 0) {
+    (void)snap_to_creases(surface, locator, grid.triangles, options.crease_angle_deg, distance, out.directions,
+                          out.positions, &r.creases);
+    r.stage_seconds.push_back({"creases", watch.lap()});
+  }
+  if (options.repair_folds) {
+    const FoldRepairReport repair = repair_folds(surface, locator, grid.triangles, distance, out.directions, out.positions);
+    r.folded_before_repair = repair.folded_before;
+    r.repair_moves = repair.moved;
+    r.stage_seconds.push_back({"fold repair", watch.lap()});
+  }
+  return out;
+}
+
 CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                 const CompatOptions& options, CompatReport* report_out) {
   const GridSpec spec = parse_grid_spec(options.grid);
+  if (!(options.crease_angle_deg >= 0 && options.crease_angle_deg < 180))
+    throw InvalidInput("the crease angle must be in [0, 180) degrees, not " + std::to_string(options.crease_angle_deg));
   CompatReport report;
   report.grid = spec.name;
   report.angle_weight = options.angle_weight.value_or(default_angle_weight(spec, false));
@@ -180,8 +202,7 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
   report.faces = static_cast<int>(grid.triangles.size());
   report.stage_seconds.push_back({"grid", total.lap()});
 
-  // 3. Remesh each input on it, unfold; 4. measure. A fold repair move may take a ring as far
-  // from the surface as an adaptive grid's tolerance, or keeps it as close as it was.
+  // 3. Remesh each input on it (remesh_input); 4. measure.
   const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
   CompatibleSet set;
   set.names = names;
@@ -193,16 +214,9 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
     const ProgressCallback input_progress = progress.prefixed(names[i]);
     report_progress(input_progress, ": remesh", 0.0);
     const SphereLocator locator(meshes[i].triangles, maps[i]);
-    TriMesh remeshed{sample_surface(surfaces[i], locator, grid.directions), grid.triangles};
-    r.stage_seconds.push_back({"remesh", watch.lap()});
-    std::vector<Vec3> directions = grid.directions;  // this input's copy: the fold repair moves some
-    if (options.repair_folds) {
-      const FoldRepairReport repair = repair_folds(surfaces[i], locator, grid.triangles,
-                                                   tolerance * bounding_box(meshes[i]).diagonal(), directions, remeshed.positions);
-      r.folded_before_repair = repair.folded_before;
-      r.repair_moves = repair.moved;
-      r.stage_seconds.push_back({"fold repair", watch.lap()});
-    }
+    InputRemesh out = remesh_input(surfaces[i], locator, grid, options, tolerance, r);
+    TriMesh remeshed{std::move(out.positions), grid.triangles};
+    const std::vector<Vec3>& directions = out.directions;
     if (options.measure) {
       report_progress(input_progress, ": measure", 0.0);
       measure(meshes[i], locator, remeshed, directions, r);

@@ -7,7 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "multimorph/compat/creases.h"
 #include "multimorph/compat/overlay.h"
+#include "multimorph/compat/remesh.h"
 #include "multimorph/compat/simplify.h"
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/compatible_set.h"
@@ -36,8 +38,11 @@ struct CompatOptions {
   //! The maps' angle weight α (SphereMapOptions::angle_weight; it replaces sphere_map.angle_weight).
   //! Unset: default_angle_weight of the grid and method.
   std::optional<double> angle_weight;
-  //! Method A: unfold the remeshes (repair_folds in remesh.h). Without it every output vertex is
-  //! the surface point at its grid direction exactly.
+  //! Method A: put grid vertices on each input's creases, edges whose faces meet at more than this
+  //! angle (snap_to_creases in creases.h); 0: off.
+  double crease_angle_deg = 30.0;
+  //! Method A: unfold the remeshes (repair_folds in remesh.h). Without it (and without creases)
+  //! every output vertex is the surface point at its grid direction exactly.
   bool repair_folds = true;
   bool normalize = false;     //!< centre each output at the origin, bounding-box diagonal 1
   bool measure = true;        //!< compute the quality report (distances, normal deviation)
@@ -56,8 +61,9 @@ struct CompatInputReport {
   //! their share of the remesh's area, after the fold repair.
   int folded_faces = 0;
   double folded_area_fraction = 0;
-  int folded_before_repair = 0;  //!< method A: folded faces of the plain remesh (0 when not repaired)
+  int folded_before_repair = 0;  //!< method A: folded faces before the repair (0 when not repaired)
   int repair_moves = 0;          //!< method A: vertex moves the repair made
+  CreaseSnapReport creases;      //!< method A: the vertices put on creases
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
@@ -83,6 +89,19 @@ struct CompatReport {
 //! or landmark list; SolverError when a map fails.
 [[nodiscard]] CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
                                               const CompatOptions& options = {}, CompatReport* report = nullptr);
+
+//! Step 3 of method A for one input, `surface` (with `locator` on its map): the surface points at the
+//! grid's directions, then, as `options` say, vertices put on the input's creases (snap_to_creases)
+//! and folds repaired (repair_folds), each moving this input's copy of the directions. Those moves may
+//! take faces as far from the surface as `tolerance` (the adaptive grid's epsilon, a fraction of the
+//! input's diagonal; 0 for a uniform grid), or keep them as close as they were. Fills r's crease and
+//! fold figures and stage times.
+struct InputRemesh {
+  std::vector<Vec3> positions;   //!< the remesh's vertices
+  std::vector<Vec3> directions;  //!< where on the input's map each one is
+};
+[[nodiscard]] InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
+                                       const CompatOptions& options, double tolerance, CompatInputReport& r);
 
 //! Method B: the supermesh of all inputs' maps (overlay.h, options.schedule), cleaned up exactly
 //! (collapses that change no shape), then simplified if asked. Reproduces every input exactly

@@ -8,24 +8,78 @@
 #include <optional>
 #include <unordered_map>
 
+#include "multimorph/compat/detail/remesh_ring.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
+#include "multimorph/core/sphere_predicates.h"
 #include "multimorph/core/topology.h"
 
 namespace mm {
+
+namespace {
+
+// The surface point at a located direction: the face's corners with the same barycentric coordinates.
+Vec3 interpolate(const TriMesh& mesh, const SphereLocation& l) {
+  const Tri& t = mesh.triangles[l.face];
+  return l.bary[0] * mesh.positions[t[0]] + l.bary[1] * mesh.positions[t[1]] + l.bary[2] * mesh.positions[t[2]];
+}
+
+}  // namespace
 
 std::vector<Vec3> sample_surface(const MappedSurface& surface, const SphereLocator& locator,
                                  const std::vector<Vec3>& directions) {
   const auto locations = locator.locate(directions);
   std::vector<Vec3> points(directions.size());
-  const auto& P = surface.mesh->positions;
-  tbb::parallel_for(size_t{0}, directions.size(), [&](size_t i) {
-    const Tri& t = surface.mesh->triangles[locations[i].face];
-    const Vec3& w = locations[i].bary;
-    points[i] = w[0] * P[t[0]] + w[1] * P[t[1]] + w[2] * P[t[2]];
-  });
+  tbb::parallel_for(size_t{0}, directions.size(), [&](size_t i) { points[i] = interpolate(*surface.mesh, locations[i]); });
   return points;
 }
+
+namespace detail {
+
+Vec3 surface_point(const TriMesh& mesh, const SphereLocator& locator, const Vec3& d) {
+  return interpolate(mesh, locator.locate(d));
+}
+
+std::vector<std::vector<int>> faces_at_vertices(const std::vector<Tri>& triangles, int num_vertices) {
+  std::vector<std::vector<int>> faces(num_vertices);
+  for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
+    for (int x : triangles[f]) faces[x].push_back(f);
+  return faces;
+}
+
+double ring_deviation(const TriMesh& mesh, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                      const std::vector<int>& faces, int v, const std::vector<Vec3>& directions,
+                      const std::vector<Vec3>& positions) {
+  double worst = 0;
+  for (int f : faces) {
+    const Tri& t = triangles[f];
+    worst = std::max(worst, ((positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3 -
+                             surface_point(mesh, locator, directions[t[0]] + directions[t[1]] + directions[t[2]])).norm());
+    for (int x : t)
+      if (x != v)
+        worst = std::max(worst, ((positions[v] + positions[x]) / 2 - surface_point(mesh, locator, directions[v] + directions[x])).norm());
+  }
+  return worst;
+}
+
+bool ring_positive(const std::vector<Tri>& triangles, const std::vector<int>& faces, const std::vector<Vec3>& directions) {
+  for (int f : faces) {
+    const Tri& t = triangles[f];
+    if (orientation_on_sphere(directions[t[0]], directions[t[1]], directions[t[2]]) <= 0) return false;
+  }
+  return true;
+}
+
+bool ring_nondegenerate(const std::vector<Tri>& triangles, const std::vector<int>& faces, const std::vector<Vec3>& positions) {
+  for (int f : faces) {
+    const Vec3 &a = positions[triangles[f][0]], &b = positions[triangles[f][1]], &c = positions[triangles[f][2]];
+    const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (!((b - a).cross(c - a).norm() > 1e-6 * longest)) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
 
 TriMesh remesh(const MappedSurface& surface, const SphereGrid& grid) {
   const SphereLocator locator(surface.mesh->triangles, *surface.directions);
@@ -82,9 +136,7 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
   r.folded_after = r.folded_before;
   if (r.folded_before == 0) return r;
 
-  std::vector<std::vector<int>> faces_of(nv);  // incident faces
-  for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
-    for (int x : triangles[f]) faces_of[x].push_back(f);
+  const std::vector<std::vector<int>> faces_of = detail::faces_at_vertices(triangles, nv);
   // A vertex stays nearer its grid direction than its nearest grid neighbour (cosine of that angle).
   const std::vector<Vec3> grid_directions = directions;
   std::vector<double> reach(nv, -1.0);
@@ -94,30 +146,17 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
       reach[t[k]] = std::max(reach[t[k]], c);
       reach[t[(k + 1) % 3]] = std::max(reach[t[(k + 1) % 3]], c);
     }
-  const auto surface_point = [&](const Vec3& d) {
-    const SphereLocation l = locator.locate(d);
-    const Tri& t = input.triangles[l.face];
-    return Vec3(l.bary[0] * input.positions[t[0]] + l.bary[1] * input.positions[t[1]] + l.bary[2] * input.positions[t[2]]);
-  };
+  const auto surface_point = [&](const Vec3& d) { return detail::surface_point(input, locator, d); };
   const auto face_agreement = [&](int f) {
     const Tri& t = triangles[f];
     const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
     return agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
   };
-  // How far the ring's faces are from the surface: at each face's centre and each edge's midpoint at v.
   const auto ring_deviation = [&](int v) {
-    double worst = 0;
-    for (int f : faces_of[v]) {
-      const Tri& t = triangles[f];
-      worst = std::max(worst, ((positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3 -
-                               surface_point(directions[t[0]] + directions[t[1]] + directions[t[2]])).norm());
-      for (int x : t)
-        if (x != v)
-          worst = std::max(worst, ((positions[v] + positions[x]) / 2 - surface_point(directions[v] + directions[x])).norm());
-    }
-    return worst;
+    return detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions);
   };
-  // The ring's faces with vertex v at direction d (surface point p), or nothing when d would flip a grid triangle.
+  // The ring's faces with vertex v at direction d (surface point p), or nothing when d would flip a
+  // grid triangle or make a remesh face degenerate.
   const auto try_ring = [&](int v, const Vec3& d, const Vec3& p, std::vector<double>& out) -> std::optional<RingScore> {
     const Vec3 d0 = directions[v], p0 = positions[v];
     directions[v] = d, positions[v] = p;
@@ -125,13 +164,14 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
     out.clear();
     for (int f : faces_of[v]) {
       const Tri& t = triangles[f];
-      if (!(directions[t[0]].dot(directions[t[1]].cross(directions[t[2]])) > 0)) break;
+      if (orientation_on_sphere(directions[t[0]], directions[t[1]], directions[t[2]]) <= 0) break;
       out.push_back(face_agreement(f));
       s.folded += out.back() < kFoldCosine;
       s.worst = std::min(s.worst, out.back());
     }
+    const bool valid = out.size() == faces_of[v].size() && detail::ring_nondegenerate(triangles, faces_of[v], positions);
     directions[v] = d0, positions[v] = p0;
-    if (out.size() < faces_of[v].size()) return std::nullopt;
+    if (!valid) return std::nullopt;
     return s;
   };
 

@@ -1,0 +1,33 @@
+#pragma once
+//! Internal helpers of the per-input moves of a remesh's vertices (repair_folds, snap_to_creases):
+//! a vertex moves on the sphere, in that input's copy of the grid directions, and is sampled on the
+//! surface again. Not installed API.
+#include <vector>
+
+#include "multimorph/compat/point_location.h"
+#include "multimorph/core/tri_mesh.h"
+
+namespace mm::detail {
+
+//! The point of `mesh` at direction `d` of its map (what sample_surface computes for many).
+[[nodiscard]] Vec3 surface_point(const TriMesh& mesh, const SphereLocator& locator, const Vec3& d);
+
+//! The faces at each vertex.
+[[nodiscard]] std::vector<std::vector<int>> faces_at_vertices(const std::vector<Tri>& triangles, int num_vertices);
+
+//! How far the faces around vertex v (`faces`) are from the surface, measured at each face's centre
+//! and at the midpoint of each edge at v, against the surface point of the same direction.
+[[nodiscard]] double ring_deviation(const TriMesh& mesh, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                                    const std::vector<int>& faces, int v, const std::vector<Vec3>& directions,
+                                    const std::vector<Vec3>& positions);
+
+//! Whether the faces around a vertex are all positive on the sphere (exact test).
+[[nodiscard]] bool ring_positive(const std::vector<Tri>& triangles, const std::vector<int>& faces,
+                                 const std::vector<Vec3>& directions);
+
+//! Whether no face around a vertex is a needle or a cap in `positions` (area below 1e-6 of its
+//! longest edge squared): a move must not make one, or the remesh would have a degenerate face.
+[[nodiscard]] bool ring_nondegenerate(const std::vector<Tri>& triangles, const std::vector<int>& faces,
+                                      const std::vector<Vec3>& positions);
+
+}  // namespace mm::detail
