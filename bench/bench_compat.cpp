@@ -66,6 +66,7 @@ void BM_Compat4x100k(benchmark::State& state) {
   options.grid = "octa:316";  // 99,858 vertices
   options.measure = state.range(0) != 0;
   options.repair_folds = state.range(1) != 0;  // a uniform grid: the repair's moves may not leave the surface
+  if (state.range(2) == 0) options.crease_angle_deg = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(mm::remesh_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options));
   int faces = 0;
@@ -73,10 +74,11 @@ void BM_Compat4x100k(benchmark::State& state) {
   state.counters["input_faces"] = faces;
 }
 BENCHMARK(BM_Compat4x100k)
-    ->Args({0, 0})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->ArgNames({"measure", "fold_repair"})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->ArgNames({"measure", "fold_repair", "creases"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();

@@ -228,7 +228,7 @@ std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLoca
 
     // A crease is kept where its moves bring the faces they decide nearer the surface on average
     // without taking the worst beyond `tolerance` or where it was, or at least halve the mean and
-    // no more than double that bound (a real crease with a short gap left); else it is undone: the
+    // raise that bound by half at most (a real crease with a short gap left); else it is undone: the
     // dihedral angles of a coarse but smooth surface (an animal's tessellation) are no crease to follow.
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
@@ -238,7 +238,7 @@ std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLoca
     for (size_t k = moved.size(); k-- > 0;) directions[moved[k]] = moved_from[k], positions[moved[k]] = moved_from_position[k];
     const auto [mean_without, worst_without] = deviation(touched);
     const double bound = std::max(worst_without, tolerance);
-    if ((mean_with <= mean_without && worst_with <= bound) || (mean_with <= 0.5 * mean_without && worst_with <= 2 * bound)) {
+    if ((mean_with <= mean_without && worst_with <= bound) || (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
       for (size_t k = 0; k < moved.size(); ++k) directions[moved[k]] = on_d[k], positions[moved[k]] = on_p[k];
     } else {
       ++r.rejected_creases;

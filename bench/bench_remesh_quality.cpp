@@ -1,8 +1,9 @@
-// Folded remesh faces (method A), before and after: the baseline is the thesis's setting measured in
-// the same run (equal-area maps, angle weight 0.1, every vertex at its grid direction), against the
-// defaults (angle weight 10 on the adaptive grid, fold repair, fold refinement). One compatible set
-// of the built-in shapes and one of the meshes named on the command line. Prints a Markdown table.
-//   bench_folds [MESH ...]
+// Method A's remesh quality, before and after: the baseline is the thesis's setting, measured in the
+// same run (equal-area maps, angle weight 0.1, every vertex at its grid direction), against the
+// defaults (angle weight 10 on the adaptive grid, creases followed, fold repair and refinement). One
+// compatible set of the built-in shapes and one of the meshes named on the command line. Prints
+// Markdown tables: folded area, Hausdorff and RMS distance, mean normal deviation.
+//   bench_remesh_quality [MESH ...]
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -25,6 +26,7 @@ Run run(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string>& 
   if (baseline) {
     options.angle_weight = 0.1;
     options.repair_folds = false;
+    options.crease_angle_deg = 0;
   }
   Run r;
   mm::Stopwatch watch;
@@ -38,12 +40,13 @@ void table(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string
   std::printf("\n%zu inputs on `%s`: baseline %d grid vertices, %.1f s; defaults %d grid vertices, %.1f s (%.2fx the time)\n\n",
               names.size(), after.report.grid.c_str(), before.report.vertices, before.seconds, after.report.vertices,
               after.seconds, after.seconds / before.seconds);
-  std::printf("| input | folded area %% (faces), baseline | folded area %% (faces), defaults | Hausdorff %%, baseline → defaults |\n");
-  std::printf("|---|---|---|---|\n");
+  std::printf("| input | folded area %% (faces) | Hausdorff %% | RMS %% | mean normal deviation |\n");
+  std::printf("|---|---|---|---|---|\n");
   for (size_t i = 0; i < names.size(); ++i) {
     const mm::CompatInputReport &a = before.report.inputs[i], &b = after.report.inputs[i];
-    std::printf("| %s | %.4f (%d) | %.4f (%d) | %.3f → %.3f |\n", names[i].c_str(), 100 * a.folded_area_fraction,
-                a.folded_faces, 100 * b.folded_area_fraction, b.folded_faces, 100 * a.hausdorff, 100 * b.hausdorff);
+    std::printf("| %s | %.4f (%d) → %.4f (%d) | %.3f → %.3f | %.4f → %.4f | %.2f° → %.2f° |\n", names[i].c_str(),
+                100 * a.folded_area_fraction, a.folded_faces, 100 * b.folded_area_fraction, b.folded_faces, 100 * a.hausdorff,
+                100 * b.hausdorff, 100 * a.rms, 100 * b.rms, a.mean_normal_deviation_deg, b.mean_normal_deviation_deg);
   }
   std::fflush(stdout);
 }
