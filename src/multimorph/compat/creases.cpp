@@ -28,227 +28,281 @@ int find(std::vector<int>& parent, int x) {
   return x;
 }
 
-}  // namespace
+// A grid edge that a sharp edge crosses: its corners not yet on a crease, nearer first (far may be
+// -1), and the sharp edge.
+struct Crossing {
+  int near, far, sharp;
+};
 
-std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
-                                  double crease_angle_deg, double tolerance, std::vector<Vec3>& directions,
-                                  std::vector<Vec3>& positions, CreaseSnapReport* report) {
-  const TriMesh& input = *surface.mesh;
-  const std::vector<Vec3>& U = *surface.directions;
-  CreaseSnapReport r;
-  std::vector<char> snapped(directions.size(), 0);
-
-  // The input's sharp edges, the sharp edges at each input vertex, and the creases: connected sets of
-  // sharp edges (a cube's twelve edges are one), each decided on its own.
-  const MeshTopology topo = build_topology(input);
-  const std::vector<Vec3> normals = face_normals(input);
-  const double cos_crease = std::cos(crease_angle_deg * std::numbers::pi / 180.0);
-  std::vector<std::array<int, 2>> sharp;
-  std::vector<std::vector<int>> sharp_at(input.num_vertices());
-  for (const Edge& e : topo.edges) {
-    const int h = e.halfedge, t = topo.twin[h];
-    if (t < 0 || normals[h / 3].dot(normals[t / 3]) >= cos_crease) continue;
-    sharp_at[e.v0].push_back(static_cast<int>(sharp.size()));
-    sharp_at[e.v1].push_back(static_cast<int>(sharp.size()));
-    sharp.push_back({e.v0, e.v1});
+// The state of one input's crease following: its sharp edges and creases, the grid's directions and
+// surface points as moved so far, and the moves of the crease being followed.
+class CreaseSnapper {
+ public:
+  CreaseSnapper(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                double crease_angle_deg, std::vector<Vec3>& directions, std::vector<Vec3>& positions)
+      : input_(*surface.mesh), U_(*surface.directions), locator_(locator), triangles_(triangles), directions_(directions),
+        positions_(positions), grid_(build_topology(TriMesh{directions, triangles})),
+        faces_at_(detail::faces_at_vertices(triangles, static_cast<int>(directions.size()))),
+        snapped_(directions.size(), 0), on_edge_(directions.size(), -1) {
+    find_creases(crease_angle_deg);
   }
-  r.sharp_edges = static_cast<int>(sharp.size());
-  std::vector<std::vector<int>> creases;  // sharp edges per crease
-  {
-    std::vector<int> parent(sharp.size());
+
+  [[nodiscard]] const std::vector<std::vector<int>>& creases() const { return creases_; }
+  [[nodiscard]] int sharp_edges() const { return static_cast<int>(sharp_.size()); }
+  [[nodiscard]] const std::vector<char>& snapped() const { return snapped_; }
+
+  // Puts grid vertices on crease c: its corners and ends (input vertices with other than two sharp
+  // edges) take the nearest corner of their grid triangle that can move there (a cube's corner stays
+  // a corner); every grid edge it crosses gets a corner on it, the nearer one where it can move,
+  // else the farther. Two consecutive crossings lie on one grid triangle, so the vertices put on the
+  // crease are joined by grid edges along it. Then the gaps are closed. Returns the crossings.
+  int follow(const SphereLocator& grid_locator, const std::vector<int>& crease) {
+    moved_.clear(), touched_.clear(), moved_from_.clear(), moved_from_position_.clear();
+    for (int s : crease)
+      for (int x : sharp_[s]) {
+        if (sharp_at_[x].size() == 2) continue;
+        Tri t = triangles_[start_triangle(grid_locator, U_[x])];
+        std::sort(t.begin(), t.end(), [&](int a, int b) { return directions_[a].dot(U_[x]) > directions_[b].dot(U_[x]); });
+        touched_.insert(touched_.end(), t.begin(), t.end());
+        for (int w : t)
+          if (put_on_crease(w, s, U_[x])) break;
+      }
+    std::vector<Crossing> crossed;
+    for (int s : crease) crossings(grid_locator, s, crossed);
+    std::sort(crossed.begin(), crossed.end(), [&](const Crossing& x, const Crossing& y) {
+      return closest_on_crease(x.near, x.sharp).dot(directions_[x.near]) >
+             closest_on_crease(y.near, y.sharp).dot(directions_[y.near]);
+    });
+    for (const Crossing& e : crossed)
+      if (!snapped_[e.near] && (e.far < 0 || !snapped_[e.far])) cross(e);
+    close_gaps();
+    return static_cast<int>(crossed.size());
+  }
+
+  // Keeps the last crease followed where its moves bring the faces they decide nearer the surface on
+  // average without taking the worst beyond `tolerance` or where it was, or at least halve the mean
+  // and raise that bound by half at most (a real crease with a short gap left); else undoes it: the
+  // dihedral angles of a coarse but smooth surface (an animal's tessellation) are no crease to
+  // follow. Returns whether it was kept.
+  bool keep_or_undo(double tolerance) {
+    if (moved_.empty()) return true;
+    std::sort(touched_.begin(), touched_.end());
+    touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+    const auto [mean_with, worst_with] = deviation(touched_);
+    std::vector<Vec3> on_d, on_p;
+    for (int v : moved_) on_d.push_back(directions_[v]), on_p.push_back(positions_[v]);
+    for (size_t k = moved_.size(); k-- > 0;) directions_[moved_[k]] = moved_from_[k], positions_[moved_[k]] = moved_from_position_[k];
+    const auto [mean_without, worst_without] = deviation(touched_);
+    const double bound = std::max(worst_without, tolerance);
+    if ((mean_with <= mean_without && worst_with <= bound) || (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
+      for (size_t k = 0; k < moved_.size(); ++k) directions_[moved_[k]] = on_d[k], positions_[moved_[k]] = on_p[k];
+      return true;
+    }
+    for (int v : moved_) snapped_[v] = 0;
+    return false;
+  }
+
+ private:
+  // The sharp edges (faces' normals more than the crease angle apart), the sharp edges at each input
+  // vertex, and the creases: connected sets of sharp edges (a cube's twelve edges are one).
+  void find_creases(double crease_angle_deg) {
+    const MeshTopology topo = build_topology(input_);
+    const std::vector<Vec3> normals = face_normals(input_);
+    const double cos_crease = std::cos(crease_angle_deg * std::numbers::pi / 180.0);
+    sharp_at_.resize(input_.num_vertices());
+    for (const Edge& e : topo.edges) {
+      const int h = e.halfedge, t = topo.twin[h];
+      if (t < 0 || normals[h / 3].dot(normals[t / 3]) >= cos_crease) continue;
+      sharp_at_[e.v0].push_back(static_cast<int>(sharp_.size()));
+      sharp_at_[e.v1].push_back(static_cast<int>(sharp_.size()));
+      sharp_.push_back({e.v0, e.v1});
+    }
+    std::vector<int> parent(sharp_.size());
     std::iota(parent.begin(), parent.end(), 0);
-    for (const std::vector<int>& at : sharp_at)
+    for (const std::vector<int>& at : sharp_at_)
       for (size_t k = 1; k < at.size(); ++k) parent[find(parent, at[k])] = find(parent, at[0]);
-    std::vector<int> crease_of(sharp.size(), -1);
-    for (int s = 0; s < static_cast<int>(sharp.size()); ++s) {
+    std::vector<int> crease_of(sharp_.size(), -1);
+    for (int s = 0; s < static_cast<int>(sharp_.size()); ++s) {
       int& c = crease_of[find(parent, s)];
-      if (c < 0) c = static_cast<int>(creases.size()), creases.emplace_back();
-      creases[c].push_back(s);
+      if (c < 0) c = static_cast<int>(creases_.size()), creases_.emplace_back();
+      creases_[c].push_back(s);
     }
   }
 
-  const MeshTopology grid = build_topology(TriMesh{directions, triangles});
-  const std::vector<std::vector<int>> faces_at = detail::faces_at_vertices(triangles, static_cast<int>(directions.size()));
   // The point of the crease closest to grid vertex w: on sharp edge s or a sharp edge next to it.
-  const auto closest_on_crease = [&](int w, int s) {
-    Vec3 best = U[sharp[s][0]];
-    for (int end : sharp[s])
-      for (int e : sharp_at[end])
-        if (const Vec3 c = closest_on_arc(U[sharp[e][0]], U[sharp[e][1]], directions[w]); c.dot(directions[w]) > best.dot(directions[w]))
+  [[nodiscard]] Vec3 closest_on_crease(int w, int s) const {
+    Vec3 best = U_[sharp_[s][0]];
+    for (int end : sharp_[s])
+      for (int e : sharp_at_[end])
+        if (const Vec3 c = closest_on_arc(U_[sharp_[e][0]], U_[sharp_[e][1]], directions_[w]);
+            c.dot(directions_[w]) > best.dot(directions_[w]))
           best = c;
     return best;
-  };
-  // Moves grid vertex v to direction d (and its surface point) unless a grid triangle at v would flip
-  // or a remesh face degenerate (three corners on one straight crease).
-  const auto move = [&](int v, const Vec3& d) {
-    const Vec3 d0 = directions[v], p0 = positions[v];
-    directions[v] = d;
-    positions[v] = detail::surface_point(input, locator, d);
-    if (detail::ring_positive(triangles, faces_at[v], directions) && detail::ring_nondegenerate(triangles, faces_at[v], positions))
-      return true;
-    directions[v] = d0, positions[v] = p0;
-    return false;
-  };
-  // The mean and the largest ring_deviation of some vertices.
-  const auto deviation = [&](const std::vector<int>& vertices) {
-    double sum = 0, worst = 0;
-    for (int v : vertices) {
-      const double d = detail::ring_deviation(input, locator, triangles, faces_at[v], v, directions, positions);
-      sum += d, worst = std::max(worst, d);
-    }
-    return std::pair{vertices.empty() ? 0.0 : sum / static_cast<double>(vertices.size()), worst};
-  };
-  // The grid triangle that contains direction d as the grid is now: the located one (on the grid as
-  // it was) or one around its corners (a move is shorter than a grid edge).
-  const auto start_triangle = [&](const SphereLocator& grid_locator, const Vec3& d) {
-    const int located = grid_locator.locate(d).face;
-    const auto contains = [&](int f) {
-      const Tri& t = triangles[f];
-      for (int k = 0; k < 3; ++k)
-        if (orientation_on_sphere(directions[t[k]], directions[t[(k + 1) % 3]], d) < 0) return false;
-      return true;
-    };
-    if (contains(located)) return located;
-    for (int x : triangles[located])
-      for (int f : faces_at[x])
-        if (contains(f)) return f;
-    return located;
-  };
-  // The grid edges that sharp edge s crosses on the grid as it is now, without a corner on its arc:
-  // the corners not yet on a crease, nearer first (-1 for none).
-  const auto crossings = [&](const SphereLocator& grid_locator, int s, std::vector<std::array<int, 3>>& out) {
-    const Vec3 &a = U[sharp[s][0]], &b = U[sharp[s][1]];
-    const Vec3 n = a.cross(b).normalized();
-    const auto on_arc = [&](int v) { return snapped[v] && std::abs(directions[v].dot(n)) < 1e-9; };
-    int f = start_triangle(grid_locator, a), entry = -1;
-    for (size_t step = 0; step < triangles.size(); ++step) {
-      const Tri& t = triangles[f];
-      int exit = -1;
-      for (int k = 0; k < 3 && exit < 0; ++k) {
-        const int p = t[k], q = t[(k + 1) % 3];
-        if (3 * f + k == entry || orientation_on_sphere(directions[p], directions[q], b) >= 0) continue;
-        if (orientation_on_sphere(a, b, directions[p]) * orientation_on_sphere(a, b, directions[q]) <= 0) exit = k;
-      }
-      if (exit < 0) return;  // b is in this triangle (or a degenerate touch: nothing more to cross)
-      int p = t[exit], q = t[(exit + 1) % 3];
-      if (!on_arc(p) && !on_arc(q)) {
-        if (std::abs(directions[p].dot(n)) > std::abs(directions[q].dot(n))) std::swap(p, q);
-        if (snapped[p]) p = -1;
-        if (snapped[q]) q = -1;
-        if (p < 0) std::swap(p, q);
-        if (p >= 0) out.push_back({p, q, s});
-      }
-      entry = grid.twin[3 * f + exit];
-      if (entry < 0) return;
-      f = entry / 3;
-    }
-  };
+  }
 
-  // The sharp edges within three steps along the creases of sharp edge s.
-  const auto nearby = [&](int s) {
+  // The sharp edges within three steps of sharp edge s along the creases.
+  [[nodiscard]] std::vector<int> nearby(int s) const {
     std::vector<int> out = {s};
     for (size_t begin = 0, step = 0; step < 3; ++step) {
       const size_t end = out.size();
       for (size_t k = begin; k < end; ++k)
-        for (int x : sharp[out[k]])
-          for (int e : sharp_at[x])
+        for (int x : sharp_[out[k]])
+          for (int e : sharp_at_[x])
             if (std::find(out.begin(), out.end(), e) == out.end()) out.push_back(e);
       begin = end;
     }
     return out;
-  };
+  }
 
-  // Each crease in turn: its corners and ends (input vertices with other than two sharp edges) take
-  // the nearest corner of their grid triangle that can move there (a cube's corner stays a corner);
-  // every grid edge it crosses gets a corner on it, the nearer one where it can move, else the
-  // farther. Two consecutive crossings lie on one grid triangle, so the vertices put on the crease
-  // are joined by grid edges along it.
-  std::vector<int> on_edge(directions.size(), -1);  // the sharp edge a vertex was put on
-  std::vector<int> moved, touched;                  // this crease's moves, and whose faces they decide
-  std::vector<Vec3> moved_from, moved_from_position;
-  const auto put_on_crease = [&](int v, int s, const Vec3& d) {
-    const Vec3 d0 = directions[v], p0 = positions[v];
-    if (snapped[v] || !move(v, d)) return false;
-    snapped[v] = 1, on_edge[v] = s;
-    moved.push_back(v), moved_from.push_back(d0), moved_from_position.push_back(p0);
+  // Moves grid vertex v to direction d (and its surface point) unless a grid triangle at v would
+  // flip or a remesh face degenerate (three corners on one straight crease).
+  bool move(int v, const Vec3& d) {
+    const Vec3 d0 = directions_[v], p0 = positions_[v];
+    directions_[v] = d;
+    positions_[v] = detail::surface_point(input_, locator_, d);
+    if (detail::ring_positive(triangles_, faces_at_[v], directions_) &&
+        detail::ring_nondegenerate(triangles_, faces_at_[v], positions_))
+      return true;
+    directions_[v] = d0, positions_[v] = p0;
+    return false;
+  }
+
+  bool put_on_crease(int v, int s, const Vec3& d) {
+    const Vec3 d0 = directions_[v], p0 = positions_[v];
+    if (snapped_[v] || !move(v, d)) return false;
+    snapped_[v] = 1, on_edge_[v] = s;
+    moved_.push_back(v), moved_from_.push_back(d0), moved_from_position_.push_back(p0);
     return true;
-  };
-  // Crossed edge (nearer corner, farther corner or -1, sharp edge): onto the crease, the first that can.
-  const auto cross = [&](const std::array<int, 3>& e) {
-    const auto& [near, far, s] = e;
-    touched.push_back(near);
-    if (far >= 0) touched.push_back(far);
-    if (!put_on_crease(near, s, closest_on_crease(near, s)) && far >= 0) (void)put_on_crease(far, s, closest_on_crease(far, s));
-  };
-  const SphereLocator grid_locator(triangles, directions);
-  for (const std::vector<int>& crease : creases) {
-    moved.clear(), touched.clear(), moved_from.clear(), moved_from_position.clear();
-    for (int s : crease)
-      for (int x : sharp[s]) {
-        if (sharp_at[x].size() == 2) continue;
-        Tri t = triangles[start_triangle(grid_locator, U[x])];
-        std::sort(t.begin(), t.end(), [&](int a, int b) { return directions[a].dot(U[x]) > directions[b].dot(U[x]); });
-        touched.insert(touched.end(), t.begin(), t.end());
-        for (int w : t)
-          if (put_on_crease(w, s, U[x])) break;
-      }
-    std::vector<std::array<int, 3>> crossed;
-    for (int s : crease) crossings(grid_locator, s, crossed);
-    r.crossings += static_cast<int>(crossed.size());
-    std::sort(crossed.begin(), crossed.end(), [&](const auto& x, const auto& y) {
-      return closest_on_crease(x[0], x[2]).dot(directions[x[0]]) > closest_on_crease(y[0], y[2]).dot(directions[y[0]]);
-    });
-    for (const auto& e : crossed)
-      if (!snapped[e[0]] && (e[1] < 0 || !snapped[e[1]])) cross(e);
+  }
 
-    // Gaps: where two vertices put on the crease are opposite corners of two grid triangles, the
-    // edge between those triangles crosses it. Such an edge is opposite a crease vertex in one of its
-    // faces; one of its corners goes on the crease too (the list grows as gaps close).
-    for (size_t k = 0; k < moved.size(); ++k) {
-      const int v = moved[k];
-      for (int f : faces_at[v]) {
-        const Tri& t = triangles[f];
+  // A crossed edge's corners onto the crease: the first that can move.
+  void cross(const Crossing& e) {
+    touched_.push_back(e.near);
+    if (e.far >= 0) touched_.push_back(e.far);
+    if (!put_on_crease(e.near, e.sharp, closest_on_crease(e.near, e.sharp)) && e.far >= 0)
+      (void)put_on_crease(e.far, e.sharp, closest_on_crease(e.far, e.sharp));
+  }
+
+  // The mean and the largest ring_deviation of some vertices.
+  [[nodiscard]] std::pair<double, double> deviation(const std::vector<int>& vertices) const {
+    double sum = 0, worst = 0;
+    for (int v : vertices) {
+      const double d = detail::ring_deviation(input_, locator_, triangles_, faces_at_[v], v, directions_, positions_);
+      sum += d, worst = std::max(worst, d);
+    }
+    return {vertices.empty() ? 0.0 : sum / static_cast<double>(vertices.size()), worst};
+  }
+
+  // The grid triangle that contains direction d as the grid is now: the located one (on the grid as
+  // it was) or one around its corners (a move is shorter than a grid edge).
+  [[nodiscard]] int start_triangle(const SphereLocator& grid_locator, const Vec3& d) const {
+    const auto contains = [&](int f) {
+      const Tri& t = triangles_[f];
+      for (int k = 0; k < 3; ++k)
+        if (orientation_on_sphere(directions_[t[k]], directions_[t[(k + 1) % 3]], d) < 0) return false;
+      return true;
+    };
+    const int located = grid_locator.locate(d).face;
+    if (contains(located)) return located;
+    for (int x : triangles_[located])
+      for (int f : faces_at_[x])
+        if (contains(f)) return f;
+    return located;
+  }
+
+  // Walks sharp edge s's arc through the grid as it is now: the grid edges it crosses that have no
+  // corner on its arc yet.
+  void crossings(const SphereLocator& grid_locator, int s, std::vector<Crossing>& out) const {
+    const Vec3 &a = U_[sharp_[s][0]], &b = U_[sharp_[s][1]];
+    const Vec3 n = a.cross(b).normalized();
+    const auto on_arc = [&](int v) { return snapped_[v] && std::abs(directions_[v].dot(n)) < 1e-9; };
+    int f = start_triangle(grid_locator, a), entry = -1;
+    for (size_t step = 0; step < triangles_.size(); ++step) {
+      const Tri& t = triangles_[f];
+      int exit = -1;
+      for (int k = 0; k < 3 && exit < 0; ++k) {
+        const int p = t[k], q = t[(k + 1) % 3];
+        if (3 * f + k == entry || orientation_on_sphere(directions_[p], directions_[q], b) >= 0) continue;
+        if (orientation_on_sphere(a, b, directions_[p]) * orientation_on_sphere(a, b, directions_[q]) <= 0) exit = k;
+      }
+      if (exit < 0) return;  // b is in this triangle (or a degenerate touch: nothing more to cross)
+      int p = t[exit], q = t[(exit + 1) % 3];
+      if (!on_arc(p) && !on_arc(q)) {
+        if (std::abs(directions_[p].dot(n)) > std::abs(directions_[q].dot(n))) std::swap(p, q);
+        if (snapped_[p]) p = -1;
+        if (snapped_[q]) q = -1;
+        if (p < 0) std::swap(p, q);
+        if (p >= 0) out.push_back({p, q, s});
+      }
+      entry = grid_.twin[3 * f + exit];
+      if (entry < 0) return;
+      f = entry / 3;
+    }
+  }
+
+  // Gaps: where two vertices put on the crease are opposite corners of two grid triangles, the edge
+  // between those triangles crosses it. Such an edge is opposite a crease vertex in one of its
+  // faces; one of its corners goes on the crease too (the list grows as gaps close).
+  void close_gaps() {
+    for (size_t k = 0; k < moved_.size(); ++k) {
+      const int v = moved_[k];
+      for (int f : faces_at_[v]) {
+        const Tri& t = triangles_[f];
         const int slot = t[0] == v ? 0 : t[1] == v ? 1 : 2;
         const int p = t[(slot + 1) % 3], q = t[(slot + 2) % 3];
-        for (int e : nearby(on_edge[v])) {
-          const Vec3 &a = U[sharp[e][0]], &b = U[sharp[e][1]];
-          if (orientation_on_sphere(a, b, directions[p]) * orientation_on_sphere(a, b, directions[q]) >= 0 ||
-              orientation_on_sphere(directions[p], directions[q], a) * orientation_on_sphere(directions[p], directions[q], b) >= 0)
+        for (int e : nearby(on_edge_[v])) {
+          const Vec3 &a = U_[sharp_[e][0]], &b = U_[sharp_[e][1]];
+          if (orientation_on_sphere(a, b, directions_[p]) * orientation_on_sphere(a, b, directions_[q]) >= 0 ||
+              orientation_on_sphere(directions_[p], directions_[q], a) * orientation_on_sphere(directions_[p], directions_[q], b) >= 0)
             continue;  // no proper crossing
           const Vec3 n = a.cross(b);
-          int near = std::abs(directions[p].dot(n)) <= std::abs(directions[q].dot(n)) ? p : q, far = near == p ? q : p;
-          if (snapped[near]) near = -1;
-          if (snapped[far]) far = -1;
+          int near = std::abs(directions_[p].dot(n)) <= std::abs(directions_[q].dot(n)) ? p : q, far = near == p ? q : p;
+          if (snapped_[near]) near = -1;
+          if (snapped_[far]) far = -1;
           if (near < 0) std::swap(near, far);
           if (near >= 0) cross({near, far, e});
         }
       }
     }
-    if (moved.empty()) continue;
+  }
 
-    // A crease is kept where its moves bring the faces they decide nearer the surface on average
-    // without taking the worst beyond `tolerance` or where it was, or at least halve the mean and
-    // raise that bound by half at most (a real crease with a short gap left); else it is undone: the
-    // dihedral angles of a coarse but smooth surface (an animal's tessellation) are no crease to follow.
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    const auto [mean_with, worst_with] = deviation(touched);
-    std::vector<Vec3> on_d, on_p;
-    for (int v : moved) on_d.push_back(directions[v]), on_p.push_back(positions[v]);
-    for (size_t k = moved.size(); k-- > 0;) directions[moved[k]] = moved_from[k], positions[moved[k]] = moved_from_position[k];
-    const auto [mean_without, worst_without] = deviation(touched);
-    const double bound = std::max(worst_without, tolerance);
-    if ((mean_with <= mean_without && worst_with <= bound) || (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
-      for (size_t k = 0; k < moved.size(); ++k) directions[moved[k]] = on_d[k], positions[moved[k]] = on_p[k];
-    } else {
-      ++r.rejected_creases;
-      for (int v : moved) snapped[v] = 0;
+  const TriMesh& input_;
+  const std::vector<Vec3>& U_;  // the input's map
+  const SphereLocator& locator_;
+  const std::vector<Tri>& triangles_;
+  std::vector<Vec3>& directions_;
+  std::vector<Vec3>& positions_;
+  const MeshTopology grid_;
+  const std::vector<std::vector<int>> faces_at_;
+  std::vector<std::array<int, 2>> sharp_;
+  std::vector<std::vector<int>> sharp_at_;
+  std::vector<std::vector<int>> creases_;  // sharp edges per crease
+  std::vector<char> snapped_;
+  std::vector<int> on_edge_;  // the sharp edge a vertex was put on
+  // The crease being followed: its moves, where the moved vertices were, and whose faces they decide.
+  std::vector<int> moved_, touched_;
+  std::vector<Vec3> moved_from_, moved_from_position_;
+};
+
+}  // namespace
+
+std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                                  double crease_angle_deg, double tolerance, std::vector<Vec3>& directions,
+                                  std::vector<Vec3>& positions, CreaseSnapReport* report) {
+  CreaseSnapper snapper(surface, locator, triangles, crease_angle_deg, directions, positions);
+  CreaseSnapReport r;
+  r.sharp_edges = snapper.sharp_edges();
+  r.creases = static_cast<int>(snapper.creases().size());
+  if (!snapper.creases().empty()) {
+    const SphereLocator grid_locator(triangles, directions);
+    for (const std::vector<int>& crease : snapper.creases()) {
+      r.crossings += snapper.follow(grid_locator, crease);
+      r.rejected_creases += !snapper.keep_or_undo(tolerance);
     }
   }
-  r.snapped = static_cast<int>(std::count(snapped.begin(), snapped.end(), 1));
-  r.creases = static_cast<int>(creases.size());
+  r.snapped = static_cast<int>(std::count(snapper.snapped().begin(), snapper.snapped().end(), 1));
   if (report) *report = r;
-  return snapped;
+  return snapper.snapped();
 }
 
 }  // namespace mm
