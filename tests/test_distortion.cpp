@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <numeric>
 
@@ -12,7 +13,6 @@
 namespace mm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 //! Octahedron subdivided `level` times, vertices on the unit sphere.
 TriMesh octasphere(int level) {

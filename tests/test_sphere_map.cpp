@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -23,7 +24,6 @@
 namespace mm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 using test::icosphere;
 
@@ -94,19 +94,19 @@ TriMesh capsule(double length, double r, int around, int rings_per_unit) {
   std::vector<std::pair<double, double>> profile;  // (x, radius), from the left pole to the right
   const int cap = std::max(2, around / 4);
   for (int i = 1; i < cap; ++i) {
-    const double a = kPi / 2 * i / cap;
+    const double a = std::numbers::pi / 2 * i / cap;
     profile.emplace_back(-length / 2 - r * std::cos(a), r * std::sin(a));
   }
   const int rings = std::max(1, static_cast<int>(length * rings_per_unit));
   for (int i = 0; i <= rings; ++i) profile.emplace_back(-length / 2 + length * i / rings, r);
   for (int i = cap - 1; i >= 1; --i) {
-    const double a = kPi / 2 * i / cap;
+    const double a = std::numbers::pi / 2 * i / cap;
     profile.emplace_back(length / 2 + r * std::cos(a), r * std::sin(a));
   }
   m.positions.push_back({-length / 2 - r, 0, 0});
   for (const auto& [x, rad] : profile)
     for (int j = 0; j < around; ++j) {
-      const double a = 2 * kPi * j / around;
+      const double a = 2 * std::numbers::pi * j / around;
       m.positions.push_back({x, rad * std::cos(a), rad * std::sin(a)});
     }
   m.positions.push_back({length / 2 + r, 0, 0});
@@ -128,7 +128,7 @@ void expect_bijective(const TriMesh& mesh, const SphereMap& map, const std::stri
   const BijectivityCheck c = check_sphere_map(mesh.triangles, map.directions);
   EXPECT_EQ(c.flipped, 0) << what;
   EXPECT_EQ(c.degenerate, 0) << what;
-  EXPECT_NEAR(c.total_area, 4 * kPi, 1e-8) << what;
+  EXPECT_NEAR(c.total_area, 4 * std::numbers::pi, 1e-8) << what;
   EXPECT_TRUE(c.bijective()) << what;
 }
 
@@ -162,7 +162,7 @@ TEST(CheckSphereMap, IcosphereIsBijectiveAndMirrorIsNot) {
   const TriMesh m = icosphere(2);
   const BijectivityCheck ok = check_sphere_map(m.triangles, m.positions);
   EXPECT_TRUE(ok.bijective());
-  EXPECT_NEAR(ok.total_area, 4 * kPi, 1e-9);
+  EXPECT_NEAR(ok.total_area, 4 * std::numbers::pi, 1e-9);
   std::vector<Vec3> mirrored = m.positions;
   for (Vec3& p : mirrored) p.x() = -p.x();
   const BijectivityCheck bad = check_sphere_map(m.triangles, mirrored);
@@ -188,7 +188,7 @@ TEST(CheckSphereMap, DoubleCoverHasAreaEightPi) {
   m.triangles.insert(m.triangles.end(), faces.begin(), faces.end());
   const BijectivityCheck c = check_sphere_map(m.triangles, m.positions);
   EXPECT_EQ(c.flipped, 0);
-  EXPECT_NEAR(c.total_area, 8 * kPi, 1e-9);
+  EXPECT_NEAR(c.total_area, 8 * std::numbers::pi, 1e-9);
   EXPECT_FALSE(c.bijective());
 }
 

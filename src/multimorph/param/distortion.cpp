@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 #include "multimorph/core/sphere_predicates.h"
@@ -12,7 +13,6 @@
 namespace mm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
 
@@ -54,7 +54,7 @@ std::vector<double> area_ratios(const TriMesh& mesh, const std::vector<Vec3>& u)
     const Tri& t = mesh.triangles[f];
     const double a = triangle_area(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
     const double s = spherical_triangle_area(u[t[0]], u[t[1]], u[t[2]]);
-    if (a > 0 && s > 0) ratio[f] = (s / (4 * kPi)) / (a / total);
+    if (a > 0 && s > 0) ratio[f] = (s / (4 * std::numbers::pi)) / (a / total);
   }
   return ratio;
 }
@@ -83,7 +83,7 @@ SphereMapDistortion sphere_map_distortion(const TriMesh& mesh, const std::vector
             ++a.skipped;
             continue;
           }
-          const double ratio = (sph / (4 * kPi)) / (area / total);
+          const double ratio = (sph / (4 * std::numbers::pi)) / (area / total);
           a.weight += area;
           a.log_sum += area * std::abs(std::log(ratio));
           a.qc_sum += area * qc;

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 #include "multimorph/core/errors.h"
@@ -17,7 +18,6 @@
 namespace mm::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double angle_at(const Vec3& o, const Vec3& a, const Vec3& b) {
   const Vec3 x = a - o, y = b - o;
@@ -88,7 +88,7 @@ int choose_puncture_vertex(const TriMesh& mesh, const MeshTopology& topo) {
       tbb::blocked_range<int>(0, nv, 4096), Best{},
       [&](const tbb::blocked_range<int>& r, Best b) {
         for (int v = r.begin(); v < r.end(); ++v) {
-          double min_angle = kPi, total = 0, max_at_v = 0;
+          double min_angle = std::numbers::pi, total = 0, max_at_v = 0;
           for (int c = topo.vertex_face_offsets[v]; c < topo.vertex_face_offsets[v + 1]; ++c) {
             const int corner = topo.vertex_faces[c];
             const Tri& t = mesh.triangles[corner / 3];
@@ -145,10 +145,10 @@ PunctureResult puncture_map(const TriMesh& mesh, const MeshTopology& topo, Plana
     }
     // A gap of half the circle or more would leave the origin outside the polygon.
     regular = !(total > 0) || *std::max_element(theta.begin(), theta.end()) > 0.45 * total;
-    for (int i = 1; i < k && !regular; ++i) phi[i] = phi[i - 1] + 2 * kPi * theta[i - 1] / total;
+    for (int i = 1; i < k && !regular; ++i) phi[i] = phi[i - 1] + 2 * std::numbers::pi * theta[i - 1] / total;
   }
   if (regular)
-    for (int i = 0; i < k; ++i) phi[i] = 2 * kPi * i / k;
+    for (int i = 0; i < k; ++i) phi[i] = 2 * std::numbers::pi * i / k;
 
   std::vector<Eigen::Vector2d> plane(nv, Eigen::Vector2d::Zero());
   std::vector<int> index(nv, 0);  // interior index; -1 boundary (the link), -2 the puncture

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -20,7 +21,6 @@
 namespace mm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 
 //! The used vertices of a mesh, renumbered 0..n-1 (sphere maps ignore unused vertices).
@@ -113,7 +113,7 @@ void require_bijective(const std::vector<Tri>& tris, const std::vector<Vec3>& u,
 }  // namespace
 
 bool BijectivityCheck::bijective() const {
-  return flipped == 0 && degenerate == 0 && std::abs(total_area - 4 * kPi) < 1e-6 * 4 * kPi;
+  return flipped == 0 && degenerate == 0 && std::abs(total_area - 4 * std::numbers::pi) < 1e-6 * 4 * std::numbers::pi;
 }
 
 BijectivityCheck check_sphere_map(const std::vector<Tri>& triangles, const std::vector<Vec3>& u) {

@@ -11,7 +11,6 @@ namespace mm {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // Pushes the two triangles of the counter-clockwise quad a b c d, split along its shorter
 // diagonal (the split with the larger smallest angle for near-rectangular cells).
@@ -83,8 +82,8 @@ void zip_rings(std::vector<Tri>& tris, const std::vector<Vec3>& pos, int a0, con
                const Ring& rb) {
   const int na = ra.segments;
   const int nb = rb.segments;
-  const auto angle_a = [&](int i) { return ra.phase + 2.0 * kPi * i / na; };
-  const auto angle_b = [&](int j) { return rb.phase + 2.0 * kPi * j / nb; };
+  const auto angle_a = [&](int i) { return ra.phase + 2.0 * std::numbers::pi * i / na; };
+  const auto angle_b = [&](int j) { return rb.phase + 2.0 * std::numbers::pi * j / nb; };
   int i = 0;
   int j = 0;
   while (i < na || j < nb) {
@@ -119,7 +118,7 @@ void zip_rings(std::vector<Tri>& tris, const std::vector<Vec3>& pos, int a0, con
 }  // namespace
 
 int ring_segments(double radius, double edge) {
-  return std::max(3, static_cast<int>(std::lround(2.0 * kPi * radius / edge)));
+  return std::max(3, static_cast<int>(std::lround(2.0 * std::numbers::pi * radius / edge)));
 }
 
 TriMesh stitch_rings(const Vec3& first_pole, const std::vector<Ring>& rings, const Vec3& last_pole) {
@@ -131,7 +130,7 @@ TriMesh stitch_rings(const Vec3& first_pole, const std::vector<Ring>& rings, con
     const Ring& r = rings[k];
     start[k] = mesh.num_vertices();
     for (int j = 0; j < r.segments; ++j) {
-      const double t = r.phase + 2.0 * kPi * j / r.segments;
+      const double t = r.phase + 2.0 * std::numbers::pi * j / r.segments;
       mesh.positions.push_back(r.center + r.radius * (std::cos(t) * r.u + std::sin(t) * r.v));
     }
   }
@@ -223,7 +222,7 @@ TriMesh revolve(const Profile& profile, double edge) {
     r.v = Vec3::UnitX();
     r.radius = p[k].x();
     r.segments = ring_segments(r.radius, edge);
-    r.phase = (k % 2 == 1) ? 0.0 : kPi / r.segments;  // staggered rings: near-equilateral triangles
+    r.phase = (k % 2 == 1) ? 0.0 : std::numbers::pi / r.segments;  // staggered rings: near-equilateral triangles
     rings.push_back(r);
   }
   return stitch_rings(Vec3(0.0, p.front().y(), 0.0), rings, Vec3(0.0, p.back().y(), 0.0));
@@ -233,7 +232,7 @@ TriMesh revolve(const Profile& profile, double edge) {
 // Swept tube
 
 TriMesh capped_tube(const std::function<Vec3(double)>& curve, double radius, int segments) {
-  const double around = 2.0 * kPi * radius / segments;
+  const double around = 2.0 * std::numbers::pi * radius / segments;
   const double step = around * std::sqrt(3.0) / 2.0;  // staggered rings of equilateral triangles
   const ArcTable table = arc_table(curve, 1 << 15);
   const int m = std::max(1, static_cast<int>(std::lround(table.length() / step)));
@@ -277,17 +276,17 @@ TriMesh capped_tube(const std::function<Vec3(double)>& curve, double radius, int
     r.v = t.cross(uu);  // u x (t x u) = t
     r.radius = rad;
     r.segments = ring_segments(rad, around);
-    r.phase = (rings.size() % 2 == 0) ? 0.0 : kPi / r.segments;
+    r.phase = (rings.size() % 2 == 0) ? 0.0 : std::numbers::pi / r.segments;
     rings.push_back(r);
   };
-  const int q = std::max(1, static_cast<int>(std::lround(0.5 * kPi * radius / step)));
+  const int q = std::max(1, static_cast<int>(std::lround(0.5 * std::numbers::pi * radius / step)));
   for (int k = 1; k < q; ++k) {  // start cap, from near the pole to the tube
-    const double phi = 0.5 * kPi * k / q;
+    const double phi = 0.5 * std::numbers::pi * k / q;
     push(c[0] - radius * std::cos(phi) * tan[0], tan[0], u[0], radius * std::sin(phi));
   }
   for (int k = 0; k <= m; ++k) push(c[k], tan[k], u[k], radius);
   for (int k = q - 1; k >= 1; --k) {
-    const double phi = 0.5 * kPi * k / q;
+    const double phi = 0.5 * std::numbers::pi * k / q;
     push(c[m] + radius * std::cos(phi) * tan[m], tan[m], u[m], radius * std::sin(phi));
   }
   return stitch_rings(c[0] - radius * tan[0], rings, c[m] + radius * tan[m]);

@@ -12,7 +12,6 @@ namespace mm {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 int segments_for(double length, double edge) { return std::max(1, static_cast<int>(std::lround(length / edge))); }
 
@@ -55,10 +54,10 @@ TriMesh sphere(double edge) {
 TriMesh decahedron(double edge) {
   // Pentagonal bipyramid with equilateral faces (Johnson solid J13), apexes on the y axis.
   const double e = 0.62;
-  const double rp = e / (2.0 * std::sin(kPi / 5.0));
+  const double rp = e / (2.0 * std::sin(std::numbers::pi / 5.0));
   const double hp = std::sqrt(e * e - rp * rp);
   std::vector<Vec3> c = {Vec3(0.0, hp, 0.0), Vec3(0.0, -hp, 0.0)};
-  for (int k = 0; k < 5; ++k) c.emplace_back(rp * std::sin(2 * kPi * k / 5), 0.0, rp * std::cos(2 * kPi * k / 5));
+  for (int k = 0; k < 5; ++k) c.emplace_back(rp * std::sin(2 * std::numbers::pi * k / 5), 0.0, rp * std::cos(2 * std::numbers::pi * k / 5));
   PolyhedronBuilder builder(c);
   const int f = segments_for(e, edge);
   for (int apex : {0, 1})
@@ -74,7 +73,7 @@ TriMesh prism(double edge) {
   std::vector<Vec3> c;
   for (double x : {-0.5 * length, 0.5 * length})
     for (double deg : {90.0, 210.0, 330.0}) {
-      const double t = deg * kPi / 180.0;
+      const double t = deg * std::numbers::pi / 180.0;
       c.emplace_back(x, rho * std::sin(t), rho * std::cos(t));
     }
   PolyhedronBuilder builder(c);
@@ -122,7 +121,7 @@ TriMesh capsule(double edge) {
   // Radius 1/4, straight part 1/2: height 1.
   const double r = 0.25;
   Profile p(Vec2(0.0, -0.5));
-  p.arc_to({0.0, -0.25}, 0.0).line_to({r, 0.25}).arc_to({0.0, 0.25}, 0.5 * kPi);
+  p.arc_to({0.0, -0.25}, 0.0).line_to({r, 0.25}).arc_to({0.0, 0.25}, 0.5 * std::numbers::pi);
   return revolve(p, edge);
 }
 
@@ -174,7 +173,7 @@ TriMesh wine_glass(double edge) {
   const double stem_top = 0.39;
   const double phi0 = -std::acos(stem_r / a);  // where the stem meets the outer bowl
   const double yc = stem_top - b * std::sin(phi0);
-  const double phi_rim = 25.0 * kPi / 180.0;  // the rim: a little narrower than the belly
+  const double phi_rim = 25.0 * std::numbers::pi / 180.0;  // the rim: a little narrower than the belly
   const Vec2 rim_out(a * std::cos(phi_rim), yc + b * std::sin(phi_rim));
   const double phi_rim_in = std::asin((rim_out.y() - yc) / bi);
   const Vec2 rim_in(ai * std::cos(phi_rim_in), rim_out.y());
@@ -187,9 +186,9 @@ TriMesh wine_glass(double edge) {
     const double ang = phi0 + t * (phi_rim - phi0);
     return Vec2(a * std::cos(ang), yc + b * std::sin(ang));
   });
-  p.arc_to(0.5 * (rim_out + rim_in), kPi);  // rounded rim
+  p.arc_to(0.5 * (rim_out + rim_in), std::numbers::pi);  // rounded rim
   p.curve([=](double t) {
-    const double ang = phi_rim_in + t * (-0.5 * kPi - phi_rim_in);
+    const double ang = phi_rim_in + t * (-0.5 * std::numbers::pi - phi_rim_in);
     return Vec2(t == 1.0 ? 0.0 : ai * std::cos(ang), yc + bi * std::sin(ang));
   });
   return revolve(p, edge);
@@ -200,7 +199,7 @@ TriMesh wine_glass(double edge) {
 TriMesh hose(int resolution) {
   // Radius 0.04 along a gentle 3D S-curve about 1.35 long: length / width about 17.
   const auto curve = [](double t) {
-    return Vec3(1.1 * (t - 0.5), 0.18 * std::sin(2.0 * kPi * t), 0.1 * std::sin(kPi * t));
+    return Vec3(1.1 * (t - 0.5), 0.18 * std::sin(2.0 * std::numbers::pi * t), 0.1 * std::sin(std::numbers::pi * t));
   };
   return capped_tube(curve, 0.04, resolution);
 }
@@ -211,8 +210,8 @@ TriMesh hose(int resolution) {
 PlanarMesh letter_g_region(double edge) {
   const double ro = 0.5;
   const double ri = 0.32;
-  const double a0 = 0.25 * kPi;
-  const double span = 2.0 * kPi - a0;
+  const double a0 = 0.25 * std::numbers::pi;
+  const double span = 2.0 * std::numbers::pi - a0;
   const double bar_left = 0.08;
   const double bar_height = 0.12;
   const int na = std::max(2, segments_for(span * 0.5 * (ri + ro), edge));
@@ -276,8 +275,8 @@ TriMesh torus(double edge) {
   TriMesh mesh;
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
-      const double u = 2 * kPi * i / nu;
-      const double v = 2 * kPi * j / nv;
+      const double u = 2 * std::numbers::pi * i / nu;
+      const double v = 2 * std::numbers::pi * j / nv;
       const double rr = big + small * std::cos(v);
       mesh.positions.emplace_back(rr * std::cos(u), small * std::sin(v), rr * std::sin(u));
     }
