@@ -215,6 +215,7 @@ CompatibleSet remesh_compatible(const std::vector<TriMesh>& meshes, const std::v
     report_progress(input_progress, ": remesh", 0.0);
     const SphereLocator locator(meshes[i].triangles, maps[i]);
     InputRemesh out = remesh_input(surfaces[i], locator, grid, options, tolerance, r);
+    (void)watch.lap();  // remesh_input timed its own stages
     TriMesh remeshed{std::move(out.positions), grid.triangles};
     const std::vector<Vec3>& directions = out.directions;
     if (options.measure) {
