@@ -89,7 +89,7 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
           ->check(CLI::Range(0.0, 179.0))
           ->capture_default_str(),
       cmd.add_flag("--no-fold-repair", a.no_fold_repair,
-                   "remesh: keep every vertex at its grid direction exactly, folded faces and all"),
+                   "remesh: leave folded faces as the grid makes them (no vertex moves to unfold them)"),
       cmd.add_option("--align", a.align,
                      "Map alignment: auto (shapes as they stand, about their centroids), principal (principal frames: "
                      "inputs in arbitrary orientations) or none")

@@ -160,18 +160,17 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
   const auto try_ring = [&](int v, const Vec3& d, const Vec3& p, std::vector<double>& out) -> std::optional<RingScore> {
     const Vec3 d0 = directions[v], p0 = positions[v];
     directions[v] = d, positions[v] = p;
-    RingScore s;
-    out.clear();
-    for (int f : faces_of[v]) {
-      const Tri& t = triangles[f];
-      if (orientation_on_sphere(directions[t[0]], directions[t[1]], directions[t[2]]) <= 0) break;
-      out.push_back(face_agreement(f));
-      s.folded += out.back() < kFoldCosine;
-      s.worst = std::min(s.worst, out.back());
+    std::optional<RingScore> s;
+    if (detail::ring_positive(triangles, faces_of[v], directions) && detail::ring_nondegenerate(triangles, faces_of[v], positions)) {
+      s.emplace();
+      out.clear();
+      for (int f : faces_of[v]) {
+        out.push_back(face_agreement(f));
+        s->folded += out.back() < kFoldCosine;
+        s->worst = std::min(s->worst, out.back());
+      }
     }
-    const bool valid = out.size() == faces_of[v].size() && detail::ring_nondegenerate(triangles, faces_of[v], positions);
     directions[v] = d0, positions[v] = p0;
-    if (!valid) return std::nullopt;
     return s;
   };
 
