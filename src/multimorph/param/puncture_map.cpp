@@ -12,7 +12,7 @@
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/sphere_predicates.h"
-#include "multimorph/param/detail/stages.h"
+#include "multimorph/param/detail/puncture_map.h"
 #include "multimorph/param/sphere_map.h"
 
 namespace mm::detail {

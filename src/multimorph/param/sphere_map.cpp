@@ -14,7 +14,8 @@
 #include "multimorph/core/topology.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/core/validate.h"
-#include "multimorph/param/detail/stages.h"
+#include "multimorph/param/detail/progressive.h"
+#include "multimorph/param/detail/puncture_map.h"
 #include "multimorph/param/distortion.h"
 #include "multimorph/param/laplacian.h"
 
