@@ -5,6 +5,7 @@
 // Markdown tables: folded area, Hausdorff and RMS distance, mean normal deviation.
 //   bench_remesh_quality [MESH ...]
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ struct Run {
 
 Run run(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string>& names, bool baseline) {
   mm::CompatOptions options;
+  if (std::getenv("NOREG")) options.align = mm::AlignMode::World;
   if (baseline) {
     options.angle_weight = 0.1;
     options.repair_folds = false;

@@ -63,6 +63,12 @@ std::vector<std::vector<int>> read_landmarks(const std::filesystem::path& file, 
   return out;
 }
 
+std::string fmt_percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f%%", 100 * fraction);
+  return text;
+}
+
 }  // namespace
 
 std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
@@ -91,9 +97,9 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
       cmd.add_flag("--no-fold-repair", a.no_fold_repair,
                    "remesh: leave folded faces as the grid makes them (no vertex moves to unfold them)"),
       cmd.add_option("--align", a.align,
-                     "Map alignment: auto (shapes as they stand, about their centroids), principal (principal frames: "
-                     "inputs in arbitrary orientations) or none")
-          ->check(CLI::IsMember({"auto", "principal", "none"}))
+                     "Map alignment: auto (world, then inputs alike in shape oriented and registered to one reference), "
+                     "world (shapes as they stand, about their centroids), principal (principal frames) or none")
+          ->check(CLI::IsMember({"auto", "world", "principal", "none"}))
           ->capture_default_str(),
       cmd.add_option("--landmarks", a.landmarks, "JSON file of corresponding landmarks per input"),
       cmd.add_flag("--normalize", a.normalize, "Centre each output and scale it to bounding-box diagonal 1"),
@@ -109,7 +115,10 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
   for (const auto& p : paths) run.inputs.push_back(load_morph_input(p));
   CompatOptions options;
   options.grid = a.grid;
-  options.align = a.align == "none" ? AlignMode::None : a.align == "principal" ? AlignMode::Principal : AlignMode::Auto;
+  options.align = a.align == "none"        ? AlignMode::None
+                  : a.align == "principal" ? AlignMode::Principal
+                  : a.align == "world"     ? AlignMode::World
+                                           : AlignMode::Auto;
   if (a.angle_weight > 0) options.angle_weight = a.angle_weight;
   options.repair_folds = !a.no_fold_repair;
   options.crease_angle_deg = a.crease_angle;
@@ -148,6 +157,18 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
                   100 * r.folded_area_fraction);
     else
       std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
+  }
+  for (const CompatInputReport& r : report.inputs) {
+    const InputRegistration& g = r.registration;
+    if (g.reference) {
+      std::printf("  registration: %s is the reference\n", r.name.c_str());
+      continue;
+    }
+    if (g.orientation_score == 0 && !g.registered) continue;  // not registered at all
+    std::printf("  registration: %s turned %.0f° (residual %.2f%%, runner-up %.2f%%), %s\n", r.name.c_str(), g.orientation_deg,
+                100 * g.orientation_score, 100 * g.runner_up_score,
+                g.registered ? ("warped: " + fmt_percent(g.residual_before) + " -> " + fmt_percent(g.residual)).c_str()
+                             : ("own map kept: " + g.kept_because).c_str());
   }
   int before = 0, after = 0, moves = 0, on_creases = 0, creases = 0;
   for (const CompatInputReport& r : report.inputs) {

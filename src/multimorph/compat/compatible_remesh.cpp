@@ -110,10 +110,10 @@ std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& m
   Stopwatch total;
   const size_t n = meshes.size();
   report.inputs.resize(n);
+  std::vector<std::vector<Vec3>> maps(n);
   // The inputs are independent here, so they run in parallel (TBB shares the cores with the
   // maps' own parallel loops).
   SerializedProgress progress(options.progress);
-  std::vector<std::vector<Vec3>> maps(n);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
     r.name = names[i];
@@ -131,6 +131,19 @@ std::vector<std::vector<Vec3>> aligned_sphere_maps(const std::vector<TriMesh>& m
                                options.align == AlignMode::Principal ? AlignFrame::Principal : AlignFrame::World);
     r.stage_seconds.push_back({"align", watch.lap()});
   });
+  if (options.align == AlignMode::Auto) {
+    Stopwatch watch;
+    SphereMapOptions map_options = options.sphere_map;
+    map_options.angle_weight = angle_weight;
+    std::vector<SphereMapReport> reports;
+    for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
+    const std::vector<InputRegistration> reg = register_maps(meshes, maps, reports, {.sphere_map = map_options});
+    for (size_t i = 0; i < n; ++i) {
+      report.inputs[i].registration = reg[i];
+      report.inputs[i].sphere_map = reports[i];
+    }
+    report.stage_seconds.push_back({"registration", watch.lap()});
+  }
   if (!options.landmarks.empty()) {
     std::vector<Vec3> targets;
     for (int v : options.landmarks[0]) {

@@ -14,14 +14,18 @@
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/progress.h"
+#include "multimorph/correspond/registration.h"
 #include "multimorph/param/sphere_map.h"
 
 namespace mm {
 
 enum class AlignMode {
-  Auto,       //!< each map rotated to match its shape as it stands (align_to_shape, AlignFrame::World)
+  //! World, then registration on the sphere (correspond/registration.h): inputs alike in shape are
+  //! oriented to one reference and their maps warped to its correspondence; the others stay World.
+  Auto,
+  World,      //!< each map rotated to match its shape as it stands (align_to_shape, AlignFrame::World)
   Principal,  //!< each map rotated to match its shape in the shape's principal frame (inputs in arbitrary orientations)
-  None,  //!< the raw maps
+  None,       //!< the raw maps
 };
 
 struct CompatOptions {
@@ -64,6 +68,7 @@ struct CompatInputReport {
   int folded_before_repair = 0;  //!< method A: folded faces before the repair (0 when not repaired)
   int repair_moves = 0;          //!< method A: vertex moves the repair made
   CreaseSnapReport creases;      //!< method A: the vertices put on creases
+  InputRegistration registration;  //!< registration on the sphere
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 
+#include "multimorph/compat/align.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/progress.h"
 #include "multimorph/core/sphere_predicates.h"
@@ -44,9 +45,20 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
   st.tris = mesh.triangles;
   for (int f = 0; f < nf; ++f) st.face_geometry(f);
   st.mass = fine_masses(mesh, st);
+  // A data term's pull is pushed down the same way: a coarse vertex stands for its neighbourhood.
+  set_targets(st, opt);
+  const bool pulled = !st.target.empty();
   std::vector<int> neighbours;  // of each record's u at its collapse, flattened
   std::vector<int> nb_begin(h.records.size() + 1, 0);
-  std::vector<double> mass_u(h.records.size());
+  std::vector<double> mass_u(h.records.size()), pull_u(pulled ? h.records.size() : 0);
+  // Moves collapse r's mass (and pull) from u to its neighbours (sign +1) or back (-1).
+  auto share_out = [&](int r, double sign) {
+    const double n = nb_begin[r + 1] - nb_begin[r];
+    for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) {
+      st.mass[neighbours[k]] += sign * mass_u[r] / n;
+      if (pulled) st.pull[neighbours[k]] += sign * pull_u[r] / n;
+    }
+  };
   {
     std::vector<Tri>& tris = st.tris;  // replay the collapses on connectivity only
     std::vector<int> stamp(nv, -1);
@@ -68,8 +80,8 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
       }
       nb_begin[r + 1] = static_cast<int>(neighbours.size());
       mass_u[r] = st.mass[rec.u];
-      const double share = mass_u[r] / (nb_begin[r + 1] - nb_begin[r]);
-      for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) st.mass[neighbours[k]] += share;
+      if (pulled) pull_u[r] = st.pull[rec.u];
+      share_out(static_cast<int>(r), +1);
     }
   }
   if (st.tris != h.base_triangles) throw SolverError("collapse hierarchy does not match the mesh");
@@ -93,6 +105,14 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
   {
     const Tri& t = st.tris[faces[0]];
     if (st.X[t[0]].dot(st.X[t[1]].cross(st.X[t[2]])) < 0) std::swap(st.X[verts[0]], st.X[verts[1]]);
+  }
+  if (pulled) {
+    // Turned onto its corners' targets: flip-free moves cannot turn a tetrahedron far.
+    std::vector<Vec3> from, to;
+    std::vector<double> weight;
+    for (int x : verts) from.push_back(st.X[x]), to.push_back(st.target[x]), weight.push_back(st.pull[x] + 1e-300);
+    const Mat3 q = fit_rotation(from, to, weight);
+    for (int x : verts) st.X[x] = (q * st.X[x]).normalized();
   }
   st.recompute(verts, faces);
   st.optimize(verts, faces, 3 * kLevelSweeps, kLevelTolerance, kLevelRelTolerance, true);
@@ -119,8 +139,8 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
     }
     verts.push_back(u);
     st.mass[u] = mass_u[r];
-    const double share = mass_u[r] / (nb_begin[r + 1] - nb_begin[r]);
-    for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) st.mass[neighbours[k]] -= share;
+    if (pulled) st.pull[u] = pull_u[r];
+    share_out(r, -1);
     // Reference data around the split (the rest is refreshed at the next level).
     for (int f : st.vf[u]) st.face_geometry(f);
     st.vertex_sum(u);
@@ -141,8 +161,7 @@ std::vector<Vec3> progressive_embedding(const TriMesh& mesh, const CollapseHiera
       st.vf[v].push_back(f);
     }
     st.vf[u].clear();
-    const double share = mass_u[r] / (nb_begin[r + 1] - nb_begin[r]);
-    for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) st.mass[neighbours[k]] += share;
+    share_out(r, +1);
     for (int f : st.vf[v]) st.face_geometry(f);
     for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k) st.vertex_sum(neighbours[k]);
     for (int k = nb_begin[r]; k < nb_begin[r + 1]; ++k)

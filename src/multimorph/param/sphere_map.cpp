@@ -90,7 +90,47 @@ detail::StretchOptions stretch_options(const SphereMapOptions& o) {
   if (o.max_iterations < 0) throw InvalidInput("sphere map: max_iterations must be >= 0");
   const auto kind = o.energy == StretchEnergy::AreaAndAngle ? detail::StretchKind::AreaAndAngle
                                                             : detail::StretchKind::SymmetricDirichlet;
-  return {kind, o.angle_weight, o.max_iterations, o.tolerance, o.progress};
+  detail::StretchOptions so{kind, o.angle_weight, o.max_iterations, o.tolerance, o.progress};
+  if (!o.targets.empty()) {
+    so.targets = &o.targets.directions;
+    so.target_weights = &o.targets.weights;
+    so.target_strength = o.targets.strength;
+  }
+  return so;
+}
+
+// Targets sized for `nv` vertices with finite, non-negative weights. \throw InvalidInput otherwise.
+void check_targets(const MapTargets& t, size_t nv) {
+  if (t.empty()) return;
+  if (t.directions.size() != nv || t.weights.size() != nv)
+    throw InvalidInput("sphere map: " + std::to_string(t.directions.size()) + " target directions and " +
+                       std::to_string(t.weights.size()) + " weights for a mesh of " + std::to_string(nv) + " vertices");
+  if (!(t.strength >= 0) || !std::isfinite(t.strength)) throw InvalidInput("sphere map: target strength must be >= 0");
+  for (size_t v = 0; v < nv; ++v)
+    if (!t.directions[v].allFinite() || !(t.directions[v].norm() > 0) || !(t.weights[v] >= 0) ||
+        !std::isfinite(t.weights[v]))
+      throw InvalidInput("sphere map: target " + std::to_string(v) + " is not a direction with a weight >= 0");
+}
+
+// The weighted RMS angle between a map and its targets (radians).
+double target_rms(const std::vector<Vec3>& u, const MapTargets& t) {
+  double sum = 0, weight = 0;
+  for (size_t v = 0; v < u.size(); ++v) {
+    if (!(t.weights[v] > 0)) continue;
+    const Vec3 d = t.directions[v].normalized();
+    const double a = std::atan2(u[v].cross(d).norm(), u[v].dot(d));
+    sum += t.weights[v] * a * a;
+    weight += t.weights[v];
+  }
+  return weight > 0 ? std::sqrt(sum / weight) : 0.0;
+}
+
+// The targets renumbered as the compact mesh's vertices.
+MapTargets compact_targets(const MapTargets& t, const std::vector<int>& to_full) {
+  MapTargets c;
+  c.strength = t.strength;
+  for (int v : to_full) c.directions.push_back(t.directions[v]), c.weights.push_back(t.weights[v]);
+  return c;
 }
 
 void fill_distortion(SphereMapReport& rep, const TriMesh& mesh, const std::vector<Vec3>& u) {
@@ -160,7 +200,10 @@ struct SphereMapper::Impl {
   std::optional<detail::CollapseHierarchy> hierarchy;
 
   Impl(std::vector<Tri> tris, int nv, SphereMapOptions o)
-      : options(std::move(o)), num_vertices(nv), compact(tris, nv) {}
+      : options(std::move(o)), num_vertices(nv), compact(tris, nv) {
+    check_targets(options.targets, static_cast<size_t>(nv));
+    if (!options.targets.empty() && !compact.identity) options.targets = compact_targets(options.targets, compact.to_full);
+  }
 
   SphereMap run(const std::vector<Vec3>& positions);
   std::vector<Vec3> progressive(const TriMesh& m, SphereMapReport& rep, Stopwatch& clock);
@@ -201,6 +244,8 @@ SphereMap SphereMapper::Impl::run(const std::vector<Vec3>& positions) {
   if (method == SphereMapMethod::Auto)
     method = options.area_balance ? SphereMapMethod::Progressive : SphereMapMethod::Conformal;
 
+  if (!options.targets.empty() && method != SphereMapMethod::Progressive && !options.area_balance)
+    throw InvalidInput("sphere map: targets need the progressive map or area balancing");
   std::vector<Vec3> u;
   if (method == SphereMapMethod::Progressive) {
     u = progressive(m, rep, clock);
@@ -243,6 +288,7 @@ SphereMap SphereMapper::Impl::run(const std::vector<Vec3>& positions) {
   }
   require_bijective(m.triangles, u, std::string("the ") + rep.method + " map");
   fill_distortion(rep, m, u);
+  if (!options.targets.empty()) rep.target_rms = target_rms(u, options.targets);
   report_progress(options.progress, "sphere map: done", 1.0);
   rep.stage_seconds.emplace_back("check and report", clock.lap());
   result.directions = compact.expand(std::move(u), num_vertices);
@@ -274,21 +320,25 @@ SphereMap improve_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions, 
   if (static_cast<int>(directions.size()) != mesh.num_vertices())
     throw InvalidInput("improve_sphere_map: " + std::to_string(directions.size()) + " directions for " +
                        std::to_string(mesh.num_vertices()) + " vertices");
+  check_targets(options.targets, directions.size());
   const Compaction compact(mesh.triangles, mesh.num_vertices());
   const TriMesh m = compact.mesh(mesh.positions);
   std::vector<Vec3> u = compact.mesh(directions).positions;
+  SphereMapOptions o = options;
+  if (!o.targets.empty() && !compact.identity) o.targets = compact_targets(o.targets, compact.to_full);
   for (Vec3& x : u) x.normalize();
   if (!check_sphere_map(m.triangles, u).bijective())
     throw InvalidInput("improve_sphere_map: the given directions are not a bijective map of the mesh");
   Stopwatch clock;
   SphereMap result;
-  const detail::StretchStats s = detail::optimize_stretch(m, u, stretch_options(options));
+  const detail::StretchStats s = detail::optimize_stretch(m, u, stretch_options(o));
   result.report.stage_seconds.emplace_back("area balancing", clock.lap());
   result.report.method = "improve";
   result.report.sweeps = s.iterations;
   result.report.energy = s.energy;
   require_bijective(m.triangles, u, "the improved map");
   fill_distortion(result.report, m, u);
+  if (!o.targets.empty()) result.report.target_rms = target_rms(u, o.targets);
   result.report.stage_seconds.emplace_back("check and report", clock.lap());
   result.directions = compact.expand(std::move(u), mesh.num_vertices());
   return result;

@@ -50,6 +50,17 @@ enum class StretchEnergy {
   SymmetricDirichlet,
 };
 
+//! Target directions for a map (registration, correspond/registration.h): the map's energy gets a
+//! data term Σ_v w_v |u_v - t_v|², scaled so that a weighted mean squared chord error m costs
+//! `strength` x m times the distortion energy's lower bound. The map stays bijective whatever the
+//! targets: the distortion energy is a barrier and every move is checked exactly.
+struct MapTargets {
+  std::vector<Vec3> directions;  //!< #V unit vectors (or empty: no data term)
+  std::vector<double> weights;   //!< #V, finite, >= 0 (relative; 0: free)
+  double strength = 1000.0;
+  [[nodiscard]] bool empty() const { return directions.empty(); }
+};
+
 struct SphereMapOptions {
   SphereMapMethod method = SphereMapMethod::Auto;
   //! Reduce area distortion: with Auto, choose Progressive; with Conformal or Tutte, follow with
@@ -65,6 +76,8 @@ struct SphereMapOptions {
   double tolerance = 3e-3;
   //! Called with the stage name and the fraction done.
   ProgressCallback progress;
+  //! Pull the map towards these directions (Progressive and improve_sphere_map only).
+  MapTargets targets;
 };
 
 //! What a map cost and how good it is. Area ratio of a triangle = (spherical area / 4π) /
@@ -83,6 +96,7 @@ struct SphereMapReport {
   int sweeps = 0;                  //!< optimization iterations (global step + local sweep) at full resolution
   double energy = 0;               //!< final energy / its lower bound (1: no distortion); 0 if none
   std::vector<std::pair<std::string, double>> stage_seconds;  //!< wall time per stage, in order
+  double target_rms = 0;  //!< with targets: their weighted RMS angle to the map's directions (radians)
 };
 
 struct SphereMap {
@@ -103,12 +117,14 @@ struct BijectivityCheck {
 
 //! The spherical map of `mesh`.
 //! \pre closed, manifold, one component, genus 0 (see require_morphable), consistently oriented.
-//! \throw TopologyError "mesh: <reason>" otherwise; InvalidInput for bad options; SolverError
-//! when the numerics fail.
+//! \throw TopologyError "mesh: <reason>" otherwise; InvalidInput for bad options (targets of the
+//! wrong size, negative or non-finite weights, targets with a method other than Progressive or Auto);
+//! SolverError when the numerics fail.
 [[nodiscard]] SphereMap sphere_map(const TriMesh& mesh, const SphereMapOptions& options = {});
 
-//! Lowers the distortion energy (options.energy) of a bijective map by flip-free vertex moves (each checked exactly);
-//! the result stays bijective. For a map made elsewhere, or to continue one.
+//! Lowers the distortion energy (options.energy, plus the targets' data term) of a bijective map by flip-free vertex
+//! moves (each checked exactly); the result stays bijective. For a map made elsewhere, to continue one, or to fit one
+//! to targets.
 //! \pre as sphere_map, and check_sphere_map(mesh.triangles, directions).bijective().
 //! \throw TopologyError for a bad mesh, InvalidInput when `directions` is not a bijective map of it.
 [[nodiscard]] SphereMap improve_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions,

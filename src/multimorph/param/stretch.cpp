@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 #include "multimorph/core/sphere_predicates.h"
 #include "multimorph/param/detail/collapse_hierarchy.h"
@@ -411,9 +412,27 @@ void init_full(Stretch& st, const TriMesh& mesh, const std::vector<Vec3>& u) {
   st.X = u;
 }
 
+void set_targets(Stretch& st, const StretchOptions& o) {
+  if (!o.targets || o.targets->empty()) return;
+  const size_t n = o.targets->size();
+  double total = 0;
+  for (double w : *o.target_weights) total += w;
+  if (!(total > 0)) return;
+  // The energy's lower bound on the unit sphere (area 4π): (2α + 1) or 4√α per unit of area.
+  const double bound = 4 * std::numbers::pi *
+                       (o.kind == StretchKind::AreaAndAngle ? 2 * o.angle_weight + 1 : 4 * std::sqrt(o.angle_weight));
+  st.target.resize(n);
+  st.pull.resize(n);
+  for (size_t v = 0; v < n; ++v) {
+    st.target[v] = (*o.targets)[v].normalized();
+    st.pull[v] = o.target_strength * bound * (*o.target_weights)[v] / total;
+  }
+}
+
 StretchStats optimize_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOptions& opt) {
   Stretch st(mesh, opt);
   init_full(st, mesh, u);
+  set_targets(st, opt);
   std::vector<int> verts(mesh.num_vertices()), faces(mesh.num_faces());
   for (size_t x = 0; x < verts.size(); ++x) verts[x] = static_cast<int>(x);
   for (size_t f = 0; f < faces.size(); ++f) faces[f] = static_cast<int>(f);

@@ -33,6 +33,10 @@ struct StretchOptions {
   ProgressCallback progress;
   //! Keeps the analysis of the full-resolution system between calls (may be null).
   SparseCholesky* final_solver = nullptr;
+  //! Optional data term (MapTargets in sphere_map.h), on the mesh's own vertex numbering.
+  const std::vector<Vec3>* targets = nullptr;
+  const std::vector<double>* target_weights = nullptr;
+  double target_strength = 0;
 };
 
 struct StretchStats {
@@ -159,6 +163,10 @@ class Stretch {
   double alpha_;
   bool area_kind_;
 };
+
+//! The data term of `options` on st (target and pull), the pull scaled so that a weighted mean
+//! squared chord error m costs target_strength x m times the energy's lower bound on the sphere.
+void set_targets(Stretch& st, const StretchOptions& options);
 
 //! Per-vertex masses: a third of the regularized area of each face.
 [[nodiscard]] std::vector<double> fine_masses(const TriMesh& mesh, const Stretch& st);

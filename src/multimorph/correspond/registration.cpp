@@ -1,0 +1,468 @@
+#include "multimorph/correspond/registration.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include "multimorph/compat/align.h"
+#include "multimorph/compat/point_location.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/core/stopwatch.h"
+#include "multimorph/correspond/surface_fit.h"
+#include "multimorph/measure/distance.h"
+
+namespace mm {
+namespace {
+
+double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+
+std::vector<double> vertex_areas(const TriMesh& mesh) {
+  std::vector<double> area(mesh.positions.size(), 0.0);
+  for (const Tri& t : mesh.triangles) {
+    const double a = triangle_area(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]) / 3;
+    for (int v : t) area[v] += a;
+  }
+  return area;
+}
+
+// Area-weighted points of a surface: an even subset of its vertices, each with its share of the area.
+struct SurfaceSamples {
+  std::vector<Vec3> points;
+  std::vector<double> weights;
+};
+
+SurfaceSamples surface_samples(const TriMesh& mesh, const std::vector<double>& area, size_t max_points) {
+  SurfaceSamples s;
+  const size_t n = mesh.positions.size(), stride = std::max<size_t>(1, n / max_points);
+  for (size_t v = 0; v < n; v += stride)
+    if (area[v] > 0) s.points.push_back(mesh.positions[v]), s.weights.push_back(area[v]);
+  return s;
+}
+
+// The 24 rotations of the cube: the starts of the orientation search besides the principal frames.
+std::vector<Mat3> cube_rotations() {
+  std::vector<Mat3> out;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& p : perms)
+    for (int signs = 0; signs < 8; ++signs) {
+      Mat3 m = Mat3::Zero();
+      for (int r = 0; r < 3; ++r) m(r, p[r]) = (signs >> r & 1) ? -1.0 : 1.0;
+      if (m.determinant() > 0) out.push_back(m);
+    }
+  return out;
+}
+
+struct Alignment {
+  Similarity similarity;
+  double score = 0;  // symmetric RMS closest-point distance / reference diagonal
+};
+
+// A surface with what registration asks of it: closest points, its principal frame, samples.
+struct Shape {
+  const TriMesh* mesh;
+  ClosestPointQuery query;
+  ShapeFrame frame;
+  std::vector<double> area;
+  double total_area, diagonal;
+
+  explicit Shape(const TriMesh& m)
+      : mesh(&m),
+        query(m),
+        frame(principal_frame(m)),
+        area(vertex_areas(m)),
+        total_area(surface_area(m)),
+        diagonal(bounding_box(m).diagonal()) {}
+};
+
+// Nearest-point queries in a point cloud: a uniform grid of about one point per cell, searched in
+// growing shells of cells until no closer point can remain.
+class PointGrid {
+ public:
+  explicit PointGrid(const std::vector<Vec3>& points) : points_(points) {
+    lo_ = hi_ = points.empty() ? Vec3::Zero() : points[0];
+    for (const Vec3& p : points) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+    const Vec3 extent = (hi_ - lo_).cwiseMax(1e-12);
+    cell_ = std::cbrt(extent.prod() / std::max<size_t>(points.size(), 1));
+    cell_ = std::max(cell_, extent.maxCoeff() / 256);
+    for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::ceil(extent[k] / cell_)));
+    start_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+    std::vector<size_t> cell_of(points.size());
+    for (size_t i = 0; i < points.size(); ++i) ++start_[(cell_of[i] = index(coords(points[i]))) + 1];
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(points.size());
+    std::vector<size_t> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < points.size(); ++i) order_[fill[cell_of[i]]++] = i;
+  }
+
+  [[nodiscard]] size_t nearest(const Vec3& p) const {
+    const std::array<int, 3> c = coords(p);
+    size_t best = 0;
+    double d = std::numeric_limits<double>::infinity();
+    for (int r = 0;; ++r) {
+      for (int x = c[0] - r; x <= c[0] + r; ++x)
+        for (int y = c[1] - r; y <= c[1] + r; ++y)
+          for (int z = c[2] - r; z <= c[2] + r; ++z) {
+            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r)
+              continue;  // the shell only
+            if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
+            const size_t cell = index({x, y, z});
+            for (size_t k = start_[cell]; k < start_[cell + 1]; ++k) {
+              const double e = (points_[order_[k]] - p).squaredNorm();
+              if (e < d) d = e, best = order_[k];
+            }
+          }
+      // A point in a shell beyond r is at least r cells from p (clamping p only brings cells nearer).
+      const double reach = r * cell_;
+      if (d <= reach * reach || r > dims_[0] + dims_[1] + dims_[2]) return best;
+    }
+  }
+
+ private:
+  std::array<int, 3> coords(const Vec3& p) const {
+    std::array<int, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(static_cast<int>((p[k] - lo_[k]) / cell_), 0, dims_[k] - 1);
+    return c;
+  }
+  size_t index(const std::array<int, 3>& c) const {
+    return (static_cast<size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
+  }
+  const std::vector<Vec3>& points_;
+  Vec3 lo_, hi_;
+  double cell_ = 1;
+  std::array<int, 3> dims_{1, 1, 1};
+  std::vector<size_t> start_, order_;
+};
+
+// Point-cloud ICP both ways (each input sample to its nearest reference sample and each reference
+// sample to its nearest aligned input sample), from `s`. Returns the alignment and its symmetric
+// RMS residual over the reference's diagonal.
+Alignment icp(const SurfaceSamples& in, const SurfaceSamples& rs, double diagonal, Similarity s, int iterations) {
+  const size_t a = in.points.size(), b = rs.points.size();
+  std::vector<Vec3> from(a + b), to(a + b), moved(a);
+  std::vector<double> w(a + b);
+  double wa = 0, wb = 0;
+  for (double x : in.weights) wa += x;
+  for (double x : rs.weights) wb += x;
+  // Both halves count equally whatever the surfaces' areas.
+  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
+  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  double score = 0;
+  const PointGrid ref_grid(rs.points);
+  for (int it = 0; it <= iterations; ++it) {
+    for (size_t i = 0; i < a; ++i) moved[i] = s(in.points[i]);
+    const PointGrid moved_grid(moved);
+    tbb::parallel_for(size_t{0}, a + b, [&](size_t i) {
+      if (i < a) {
+        from[i] = in.points[i];
+        to[i] = rs.points[ref_grid.nearest(moved[i])];
+      } else {
+        to[i] = rs.points[i - a];
+        from[i] = in.points[moved_grid.nearest(to[i])];
+      }
+    });
+    score = rms_residual(s, from, to, w) / diagonal;
+    if (it < iterations) s = fit_similarity(from, to, w);
+  }
+  return {s, score};
+}
+
+// Surface ICP, point to point both ways with exact closest points (the input's samples against the
+// reference surface and the reference's against the input's), from `s`. Unlike nearest samples,
+// exact closest points do not drift along a symmetry (the pin about its axis).
+Alignment surface_icp(const Shape& input, const SurfaceSamples& in, const Shape& ref, const SurfaceSamples& rs,
+                      Similarity s, int iterations) {
+  const size_t a = in.points.size(), b = rs.points.size();
+  std::vector<Vec3> from(a + b), to(a + b);
+  std::vector<double> w(a + b);
+  double wa = 0, wb = 0;
+  for (double x : in.weights) wa += x;
+  for (double x : rs.weights) wb += x;
+  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
+  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  double score = 0;
+  for (int it = 0; it <= iterations; ++it) {
+    const Similarity inv = s.inverse();
+    tbb::parallel_for(size_t{0}, a + b, [&](size_t i) {
+      if (i < a) {
+        from[i] = in.points[i];
+        to[i] = ref.query.closest(s(from[i])).point;
+      } else {
+        to[i] = rs.points[i - a];
+        from[i] = input.query.closest(inv(to[i])).point;
+      }
+    });
+    score = rms_residual(s, from, to, w) / ref.diagonal;
+    if (it < iterations) s = fit_similarity(from, to, w);
+  }
+  return {s, score};
+}
+
+// The input's alignment to the reference in space. Starts: the input as it stands (centroids and
+// sizes matched), the four proper matchings of the principal frames, and the 24 cube rotations of
+// the input as it stands; each is refined by a short ICP on few samples, the best few by a longer
+// one. The input as it stands wins unless another is clearly better.
+Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions& options, InputRegistration& r) {
+  const double size = std::sqrt(ref.total_area / std::max(input.total_area, 1e-300));
+  auto start = [&](const Mat3& rot) {
+    Similarity s;
+    s.rotation = rot;
+    s.scale = size;
+    s.translation = ref.frame.centroid - size * (rot * input.frame.centroid);
+    return s;
+  };
+  const SurfaceSamples in_few = surface_samples(*input.mesh, input.area, 200);
+  const SurfaceSamples ref_few = surface_samples(*ref.mesh, ref.area, 200);
+  const SurfaceSamples in_many = surface_samples(*input.mesh, input.area, 2000);
+  const SurfaceSamples ref_many = surface_samples(*ref.mesh, ref.area, 2000);
+  const double diag = ref.diagonal;
+  const Alignment as_is = surface_icp(input, in_many, ref, ref_many, start(Mat3::Identity()), 10);
+  if (!options.orientation_search) {
+    r.orientation_score = as_is.score;
+    return as_is;
+  }
+  std::vector<Similarity> starts;
+  for (int flip = 0; flip < 4; ++flip) {
+    Mat3 d = Mat3::Identity();
+    if (flip & 1) d(0, 0) = -1, d(2, 2) = -1;
+    if (flip & 2) d(1, 1) = -1, d(2, 2) *= -1;
+    starts.push_back(start(ref.frame.axes.transpose() * d * input.frame.axes));
+  }
+  for (const Mat3& q : cube_rotations())
+    if (!q.isIdentity()) starts.push_back(start(q));
+  std::vector<Alignment> coarse(starts.size());
+  tbb::parallel_for(size_t{0}, starts.size(), [&](size_t k) { coarse[k] = icp(in_few, ref_few, diag, starts[k], 10); });
+  std::sort(coarse.begin(), coarse.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
+  std::vector<Alignment> fine;
+  for (const Alignment& c : coarse) {
+    if (fine.size() == 2) break;
+    bool near = false;
+    for (const Alignment& f : fine)
+      near |= Similarity{c.similarity.rotation * f.similarity.rotation.transpose()}.angle_deg() < 20;
+    if (!near) fine.push_back(icp(in_many, ref_many, diag, c.similarity, 10));
+  }
+  std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
+  Alignment best = as_is;
+  double runner_up = fine.front().score;
+  auto apart = [](const Alignment& x, const Alignment& y) {
+    return Similarity{x.similarity.rotation * y.similarity.rotation.transpose()}.angle_deg() > 20;
+  };
+  if (fine.front().score < options.orientation_margin * as_is.score &&
+      fine.front().score <= options.max_shape_residual && apart(fine.front(), as_is)) {
+    best = surface_icp(input, in_many, ref, ref_many, fine.front().similarity, 5);
+    runner_up = as_is.score;
+  } else {
+    runner_up = 0;
+    for (const Alignment& f : fine)
+      if (apart(f, as_is)) {
+        runner_up = f.score;
+        break;
+      }
+  }
+  r.orientation_deg = best.similarity.angle_deg();
+  r.orientation_score = best.score;
+  r.runner_up_score = runner_up;
+  return best;
+}
+
+// The reference's sphere direction of a point on its face `face` (its corners' map directions with
+// the point's barycentric coordinates).
+Vec3 direction_of(const TriMesh& mesh, const std::vector<Vec3>& map, int face, const Vec3& point) {
+  const Tri& t = mesh.triangles[face];
+  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+  const Vec3 n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  Vec3 bary(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  if (nn > 0) {
+    bary = Vec3(n.dot((c - b).cross(point - b)), n.dot((a - c).cross(point - c)), n.dot((b - a).cross(point - a))) / nn;
+    bary = bary.cwiseMax(0.0);
+    if (bary.sum() > 0) bary /= bary.sum();
+  }
+  return (bary[0] * map[t[0]] + bary[1] * map[t[1]] + bary[2] * map[t[2]]).normalized();
+}
+
+// Per input vertex: the reference's sphere direction of its aligned position's closest point, and
+// a weight: its area times the reference map's surface-per-sphere area there (so the data term
+// measures surface distance), zero where the normals disagree (a point matched across a thin part).
+MapTargets correspondence_targets(const Shape& input, const std::vector<Vec3>& placed, const Shape& ref,
+                                  const std::vector<Vec3>& ref_map, const std::vector<double>& ref_density) {
+  const TriMesh& mesh = *input.mesh;
+  const size_t nv = mesh.positions.size();
+  const std::vector<Vec3> normals = vertex_normals(TriMesh{placed, mesh.triangles});
+  const std::vector<Vec3> ref_normals = face_normals(*ref.mesh);
+  MapTargets t;
+  t.directions.resize(nv, Vec3::UnitZ());
+  t.weights.assign(nv, 0.0);
+  tbb::parallel_for(size_t{0}, nv, [&](size_t v) {
+    if (!(input.area[v] > 0)) return;
+    const auto hit = ref.query.closest(placed[v]);
+    t.directions[v] = direction_of(*ref.mesh, ref_map, hit.face, hit.point);
+    const double agree = normals[v].dot(ref_normals[hit.face].normalized());
+    if (agree > 0.5) t.weights[v] = input.area[v] * ref_density[hit.face];
+  });
+  return t;
+}
+
+std::vector<double> map_density(const TriMesh& mesh, const std::vector<Vec3>& map) {
+  std::vector<double> d;
+  d.reserve(mesh.triangles.size());
+  for (const Tri& t : mesh.triangles) {
+    const double sphere = triangle_area(map[t[0]], map[t[1]], map[t[2]]);
+    d.push_back(sphere > 0 ? triangle_area(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]) / sphere
+                           : 0.0);
+  }
+  return d;
+}
+
+// The reference's surface points at directions of its map.
+std::vector<Vec3> sample(const Shape& ref, const SphereLocator& locator, const std::vector<Vec3>& directions) {
+  const auto loc = locator.locate(directions);
+  std::vector<Vec3> p(directions.size());
+  tbb::parallel_for(size_t{0}, p.size(), [&](size_t v) {
+    const Tri& t = ref.mesh->triangles[loc[v].face];
+    p[v] = loc[v].bary[0] * ref.mesh->positions[t[0]] + loc[v].bary[1] * ref.mesh->positions[t[1]] +
+           loc[v].bary[2] * ref.mesh->positions[t[2]];
+  });
+  return p;
+}
+
+// Area-weighted RMS distance between the input's placed vertices and their corresponding reference
+// points, as a fraction of the reference's diagonal.
+double residual(const Shape& input, const std::vector<Vec3>& placed, const std::vector<Vec3>& corresponding,
+                const Shape& ref) {
+  double sum = 0, total = 0;
+  for (size_t v = 0; v < placed.size(); ++v) {
+    sum += input.area[v] * (corresponding[v] - placed[v]).squaredNorm();
+    total += input.area[v];
+  }
+  return total > 0 ? std::sqrt(sum / total) / ref.diagonal : 0.0;
+}
+
+// Turns `map` so it agrees with the shapes' alignment: each placed vertex's map direction against
+// the reference's map direction at its closest point (weighted Kabsch, by vertex area).
+void turn_map(const Shape& input, const std::vector<Vec3>& placed, const Shape& ref, const std::vector<Vec3>& ref_map,
+              std::vector<Vec3>& map) {
+  std::vector<Vec3> to(map.size());
+  tbb::parallel_for(size_t{0}, map.size(), [&](size_t v) {
+    const auto hit = ref.query.closest(placed[v]);
+    to[v] = direction_of(*ref.mesh, ref_map, hit.face, hit.point);
+  });
+  const Mat3 q = fit_rotation(map, to, input.area);
+  for (Vec3& d : map) d = (q * d).normalized();
+}
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f %%", 100 * fraction);
+  return text;
+}
+
+}  // namespace
+
+int reference_input(const std::vector<TriMesh>& meshes) {
+  const int n = static_cast<int>(meshes.size());
+  std::vector<double> sum(n, 0.0);
+  if (n > 2) {
+    std::vector<std::unique_ptr<Shape>> shapes;
+    for (const TriMesh& m : meshes) shapes.push_back(std::make_unique<Shape>(m));
+    std::vector<SurfaceSamples> samples;
+    for (const auto& s : shapes) samples.push_back(surface_samples(*s->mesh, s->area, 300));
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double size = std::sqrt(shapes[j]->total_area / std::max(shapes[i]->total_area, 1e-300));
+        Similarity s;
+        s.scale = size;
+        s.translation = shapes[j]->frame.centroid - size * shapes[i]->frame.centroid;
+        const double score = icp(samples[i], samples[j], shapes[j]->diagonal, s, 8).score;
+        sum[i] += score, sum[j] += score;
+      }
+  }
+  const double least = *std::min_element(sum.begin(), sum.end());
+  int best = -1;
+  for (int i = 0; i < n; ++i) {
+    if (sum[i] > 1.1 * least + 1e-12) continue;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const int a = meshes[i].num_vertices(), b = meshes[best].num_vertices();
+    if (a < b || (a == b && surface_area(meshes[i]) > surface_area(meshes[best]))) best = i;
+  }
+  return best;
+}
+
+std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes, std::vector<std::vector<Vec3>>& maps,
+                                             std::vector<SphereMapReport>& reports, const RegistrationOptions& options,
+                                             const ProgressCallback& progress) {
+  const int n = static_cast<int>(meshes.size());
+  std::vector<InputRegistration> out(n);
+  if (n < 2) return out;
+  const int ref = reference_input(meshes);
+  out[ref].reference = true;
+  const Shape reference(meshes[ref]);
+  const std::vector<Vec3>& ref_map = maps[ref];
+  const SphereLocator ref_locator(meshes[ref].triangles, ref_map);
+  const std::vector<double> density = map_density(meshes[ref], ref_map);
+  // Each input against the reference, independently (and in parallel).
+  tbb::parallel_for(0, n, [&](int i) {
+    if (i == ref) return;
+    InputRegistration& r = out[i];
+    Stopwatch watch;
+    report_progress(progress, "registration", 0.0);
+    const Shape input(meshes[i]);
+    const Alignment a = orient(input, reference, options, r);
+    r.to_reference = a.similarity;
+    std::vector<Vec3> placed(meshes[i].positions.size());
+    for (size_t v = 0; v < placed.size(); ++v) placed[v] = a.similarity(meshes[i].positions[v]);
+    if (a.score > options.max_shape_residual) {
+      // Different shapes: each keeps its own map as it stands; a warp would chase closest points
+      // that mean nothing, and a turn would be a guess.
+      r.kept_because = "the shapes differ (" + percent(a.score) + " apart after alignment)";
+      r.seconds = watch.lap();
+      return;
+    }
+    turn_map(input, placed, reference, ref_map, maps[i]);
+    if (!options.warp) {
+      r.seconds = watch.lap();
+      return;
+    }
+    const std::vector<Vec3> fitted = fit_surface(meshes[i], placed, meshes[ref], reference.query);
+    SphereMapOptions o = options.sphere_map;
+    o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
+    const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
+    r.targets_folded = static_cast<double>(consistency.flipped + consistency.degenerate) /
+                       static_cast<double>(std::max<size_t>(meshes[i].triangles.size(), 1));
+    r.residual_before = r.residual = residual(input, fitted, sample(reference, ref_locator, maps[i]), reference);
+    if (r.targets_folded > options.max_targets_folded) {
+      r.kept_because =
+          "the correspondence is not consistent (" + percent(r.targets_folded) + " of its triangles would fold)";
+      r.seconds = watch.lap();
+      return;
+    }
+    SphereMap reg = sphere_map(meshes[i], o);
+    // One more round pulled 10x harder, from the map just made: it starts close to its answer.
+    // (More rounds fit the vertices better but make the map jagged where targets disagree.)
+    o.targets.strength *= 10;
+    o.max_iterations = 100;
+    reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+    r.distortion_ratio = reports[i].energy > 0 ? reg.report.energy / reports[i].energy : 1.0;
+    if (r.distortion_ratio > options.max_distortion_ratio) {
+      char why[96];
+      std::snprintf(why, sizeof why, "the match would distort its map %.0fx", r.distortion_ratio);
+      r.kept_because = why;
+    } else {
+      r.registered = true;
+      r.residual = residual(input, fitted, sample(reference, ref_locator, reg.directions), reference);
+      maps[i] = std::move(reg.directions);
+      reports[i] = std::move(reg.report);
+    }
+    r.seconds = watch.lap();
+  });
+  return out;
+}
+
+}  // namespace mm

@@ -1,0 +1,73 @@
+#pragma once
+//! Registration on the sphere (REFERENCE §12): sphere maps of N inputs in which corresponding surface
+//! points share a sphere point. One input is the reference, chosen from the set, not from its order
+//! (reference_input); its map is made and aligned to its shape. Every other input is then oriented
+//! to it in space (shape ICP from several starts, the frame as it stands preferred), and its map is
+//! made coarse to fine with a data term pulling each of its vertices to the reference's sphere point
+//! of the corresponding surface point — bijective by construction and checked exactly, as every map.
+#include <string>
+#include <vector>
+
+#include "multimorph/core/progress.h"
+#include "multimorph/core/tri_mesh.h"
+#include "multimorph/correspond/similarity.h"
+#include "multimorph/param/sphere_map.h"
+namespace mm {
+
+struct RegistrationOptions {
+  //! Search orientations of each input (modelled in different frames: rotated, facing the other way,
+  //! lying on its side). Without it each input is aligned to the reference as it stands.
+  bool orientation_search = true;
+  //! Another orientation is taken only when its residual is below this share of the residual of the
+  //! input as it stands (inputs modelled in one frame keep it).
+  double orientation_margin = 0.8;
+  //! Inputs are matched (turned, warped) only when alike: their shapes at most this far apart after
+  //! the best alignment (RMS, a fraction of the reference's diagonal). Measured: re-triangulated,
+  //! bent, twisted and stretched copies 0.06-2.1 %; a cow and a bull 4.2 %; the thesis's objects
+  //! 4.2-13 %. Different shapes keep their own maps, each aligned to its shape as it stands.
+  double max_shape_residual = 0.03;
+  //! The non-rigid stage: each input's map remade with a data term. Without it, maps are only turned.
+  bool warp = true;
+  //! The warp is kept only where the correspondence is consistent: at most this share of the input's
+  //! triangles folded when each vertex is put at its target (measured: re-triangulated, bent and
+  //! stretched copies 2-16 %, different shapes 45-53 %)...
+  double max_targets_folded = 0.3;
+  //! ... and the map's distortion energy grows at most this much (copies 1.2-10x; a bull matched to a
+  //! cow 42x, a bowling pin to a mushroom 18x, where the remesh then folds 2.6-3.6 % of its area).
+  double max_distortion_ratio = 12;
+  //! How every map is made; the data term (targets) is set by registration.
+  SphereMapOptions sphere_map;
+};
+
+struct InputRegistration {
+  bool reference = false;
+  Similarity to_reference;       //!< this input's shape into the reference's frame
+  double orientation_deg = 0;    //!< the rotation of to_reference
+  double orientation_score = 0;  //!< its residual after shape ICP (fraction of the reference's diagonal)
+  double runner_up_score = 0;    //!< the best residual of an orientation not chosen (0: none tried)
+  bool registered = false;       //!< its map was warped (else its own map, turned, was kept)
+  std::string kept_because;      //!< why a warp was not kept (empty: it was, or none was tried)
+  double targets_folded = 0;     //!< share of its triangles that fold with every vertex at its target
+  double distortion_ratio = 1;   //!< the warped map's distortion energy over the own map's
+  //! RMS distance between its vertices, fitted onto the reference, and the reference points their map
+  //! directions carry, before and after (fractions of the reference's diagonal).
+  double residual_before = 0, residual = 0;
+  double seconds = 0;
+};
+
+//! Registers `maps` (each input's own bijective map, aligned to its shape; replaced in place by
+//! the registered ones) and fills `reports` (the registered inputs' map reports). Returns one entry
+//! per input. \pre each mesh closed, manifold, one component, genus 0. \throw as sphere_map.
+[[nodiscard]] std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
+                                                           std::vector<std::vector<Vec3>>& maps,
+                                                           std::vector<SphereMapReport>& reports,
+                                                           const RegistrationOptions& options = {},
+                                                           const ProgressCallback& progress = {});
+
+//! The input every other one is registered to: the one most like the others (least summed shape-ICP
+//! residual); among those within 10 % of the least, the one with the fewest vertices (a finer mesh
+//! reproduces a coarser map's piecewise-linear correspondence inside its own triangles, not the other
+//! way round), then the larger surface area, then the earlier input.
+[[nodiscard]] int reference_input(const std::vector<TriMesh>& meshes);
+
+}  // namespace mm

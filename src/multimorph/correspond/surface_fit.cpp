@@ -1,0 +1,89 @@
+#include "multimorph/correspond/surface_fit.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+
+#include "multimorph/compat/align.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/core/topology.h"
+#include "multimorph/param/laplacian.h"
+
+namespace mm {
+
+std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start, const TriMesh& target,
+                              const ClosestPointQuery& query, const std::vector<Vec3>* guide,
+                              const SurfaceFitOptions& options) {
+  const int nv = source.num_vertices();
+  if (static_cast<int>(start.size()) != nv) throw InvalidInput("fit_surface: one start position per vertex is needed");
+  const TriMesh rest{start, source.triangles};
+  const MeshTopology topo = build_topology(rest);
+  std::vector<double> w = cotangent_weights(rest, topo);
+  (void)clamp_weights(w, 1e-3);
+  const Eigen::SparseMatrix<double> L = laplacian_matrix(nv, topo.edges, w);
+  std::vector<double> area(nv, 0.0);
+  for (const Tri& t : rest.triangles) {
+    const double a = 0.5 * (start[t[1]] - start[t[0]]).cross(start[t[2]] - start[t[0]]).norm() / 3;
+    for (int v : t) area[v] += a;
+  }
+  // μ relative to the stiffness's own scale, so the stages mean the same at any size.
+  double trace = 0, total_area = 0;
+  for (int v = 0; v < nv; ++v) trace += L.coeff(v, v), total_area += area[v];
+  const double unit = total_area > 0 ? trace / total_area : 1.0;
+  std::vector<std::vector<std::pair<int, double>>> ring(nv);  // neighbour and weight
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const int a = topo.edges[e].v0, b = topo.edges[e].v1;
+    ring[a].push_back({b, w[e]});
+    ring[b].push_back({a, w[e]});
+  }
+  const std::vector<Vec3> target_normals = face_normals(target);
+
+  std::vector<Vec3> y = start;
+  std::vector<Mat3> rotation(nv, Mat3::Identity());
+  Eigen::MatrixXd rhs(nv, 3);
+  SparseCholesky solver;
+  for (size_t stage = 0; stage < options.stages.size(); ++stage) {
+    const double mu_rel = options.stages[stage];
+    const bool guided = guide && stage == 0;
+    const double mu = mu_rel * unit;
+    Eigen::SparseMatrix<double> A = L;
+    for (int v = 0; v < nv; ++v) A.coeffRef(v, v) += mu * area[v] + 1e-12 * unit;
+    solver.factorize(A);
+    for (int it = 0; it < options.iterations; ++it) {
+      const std::vector<Vec3> normals = vertex_normals(TriMesh{y, source.triangles});
+      tbb::parallel_for(0, nv, [&](int v) {
+        // Local step: the rotation that best turns the rest ring into the current one.
+        Mat3 cov = Mat3::Zero();
+        for (const auto& [u, wu] : ring[v]) cov += wu * (y[v] - y[u]) * (start[v] - start[u]).transpose();
+        Eigen::JacobiSVD<Mat3> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Mat3 d = Mat3::Identity();
+        if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
+        rotation[v] = svd.matrixU() * d * svd.matrixV().transpose();
+        // Data: the closest target point where the normals agree.
+        Vec3 q = y[v];
+        if (guided) {
+          q = (*guide)[v];
+        } else {
+          const auto hit = query.closest(y[v]);
+          if (normals[v].dot(target_normals[hit.face].normalized()) > 0.3) q = hit.point;
+        }
+        Vec3 b = mu * area[v] * q;
+        for (const auto& [u, wu] : ring[v]) b += 0.5 * wu * (rotation[v] * (start[v] - start[u]));
+        rhs.row(v) = b.transpose();
+      });
+      // The rotations of the neighbours' halves need the finished local step.
+      tbb::parallel_for(0, nv, [&](int v) {
+        Vec3 b = rhs.row(v).transpose();
+        for (const auto& [u, wu] : ring[v]) b += 0.5 * wu * (rotation[u] * (start[v] - start[u]));
+        rhs.row(v) = b.transpose();
+      });
+      const Eigen::MatrixXd sol = solver.solve(rhs);
+      for (int v = 0; v < nv; ++v) y[v] = sol.row(v).transpose();
+    }
+  }
+  return y;
+}
+
+}  // namespace mm

@@ -1,0 +1,30 @@
+#pragma once
+//! Non-rigid ICP: one surface deformed onto another as rigidly as possible, so that closest points
+//! become correspondences also for bent, twisted or stretched shapes (Amberg, Romdhani & Vetter 2007,
+//! with the as-rigid-as-possible energy of Sorkine & Alexa 2007 as the stiffness).
+#include <vector>
+
+#include "multimorph/core/tri_mesh.h"
+#include "multimorph/measure/distance.h"
+
+namespace mm {
+
+struct SurfaceFitOptions {
+  //! The data term's weight relative to the stiffness, stage by stage (low: nearly rigid, so the
+  //! shape as a whole finds its place first; high: every part settles on the surface).
+  std::vector<double> stages = {0.03, 0.3, 3, 30};
+  int iterations = 3;  //!< closest points, rotations and a solve, per stage
+};
+
+//! Minimizes Σ_ij w_ij |(y_i - y_j) - R_i (x_i - x_j)|² + μ Σ_i a_i |y_i - q_i|² over the positions y
+//! and per-vertex rotations R_i, with x = `start` (the source, aligned), w the cotangent weights
+//! (clamped positive), a the vertex areas and q_i the closest point of y_i on `target` where the
+//! normals agree (else y_i itself). With `guide` (#V points on the target, e.g. a first correspondence
+//! from sphere maps), the first stage pulls towards them instead: the fit then follows a bend that
+//! closest points from a rigid start would not find. Returns y. \pre `start` has #V positions of `source`.
+[[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
+                                            const TriMesh& target, const ClosestPointQuery& target_query,
+                                            const std::vector<Vec3>* guide = nullptr,
+                                            const SurfaceFitOptions& options = {});
+
+}  // namespace mm
