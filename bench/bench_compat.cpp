@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/param/sphere_map.h"
@@ -63,12 +63,13 @@ void BM_Compat4x100k(benchmark::State& state) {
                                                   shape_with_faces("cylinder", 100000),
                                                   shape_with_faces("bowling_pin", 100000)};
   mm::CompatOptions options;
-  options.grid = "octa:316";  // 99,858 vertices
+  options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec("octa:316"),  // 99,858 vertices
+                                     .crease_angle_deg = state.range(2) == 0 ? 0.0 : 30.0,
+                                     // a uniform grid: the repair's moves may not leave the surface
+                                     .repair_folds = state.range(1) != 0};
   options.measure = state.range(0) != 0;
-  options.repair_folds = state.range(1) != 0;  // a uniform grid: the repair's moves may not leave the surface
-  if (state.range(2) == 0) options.crease_angle_deg = 0;
   for (auto _ : state)
-    benchmark::DoNotOptimize(mm::remesh_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options));
+    benchmark::DoNotOptimize(mm::make_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options));
   int faces = 0;
   for (const auto& m : inputs) faces += m.num_faces();
   state.counters["input_faces"] = faces;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
@@ -42,15 +42,22 @@ std::vector<Case> copies_of(const mm::TriMesh& mesh) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string grid = mm::CompatOptions{}.grid;
+  std::string grid = mm::RemeshOptions{}.grid.name;
+  mm::AlignMode align = mm::AlignMode::Auto;
   std::vector<std::string> shapes;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "-g") && i + 1 < argc) grid = argv[++i];
-    else shapes.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "-g") && i + 1 < argc)
+      grid = argv[++i];
+    else if (!std::strcmp(argv[i], "--world"))
+      align = mm::AlignMode::World;  // the yardstick: no registration
+    else
+      shapes.push_back(argv[i]);
   }
   if (shapes.empty()) shapes = {"bowling_pin", "mushroom"};
-  std::printf("grid %s\n\n| shape | copy | mean %% | p95 %% | max %% | halfway Hausdorff %% (remesh %%) | seconds |\n"
-              "|---|---|---|---|---|---|---|\n", grid.c_str());
+  std::printf(
+      "grid %s\n\n| shape | copy | mean %% | p95 %% | max %% | halfway Hausdorff %% (remesh %%) | seconds |\n"
+      "|---|---|---|---|---|---|---|\n",
+      grid.c_str());
   for (const std::string& s : shapes) {
     const bool file = s.find('.') != std::string::npos;
     const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
@@ -59,33 +66,25 @@ int main(int argc, char** argv) {
     const std::vector<Case> copies = copies_of(mesh);
     for (const Case& c : copies) {
       mm::CompatOptions options;
-      options.grid = grid;
-      if (std::getenv("NOREG")) options.align = mm::AlignMode::World;
-      if (std::getenv("NOCREASE")) options.crease_angle_deg = 0;
-      if (const char* a = std::getenv("MM_ALPHA")) options.angle_weight = std::atof(a);
-      if (std::getenv("NOREPAIR")) options.repair_folds = false;
-      mm::CompatReport report;
+      options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
+      options.align = align;
       mm::Stopwatch watch;
-      const mm::CompatibleSet set = mm::remesh_compatible({mesh, c.mesh}, {name, "copy"}, options, &report);
+      const auto [set, report] = mm::make_compatible({mesh, c.mesh}, {name, "copy"}, options);
       const double seconds = watch.lap();
       const mm::truth::CorrespondenceError e = mm::truth::correspondence_error(set, 0, 1, c.deformation, diag);
-      if (const char* dump = std::getenv("MM_DUMP")) {
-        FILE* f = std::fopen((std::string(dump) + "_" + name + "_" + std::to_string(&c - &copies[0]) + ".txt").c_str(), "w");
-        for (int i = 0; i < set.num_vertices(); ++i) {
-          const mm::Vec3 a = set.shapes[0][i], b = c.deformation.inverse(set.shapes[1][i]);
-          std::fprintf(f, "%g %g %g %g\n", a.x(), a.y(), a.z(), (a - b).norm() / diag);
-        }
-        std::fclose(f);
-      }
       // The halfway blend, in the original's frame.
       mm::TriMesh half{set.shapes[0], set.triangles};
       for (int i = 0; i < set.num_vertices(); ++i)
         half.positions[i] = 0.5 * (set.shapes[0][i] + c.deformation.inverse(set.shapes[1][i]));
       const double hausdorff = mm::surface_distance(half, mesh).hausdorff() / diag;
       const mm::InputRegistration& g = report.inputs[report.inputs[0].registration.reference ? 1 : 0].registration;
-      std::printf("| %s (%d v) | %s (%d v) | %.3f | %.3f | %.3f | %.3f (%.3f) | %.1f | orient %.0f° %.4f/%.4f resid %.4f->%.4f %s fold %.3f dist %.1f %.2fs\n", name.c_str(), mesh.num_vertices(),
-                  c.name.c_str(), c.mesh.num_vertices(), 100 * e.mean, 100 * e.p95, 100 * e.max, 100 * hausdorff,
-                  100 * report.inputs[0].hausdorff, seconds, g.orientation_deg, g.orientation_score, g.runner_up_score, g.residual_before, g.residual, g.registered ? "warped" : "kept", g.targets_folded, g.distortion_ratio, g.seconds);
+      std::printf(
+          "| %s (%d v) | %s (%d v) | %.3f | %.3f | %.3f | %.3f (%.3f) | %.1f | orient %.0f° %.4f/%.4f resid %.4f->%.4f "
+          "%s fold %.3f dist %.1f %.2fs\n",
+          name.c_str(), mesh.num_vertices(), c.name.c_str(), c.mesh.num_vertices(), 100 * e.mean, 100 * e.p95,
+          100 * e.max, 100 * hausdorff, 100 * report.inputs[0].hausdorff, seconds, g.orientation_deg,
+          g.orientation_score, g.runner_up_score, g.residual_before, g.residual, g.registered ? "warped" : "kept",
+          g.targets_folded, g.distortion_ratio, g.seconds);
       std::fflush(stdout);
     }
   }

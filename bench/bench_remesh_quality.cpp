@@ -5,12 +5,11 @@
 // Markdown tables: folded area, Hausdorff and RMS distance, mean normal deviation.
 //   bench_remesh_quality [MESH ...]
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/shapes/shapes.h"
@@ -24,15 +23,13 @@ struct Run {
 
 Run run(const std::vector<mm::TriMesh>& meshes, const std::vector<std::string>& names, bool baseline) {
   mm::CompatOptions options;
-  if (std::getenv("NOREG")) options.align = mm::AlignMode::World;
   if (baseline) {
-    options.angle_weight = 0.1;
-    options.repair_folds = false;
-    options.crease_angle_deg = 0;
+    options.sphere_map.angle_weight = 0.1;
+    options.method = mm::RemeshOptions{.crease_angle_deg = 0, .repair_folds = false};
   }
   Run r;
   mm::Stopwatch watch;
-  (void)mm::remesh_compatible(meshes, names, options, &r.report);
+  r.report = mm::make_compatible(meshes, names, options).report;
   r.seconds = watch.lap();
   return r;
 }

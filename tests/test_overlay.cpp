@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/simplify.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/topology.h"
@@ -172,9 +172,9 @@ TEST(Overlay, FiveObjectsShareOneExactConnectivity) {
   const std::vector<std::string> names = {"cube", "cylinder", "cone", "bowling_pin", "capsule"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 5);
   CompatOptions options;
+  options.method = OverlayOptions{};
   options.measure = false;
-  CompatReport report;
-  const CompatibleSet set = overlay_compatible(meshes, names, options, &report);
+  const auto [set, report] = make_compatible(meshes, names, options);
   ASSERT_EQ(set.num_objects(), 5);
   EXPECT_EQ(report.passes.size(), 1u);  // direct: all pairs at once
   for (int i = 0; i < 5; ++i) expect_reproduces(set.mesh(i), meshes[i], names[i]);

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/io/read_mesh.h"
@@ -60,15 +61,9 @@ TriMesh load_morph_input(const std::filesystem::path& path) {
 }
 
 std::vector<std::string> object_names(const std::vector<std::filesystem::path>& paths) {
-  std::vector<std::string> names;
-  std::map<std::string, int> seen;
-  for (const auto& p : paths) {
-    std::string name = p.stem().string();
-    if (name.empty()) name = "object";
-    const int n = ++seen[name];
-    names.push_back(n == 1 ? name : name + "-" + std::to_string(n));
-  }
-  return names;
+  std::vector<std::string> stems;
+  for (const auto& p : paths) stems.push_back(p.stem().string());
+  return unique_names(stems);
 }
 
 void refuse_overwriting_inputs(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {

@@ -10,9 +10,7 @@
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/blend/weights.h"
-#include "multimorph/compat/align.h"
-#include "multimorph/compat/compatible_remesh.h"
-#include "multimorph/compat/remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/stopwatch.h"
@@ -61,24 +59,26 @@ struct StudySet {
   CompatReport report;
 };
 
-// One shape and its remeshes on a few grids, each with its distance to the shape.
-std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mesh, const std::vector<Vec3>& map,
-                                     const std::vector<std::string>& grids, std::vector<std::string>& lines) {
+// The remesh study's make_compatible call: one shape on one grid, as `compat` remeshes it.
+CompatResult study_remesh(const TriMesh& mesh, const std::string& name, const std::string& grid) {
+  CompatOptions options;
+  options.method = RemeshOptions{.grid = parse_grid_spec(grid)};
+  return make_compatible({mesh}, {name}, options);
+}
+
+// One shape and its remeshes on a few grids (make_compatible on that one shape), each with its
+// distance to the shape.
+std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mesh, const std::vector<std::string>& grids,
+                                     std::vector<std::string>& lines) {
   std::vector<LabelledTile> row;
   row.push_back({mesh, {name, "original", std::to_string(mesh.num_faces()) + " faces"}});
-  const std::vector<Vec3> aligned = align_to_shape(mesh, map);
-  const MappedSurface surface{&mesh, &aligned};
-  const double diagonal = bounding_box(mesh).diagonal();
   for (const std::string& g : grids) {
-    const GridSpec spec = parse_grid_spec(g);
-    const SphereGrid grid = spec.kind == GridSpec::Kind::Adaptive ? adaptive_grid({surface}, spec) : make_grid(spec);
-    TriMesh remeshed = remesh(surface, grid);
-    const SurfaceDistance d = surface_distance(remeshed, mesh);
+    const CompatResult r = study_remesh(mesh, name, g);
+    const CompatInputReport& q = r.report.inputs[0];
     const std::string label = g.substr(0, g.find(','));  // "adaptive:0.003,max=..." -> "adaptive:0.003"
-    lines.push_back(name + " on " + label + ": " + std::to_string(remeshed.num_vertices()) + " vertices, Hausdorff " +
-                    percent(d.hausdorff() / diagonal) + ", RMS " + percent(d.rms() / diagonal));
-    row.push_back({std::move(remeshed),
-                   {label, std::to_string(grid.directions.size()) + " vertices", "Hausdorff " + percent(d.hausdorff() / diagonal)}});
+    lines.push_back(name + " on " + label + ": " + std::to_string(r.set.num_vertices()) + " vertices, Hausdorff " +
+                    percent(q.hausdorff) + ", RMS " + percent(q.rms));
+    row.push_back({r.set.mesh(0), {label, std::to_string(r.set.num_vertices()) + " vertices", "Hausdorff " + percent(q.hausdorff)}});
   }
   return row;
 }
@@ -114,7 +114,6 @@ void add_demo_command(CLI::App& app, int& result) {
                 "map s");
     int failures = 0, maps = 0;
     std::map<std::string, TriMesh> shapes;
-    std::map<std::string, std::vector<Vec3>> map_of;
     for (const std::string& name : shape_names()) {
       const fs::path file = shapes_dir / (name + ".obj");
       write_mesh(file, make_shape(name, {.resolution = opt->resolution}));
@@ -136,7 +135,6 @@ void add_demo_command(CLI::App& app, int& result) {
         map_text = buf;
         std::snprintf(buf, sizeof buf, "%.2f", s);
         seconds_text = buf;
-        map_of[name] = std::move(map.directions);
       }
       std::printf("   %-13s %8d %8d %6d  %-10s %11s %8s%s\n", name.c_str(), r.num_vertices, r.num_faces, r.genus,
                   r.morphable() ? "usable" : "genus 1", map_text.c_str(), seconds_text.c_str(),
@@ -156,9 +154,11 @@ void add_demo_command(CLI::App& app, int& result) {
       std::vector<TriMesh> inputs;
       for (const std::string& n : s.objects) inputs.push_back(shapes.at(n));
       CompatOptions options;
-      options.grid = opt->grid;
+      options.method = RemeshOptions{.grid = parse_grid_spec(opt->grid)};
       options.progress = bar.callback();
-      s.set = remesh_compatible(inputs, s.objects, options, &s.report);
+      CompatResult made = make_compatible(inputs, s.objects, options);
+      s.set = std::move(made.set);
+      s.report = std::move(made.report);
       const fs::path dir = compat_dir / s.name;
       fs::create_directories(dir);
       for (int i = 0; i < s.set.num_objects(); ++i) write_mesh(dir / (s.objects[i] + ".obj"), s.set.mesh(i));
@@ -243,7 +243,7 @@ void add_demo_command(CLI::App& app, int& result) {
     std::vector<std::vector<LabelledTile>> rows;
     const std::vector<std::string> grids = {"uv:20x20", "ico:4", opt->grid};
     for (const std::string& name : {std::string("bowling_pin"), std::string("hose")})
-      rows.push_back(remesh_row(name, shapes.at(name), map_of.at(name), grids, study_lines));
+      rows.push_back(remesh_row(name, shapes.at(name), grids, study_lines));
     SheetOptions study_options;
     const Image study = labelled_sheet(rows, study_options);
     write_png(root / "remesh_study.png", study);

@@ -15,7 +15,7 @@ void add_param_command(CLI::App& app, int& result) {
     std::string input, output, report;
     std::string method = "auto";
     bool no_area_balance = false;
-    double angle_weight = SphereMapOptions{}.angle_weight;
+    double angle_weight = kDefaultAngleWeight;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("param", "Spherical parametrization: write the map as a mesh on the unit sphere");

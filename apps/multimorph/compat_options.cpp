@@ -4,64 +4,18 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
+#include <iostream>
 #include <limits>
 #include <memory>
 
 #include "cli.h"
 #include "multimorph/core/errors.h"
-#include "multimorph/measure/distance.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/io/landmarks.h"
 #include "progress_bar.h"
 
 namespace mm::cli {
 namespace {
-
-// Landmarks file: {"name or file stem": [vertex index or [x, y, z], ...], ...}, or an array of
-// lists in input order. A point is replaced by the nearest vertex of the closest face.
-std::vector<std::vector<int>> read_landmarks(const std::filesystem::path& file, const std::vector<std::string>& names,
-                                             const std::vector<TriMesh>& meshes) {
-  std::ifstream in(file);
-  if (!in) throw IoError(file.string() + ": cannot open landmarks file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw IoError(file.string() + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  std::vector<std::vector<int>> out(names.size());
-  auto entry = [&](size_t i) -> const nlohmann::json& {
-    if (j.is_array()) {
-      if (i >= j.size()) throw IoError(file.string() + ": no landmark list for input " + std::to_string(i + 1));
-      return j[i];
-    }
-    if (!j.is_object() || !j.contains(names[i])) throw IoError(file.string() + ": no landmarks for '" + names[i] + "'");
-    return j[names[i]];
-  };
-  for (size_t i = 0; i < names.size(); ++i) {
-    const nlohmann::json& list = entry(i);
-    if (!list.is_array()) throw IoError(file.string() + ": landmarks of '" + names[i] + "' must be a list");
-    std::unique_ptr<ClosestPointQuery> query;
-    for (const auto& item : list) {
-      if (item.is_number_integer()) {
-        const int v = item.get<int>();
-        if (v < 0 || v >= meshes[i].num_vertices())
-          throw IoError(file.string() + ": '" + names[i] + "' has no vertex " + std::to_string(v));
-        out[i].push_back(v);
-      } else if (item.is_array() && item.size() == 3 && item[0].is_number() && item[1].is_number() && item[2].is_number()) {
-        if (!query) query = std::make_unique<ClosestPointQuery>(meshes[i]);
-        const Vec3 p(item[0].get<double>(), item[1].get<double>(), item[2].get<double>());
-        const auto hit = query->closest(p);
-        int best = meshes[i].triangles[hit.face][0];
-        for (int v : meshes[i].triangles[hit.face])
-          if ((meshes[i].positions[v] - p).norm() < (meshes[i].positions[best] - p).norm()) best = v;
-        out[i].push_back(best);
-      } else {
-        throw IoError(file.string() + ": a landmark must be a vertex index or [x, y, z]");
-      }
-    }
-  }
-  return out;
-}
 
 std::string fmt_percent(double fraction) {
   char text[32];
@@ -72,7 +26,7 @@ std::string fmt_percent(double fraction) {
 }  // namespace
 
 std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
-  return {
+  std::vector<CLI::Option*> all = {
       cmd.add_option("-m,--method", a.method,
                      "remesh: every input resampled on a common sphere grid (compact, approximate); overlay: the "
                      "supermesh of all maps (exact, sharp edges kept, larger)")
@@ -101,36 +55,70 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
                      "world (shapes as they stand, about their centroids), principal (principal frames) or none")
           ->check(CLI::IsMember({"auto", "world", "principal", "none"}))
           ->capture_default_str(),
+      cmd.add_option("--register", a.frame,
+                     "Output frames: none (each input's own coordinates), rigid (every output turned and moved onto the "
+                     "first through the correspondence) or similarity (and scaled)")
+          ->check(CLI::IsMember({"none", "rigid", "similarity"}))
+          ->capture_default_str(),
       cmd.add_option("--landmarks", a.landmarks, "JSON file of corresponding landmarks per input"),
       cmd.add_flag("--normalize", a.normalize, "Centre each output and scale it to bounding-box diagonal 1"),
       cmd.add_flag("--no-measure", a.no_measure, "Skip the quality report's distances (faster)"),
   };
+  auto named = [&](const char* name) { return cmd.get_option(name); };
+  a.remesh_only = {named("--grid"), named("--crease-angle"), named("--no-fold-repair")};
+  a.overlay_only = {named("--schedule"), named("--simplify")};
+  return all;
 }
 
-CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::path>& paths) {
-  // Options that cannot apply are refused before any file is read.
-  if (a.simplify > 0 && a.method != "overlay") throw InvalidInput("--simplify applies to --method overlay");
-  CompatRun run;
-  run.names = object_names(paths);
-  for (const auto& p : paths) run.inputs.push_back(load_morph_input(p));
+CompatOptions compat_options(const CompatArgs& a, const std::vector<std::string>& names) {
+  const bool overlay = a.method == "overlay";
+  for (CLI::Option* o : overlay ? a.remesh_only : a.overlay_only)
+    if (o->count() > 0)
+      throw InvalidInput(o->get_name() + " applies to --method " + (overlay ? "remesh" : "overlay"));
   CompatOptions options;
-  options.grid = a.grid;
+  if (overlay) {
+    OverlayOptions b;
+    b.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
+    if (a.simplify > 0) b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
+    options.method = b;
+  } else {
+    options.method = RemeshOptions{.grid = parse_grid_spec(a.grid),
+                                   .crease_angle_deg = a.crease_angle,
+                                   .repair_folds = !a.no_fold_repair};
+  }
   options.align = a.align == "none"        ? AlignMode::None
                   : a.align == "principal" ? AlignMode::Principal
                   : a.align == "world"     ? AlignMode::World
                                            : AlignMode::Auto;
-  if (a.angle_weight > 0) options.angle_weight = a.angle_weight;
-  options.repair_folds = !a.no_fold_repair;
-  options.crease_angle_deg = a.crease_angle;
+  options.frame = a.frame == "rigid" ? OutputFrame::Rigid : a.frame == "similarity" ? OutputFrame::Similarity : OutputFrame::Own;
+  if (a.angle_weight > 0) options.sphere_map.angle_weight = a.angle_weight;
   options.normalize = a.normalize;
-  options.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
-  if (a.simplify > 0) options.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
   options.measure = !a.no_measure;
-  if (!a.landmarks.empty()) options.landmarks = read_landmarks(a.landmarks, run.names, run.inputs);
-  ProgressBar bar;
-  options.progress = bar.callback();
-  run.set = a.method == "overlay" ? overlay_compatible(run.inputs, run.names, options, &run.report)
-                                  : remesh_compatible(run.inputs, run.names, options, &run.report);
+  if (!a.landmarks.empty()) options.landmarks = read_landmarks(a.landmarks, names);
+  return options;
+}
+
+CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::path>& paths) {
+  CompatRun run;
+  run.names = object_names(paths);
+  // Options that cannot apply are refused before any file is read.
+  CompatOptions options = compat_options(a, run.names);
+  for (const auto& p : paths) {
+    run.inputs.push_back(load_mesh(p));
+    require_morphable(run.inputs.back(), p.string());  // the message names the file
+  }
+  CompatResult made = [&] {
+    ProgressBar bar;  // cleared before the notes below
+    options.progress = bar.callback();
+    return make_compatible(run.inputs, run.names, options);
+  }();
+  for (size_t i = 0; i < paths.size(); ++i)
+    if (made.report.inputs[i].reoriented) std::cerr << paths[i].string() << ": faces re-oriented to point outward\n";
+  for (const std::string& w : made.report.frame_warnings)
+    std::cerr << "multimorph: note: " << w << "; blends between them pass through collapsed shapes "
+              << "(--register rigid writes every output in the first one's frame)\n";
+  run.set = std::move(made.set);
+  run.report = std::move(made.report);
   return run;
 }
 

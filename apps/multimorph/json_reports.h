@@ -2,7 +2,7 @@
 // JSON forms of the library's reports (report.json, --report files).
 #include <nlohmann/json.hpp>
 
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/param/sphere_map.h"
 
 namespace mm::cli {

@@ -53,12 +53,9 @@ CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet) {
   } catch (const InvalidInput& e) {
     throw TopologyError(e.what());  // not the caller's syntax: the meshes do not suit blending
   }
-  std::map<std::string, int> used;
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    std::string name = fs::path(inputs[i]).stem().string();
-    if (const int k = ++used[name]; k > 1) name += "_" + std::to_string(k);
-    set.names[i] = name;
-  }
+  std::vector<std::string> stems;
+  for (const std::string& file : inputs) stems.push_back(fs::path(file).stem().string());
+  set.names = unique_names(stems);
   return set;
 }
 

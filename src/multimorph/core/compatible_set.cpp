@@ -1,5 +1,8 @@
 #include "multimorph/core/compatible_set.h"
 
+#include <map>
+#include <set>
+
 #include "multimorph/core/errors.h"
 
 namespace mm {
@@ -10,6 +13,25 @@ int CompatibleSet::index_of(const std::string& name) const {
   std::string known;
   for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
   throw InvalidInput("no object named '" + name + "' in the set (objects: " + known + ")");
+}
+
+std::vector<std::string> unique_names(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  std::set<std::string> taken(names.begin(), names.end());
+  std::map<std::string, int> seen;
+  for (std::string name : names) {
+    if (name.empty()) name = "object";
+    if (seen[name]++ == 0) {
+      out.push_back(name);
+      continue;
+    }
+    std::string unique;
+    do unique = name + "-" + std::to_string(seen[name]++);
+    while (taken.count(unique));
+    taken.insert(unique);
+    out.push_back(unique);
+  }
+  return out;
 }
 
 CompatibleSet make_compatible_set(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names) {

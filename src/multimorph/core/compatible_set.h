@@ -21,6 +21,10 @@ struct CompatibleSet {
   [[nodiscard]] int index_of(const std::string& name) const;
 };
 
+//! `names` with repeats made unique: the second "cube" becomes "cube-2", the third "cube-3" (skipping
+//! a name already given); an empty name becomes "object". The one rule every command names objects by.
+[[nodiscard]] std::vector<std::string> unique_names(const std::vector<std::string>& names);
+
 //! \throw InvalidInput when the meshes are not compatible: names the first mismatching one and
 //! why (vertex count, face list). `names` labels the meshes in messages and in the result.
 [[nodiscard]] CompatibleSet make_compatible_set(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names);

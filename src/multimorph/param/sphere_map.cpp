@@ -85,12 +85,12 @@ const char* method_name(SphereMapMethod m) {
 }
 
 detail::StretchOptions stretch_options(const SphereMapOptions& o) {
-  if (!(o.angle_weight > 0) || !std::isfinite(o.angle_weight))
-    throw InvalidInput("sphere map: angle_weight must be positive and finite");
+  const double alpha = o.angle_weight.value_or(kDefaultAngleWeight);
+  if (!(alpha > 0) || !std::isfinite(alpha)) throw InvalidInput("sphere map: angle_weight must be positive and finite");
   if (o.max_iterations < 0) throw InvalidInput("sphere map: max_iterations must be >= 0");
   const auto kind = o.energy == StretchEnergy::AreaAndAngle ? detail::StretchKind::AreaAndAngle
                                                             : detail::StretchKind::SymmetricDirichlet;
-  detail::StretchOptions so{kind, o.angle_weight, o.max_iterations, o.tolerance, o.progress};
+  detail::StretchOptions so{kind, alpha, o.max_iterations, o.tolerance, o.progress};
   if (!o.targets.empty()) {
     so.targets = &o.targets.directions;
     so.target_weights = &o.targets.weights;

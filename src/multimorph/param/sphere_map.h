@@ -6,6 +6,7 @@
 //! det[u_a, u_b, u_c] > 0 (decided exactly) and the signed spherical areas sum to 4π. Every map
 //! returned here passes that check; it is made after every computation.
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,14 +62,17 @@ struct MapTargets {
   [[nodiscard]] bool empty() const { return directions.empty(); }
 };
 
+inline constexpr double kDefaultAngleWeight = 0.1;
+
 struct SphereMapOptions {
   SphereMapMethod method = SphereMapMethod::Auto;
   //! Reduce area distortion: with Auto, choose Progressive; with Conformal or Tutte, follow with
   //! flip-free optimization of `energy` from that map.
   bool area_balance = true;
   StretchEnergy energy = StretchEnergy::AreaAndAngle;
-  //! α above: the weight of the angle term. Smaller gives more equal areas and more shear.
-  double angle_weight = 0.1;
+  //! α above: the weight of the angle term. Smaller gives more equal areas and more shear. Unset:
+  //! kDefaultAngleWeight (make_compatible chooses per grid: default_angle_weight).
+  std::optional<double> angle_weight;
   //! Optimization iterations (a global preconditioned step plus a local sweep) at full resolution.
   int max_iterations = 40;
   //! Iterations stop when one lowers the energy by less than this fraction of its excess over the

@@ -1,4 +1,4 @@
-#include "multimorph/compat/compatible_remesh.h"
+#include "multimorph/compat/make_compatible.h"
 
 #include <gtest/gtest.h>
 
@@ -15,21 +15,28 @@
 namespace mm {
 namespace {
 
+// Method A on `grid`, everything else default.
+CompatOptions remesh_on(const std::string& grid) {
+  CompatOptions o;
+  o.method = RemeshOptions{.grid = parse_grid_spec(grid)};
+  return o;
+}
+RemeshOptions& remesh_of(CompatOptions& o) { return std::get<RemeshOptions>(o.method); }
+
 // A rotated copy gets the same correspondence: exactly, from the maps; with creases followed, all
 // but the vertices where a crease's choice between two grid corners is a tie within rounding.
-TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
+TEST(MakeCompatible, RotatedCopyCorrespondsVertexForVertex) {
   const TriMesh pin = make_shape("bowling_pin", {.resolution = 16});
   const Eigen::Matrix3d r = Eigen::AngleAxisd(1.3, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   TriMesh turned = pin;
   for (Vec3& p : turned.positions) p = r * p + Vec3(3, 0, -1);
   const double diag = bounding_box(pin).diagonal();
   for (const double crease : {0.0, 30.0}) {
-    CompatOptions options;
-    options.grid = "ico:4";
+    CompatOptions options = remesh_on("ico:4");
     options.measure = false;
     options.align = AlignMode::Principal;  // arbitrary orientations: the principal frame
-    options.crease_angle_deg = crease;
-    const CompatibleSet set = remesh_compatible({pin, turned}, {"pin", "turned"}, options);
+    remesh_of(options).crease_angle_deg = crease;
+    const CompatibleSet set = make_compatible({pin, turned}, {"pin", "turned"}, options).set;
     ASSERT_EQ(set.num_objects(), 2);
     int differ = 0;
     for (int v = 0; v < set.num_vertices(); ++v)
@@ -43,13 +50,12 @@ TEST(CompatibleRemesh, RotatedCopyCorrespondsVertexForVertex) {
 
 // The default alignment takes shapes as they stand: an upright mushroom and an upright wine glass
 // correspond top to top, foot to foot (the cup's inner wall takes part of the upper map: not 1).
-TEST(CompatibleRemesh, DefaultAlignmentKeepsUprightShapesUpright) {
+TEST(MakeCompatible, DefaultAlignmentKeepsUprightShapesUpright) {
   const std::vector<std::string> names = {"mushroom", "wine_glass"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 16);
-  CompatOptions options;
-  options.grid = "ico:4";
+  CompatOptions options = remesh_on("ico:4");
   options.measure = false;
-  const CompatibleSet set = remesh_compatible(meshes, names, options);
+  const CompatibleSet set = make_compatible(meshes, names, options).set;
   // Pearson correlation of the corresponding vertices' heights (the shapes are y-up).
   auto heights = [&](int i) {
     Eigen::VectorXd h(set.num_vertices());
@@ -60,11 +66,10 @@ TEST(CompatibleRemesh, DefaultAlignmentKeepsUprightShapesUpright) {
   EXPECT_GT(a.dot(b) / (a.norm() * b.norm()), 0.6);  // principal frames: about 0 (the cap is wider than tall)
 }
 
-TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
+TEST(MakeCompatible, EveryOutputIsAValidMeshOfOneConnectivity) {
   const std::vector<std::string> names = {"cube", "hose", "mushroom"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
-  CompatReport report;
-  const CompatibleSet set = remesh_compatible(meshes, names, {}, &report);
+  const auto [set, report] = make_compatible(meshes, names);
   ASSERT_EQ(report.inputs.size(), 3u);
   for (int i = 0; i < set.num_objects(); ++i) {
     const MeshReport r = analyze(set.mesh(i));
@@ -76,13 +81,10 @@ TEST(CompatibleRemesh, EveryOutputIsAValidMeshOfOneConnectivity) {
 
 // Smooth, near-isotropic maps (sphere, capsule) give remeshes with no folded faces; the report's
 // fold figures are consistent (a fraction, zero exactly when no face folds).
-TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
+TEST(MakeCompatible, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
   const std::vector<std::string> names = {"sphere", "capsule", "hose"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
-  CompatOptions options;
-  options.grid = "ico:4";
-  CompatReport report;
-  (void)remesh_compatible(meshes, names, options, &report);
+  const CompatReport report = make_compatible(meshes, names, remesh_on("ico:4")).report;
   EXPECT_EQ(report.inputs[0].folded_faces, 0);
   EXPECT_EQ(report.inputs[1].folded_faces, 0);
   for (const auto& r : report.inputs) {
@@ -96,15 +98,14 @@ TEST(CompatibleRemesh, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
 // The thesis's equal-area maps (α = 0.1) with plain sampling fold 1-2 % of a thin tube's and a wine
 // glass's remesh (their stems). The defaults (angle weight 10 on the adaptive grid, fold repair)
 // leave almost none. Each input's faces are its own: the same connectivity, no face degenerate.
-TEST(CompatibleRemesh, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
+TEST(MakeCompatible, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
   const std::vector<std::string> names = {"hose", "wine_glass"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
   CompatOptions old;
-  old.angle_weight = 0.1;
-  old.repair_folds = false;
-  CompatReport before, after;
-  (void)remesh_compatible(meshes, names, old, &before);
-  const CompatibleSet set = remesh_compatible(meshes, names, {}, &after);
+  old.sphere_map.angle_weight = 0.1;
+  remesh_of(old).repair_folds = false;
+  const CompatReport before = make_compatible(meshes, names, old).report;
+  const auto [set, after] = make_compatible(meshes, names);
   EXPECT_EQ(before.angle_weight, 0.1);
   EXPECT_EQ(after.angle_weight, 10.0);
   for (size_t i = 0; i < names.size(); ++i) {
@@ -123,15 +124,13 @@ TEST(CompatibleRemesh, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
 
 // A common grid knows no input's edges; with the creases followed, a cube's and a prism's remeshes
 // on a uniform grid are the shapes themselves, and without, their edges are bevelled.
-TEST(CompatibleRemesh, CreasesMakeBoxShapesExactOnAUniformGrid) {
+TEST(MakeCompatible, CreasesMakeBoxShapesExactOnAUniformGrid) {
   const std::vector<std::string> names = {"cube", "prism", "capsule"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 12);
-  CompatOptions options;
-  options.grid = "ico:4";
-  CompatReport with, without;
-  (void)remesh_compatible(meshes, names, options, &with);
-  options.crease_angle_deg = 0;
-  (void)remesh_compatible(meshes, names, options, &without);
+  CompatOptions options = remesh_on("ico:4");
+  const CompatReport with = make_compatible(meshes, names, options).report;
+  remesh_of(options).crease_angle_deg = 0;
+  const CompatReport without = make_compatible(meshes, names, options).report;
   for (int i = 0; i < 2; ++i) {
     EXPECT_LT(with.inputs[i].hausdorff, 1e-9) << names[i];
     EXPECT_GT(without.inputs[i].hausdorff, 1e-3) << names[i];
@@ -140,59 +139,60 @@ TEST(CompatibleRemesh, CreasesMakeBoxShapesExactOnAUniformGrid) {
   }
   EXPECT_EQ(with.inputs[2].creases.sharp_edges, 0);  // the capsule is smooth
   EXPECT_EQ(with.inputs[2].hausdorff, without.inputs[2].hausdorff);
-  options.crease_angle_deg = 180;
-  EXPECT_THROW((void)remesh_compatible(meshes, names, options), InvalidInput);
+  remesh_of(options).crease_angle_deg = 180;
+  EXPECT_THROW((void)make_compatible(meshes, names, options), InvalidInput);
 }
 
-TEST(CompatibleRemesh, AngleWeightFollowsTheGridUnlessGiven) {
-  EXPECT_EQ(default_angle_weight(parse_grid_spec("ico:5"), false), 0.1);
-  EXPECT_EQ(default_angle_weight(parse_grid_spec("uv:40x20"), false), 0.1);
-  EXPECT_EQ(default_angle_weight(parse_grid_spec("adaptive:0.01"), false), 10.0);
-  EXPECT_EQ(default_angle_weight(parse_grid_spec("ico:5"), true), 10.0);
+TEST(MakeCompatible, AngleWeightFollowsTheGridUnlessGiven) {
+  EXPECT_EQ(default_angle_weight(remesh_on("ico:5").method), 0.1);
+  EXPECT_EQ(default_angle_weight(remesh_on("uv:40x20").method), 0.1);
+  EXPECT_EQ(default_angle_weight(remesh_on("adaptive:0.01").method), 10.0);
+  EXPECT_EQ(default_angle_weight(OverlayOptions{}), 10.0);
   const std::vector<std::string> names = {"cube", "capsule"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 8);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     CompatOptions options;
-    options.angle_weight = bad;
-    EXPECT_THROW((void)remesh_compatible(meshes, names, options), InvalidInput) << bad;
+    options.sphere_map.angle_weight = bad;
+    EXPECT_THROW((void)make_compatible(meshes, names, options), InvalidInput) << bad;
   }
 }
 
 // The inputs are mapped and remeshed in parallel: the result must not depend on scheduling.
-TEST(CompatibleRemesh, ParallelInputsGiveTheSameResultEveryRun) {
+TEST(MakeCompatible, ParallelInputsGiveTheSameResultEveryRun) {
   const std::vector<std::string> names = {"cube", "cone", "mushroom", "capsule"};
   const std::vector<TriMesh> meshes = test::built_in_shapes(names, 10);
-  CompatOptions options;
-  options.grid = "ico:3";
+  CompatOptions options = remesh_on("ico:3");
   options.measure = false;
-  const CompatibleSet first = remesh_compatible(meshes, names, options);
-  const CompatibleSet second = remesh_compatible(meshes, names, options);
+  const CompatibleSet first = make_compatible(meshes, names, options).set;
+  const CompatibleSet second = make_compatible(meshes, names, options).set;
   EXPECT_EQ(first.triangles, second.triangles);
   EXPECT_EQ(first.shapes, second.shapes);
 }
 
-TEST(CompatibleRemesh, LandmarksAreMatched) {
+TEST(MakeCompatible, LandmarksAreMatched) {
   const TriMesh a = make_shape("capsule", {.resolution = 12});
   const TriMesh b = make_shape("cylinder", {.resolution = 12});
-  CompatOptions options;
-  options.grid = "ico:3";
+  CompatOptions options = remesh_on("ico:3");
   options.measure = false;
   options.landmarks = {{0, 5, 17}, {3, 40, 100}};
-  CompatReport report;
-  (void)remesh_compatible({a, b}, {"a", "b"}, options, &report);
+  const CompatReport report = make_compatible({a, b}, {"a", "b"}, options).report;
   EXPECT_LT(report.inputs[1].landmark_error_deg, 1e-6);
 }
 
-TEST(CompatibleRemesh, BadInputs) {
+TEST(MakeCompatible, BadInputs) {
   const TriMesh cube = make_shape("cube", {.resolution = 4});
-  EXPECT_THROW((void)remesh_compatible({cube}, {"cube"}), InvalidInput);
-  EXPECT_THROW((void)remesh_compatible({cube, make_shape("torus", {.resolution = 8})}, {"cube", "torus"}), TopologyError);
+  EXPECT_THROW((void)make_compatible({}, {}), InvalidInput);
+  EXPECT_THROW((void)make_compatible({cube, cube}, {"a"}), InvalidInput);
+  EXPECT_THROW((void)make_compatible({cube, make_shape("torus", {.resolution = 8})}, {"cube", "torus"}), TopologyError);
   CompatOptions bad_grid;
-  bad_grid.grid = "ico";
-  EXPECT_THROW((void)remesh_compatible({cube, cube}, {"a", "b"}, bad_grid), InvalidInput);
+  bad_grid.method = RemeshOptions{.grid = GridSpec{.kind = GridSpec::Kind::Octa, .size = 3, .name = "octa:3"}};
+  EXPECT_THROW((void)make_compatible({cube, cube}, {"a", "b"}, bad_grid), InvalidInput);
   CompatOptions bad_landmarks;
   bad_landmarks.landmarks = {{0, 1}, {0}};
-  EXPECT_THROW((void)remesh_compatible({cube, cube}, {"a", "b"}, bad_landmarks), InvalidInput);
+  EXPECT_THROW((void)make_compatible({cube, cube}, {"a", "b"}, bad_landmarks), InvalidInput);
+  CompatOptions with_progress;
+  with_progress.sphere_map.progress = [](std::string_view, double) {};  // progress goes to CompatOptions::progress
+  EXPECT_THROW((void)make_compatible({cube, cube}, {"a", "b"}, with_progress), InvalidInput);
 }
 
 }  // namespace

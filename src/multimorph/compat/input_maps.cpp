@@ -1,0 +1,65 @@
+// Stage 1 of make_compatible: the inputs' maps, brought into correspondence (detail/methods.h).
+#include <tbb/parallel_for.h>
+
+#include <numbers>
+
+#include "multimorph/compat/align.h"
+#include "multimorph/compat/detail/methods.h"
+#include "multimorph/core/stopwatch.h"
+
+namespace mm::detail {
+
+std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
+                                          const std::vector<std::vector<int>>& landmarks, const CompatOptions& options,
+                                          double angle_weight, CompatReport& report) {
+  Stopwatch total;
+  const size_t n = meshes.size();
+  std::vector<std::vector<Vec3>> maps(n);
+  SphereMapOptions map_options = options.sphere_map;
+  map_options.angle_weight = angle_weight;
+  // The inputs are independent here, so they run in parallel (TBB shares the cores with the maps'
+  // own parallel loops).
+  SerializedProgress progress(options.progress);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    CompatInputReport& r = report.inputs[i];
+    Stopwatch watch;
+    SphereMapOptions o = map_options;
+    o.progress = progress.prefixed("sphere map " + r.name + ": ");
+    SphereMap map = sphere_map(meshes[i], o);
+    r.sphere_map = map.report;
+    r.stage_seconds.push_back({"sphere map", watch.lap()});
+    maps[i] = options.align == AlignMode::None
+                  ? std::move(map.directions)
+                  : align_to_shape(meshes[i], map.directions,
+                                   options.align == AlignMode::Principal ? AlignFrame::Principal : AlignFrame::World);
+    r.stage_seconds.push_back({"align", watch.lap()});
+  });
+  if (options.align == AlignMode::Auto && n > 1) {
+    Stopwatch watch;
+    std::vector<SphereMapReport> reports;
+    for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
+    const std::vector<InputRegistration> reg =
+        register_maps(meshes, maps, reports, {.sphere_map = map_options}, options.progress);
+    for (size_t i = 0; i < n; ++i) {
+      report.inputs[i].registration = reg[i];
+      report.inputs[i].sphere_map = reports[i];
+      report.inputs[i].stage_seconds.push_back({"registration", reg[i].seconds});
+    }
+    report.stage_seconds.push_back({"registration", watch.lap()});
+  }
+  if (!landmarks.empty()) {
+    std::vector<Vec3> targets;
+    for (int v : landmarks[0]) targets.push_back(maps[0][v]);
+    for (size_t i = 1; i < n; ++i) {
+      Stopwatch watch;
+      LandmarkFit fit = fit_landmarks(meshes[i].triangles, maps[i], landmarks[i], targets);
+      maps[i] = std::move(fit.directions);
+      report.inputs[i].landmark_error_deg = fit.max_error * 180.0 / std::numbers::pi;
+      report.inputs[i].stage_seconds.push_back({"landmarks", watch.lap()});
+    }
+  }
+  report.stage_seconds.push_back({"sphere maps", total.lap()});
+  return maps;
+}
+
+}  // namespace mm::detail

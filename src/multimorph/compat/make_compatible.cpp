@@ -1,0 +1,193 @@
+// make_compatible: the policy of the compat stage (checked options, oriented and named inputs,
+// landmark points made vertices, the output frame), around its stages (detail/methods.h).
+#include "multimorph/compat/make_compatible.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "multimorph/compat/detail/methods.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/measure/distance.h"
+
+namespace mm {
+namespace {
+
+void check_grid(const GridSpec& g) {
+  const bool ok = g.kind == GridSpec::Kind::UV    ? g.meridians >= 3 && g.parallels >= 1
+                  : g.kind == GridSpec::Kind::Ico ? g.level >= 0 && g.level <= 10
+                  : g.kind == GridSpec::Kind::Octa
+                      ? g.size >= 2 && g.size % 2 == 0
+                      : g.epsilon > 0 && std::isfinite(g.epsilon) && g.max_vertices >= 12 && g.start_level >= 0 &&
+                            g.start_level <= 8;
+  if (!ok) throw InvalidInput("grid '" + g.name + "': its sizes are out of range (parse_grid_spec makes valid grids)");
+}
+
+void check_options(const CompatOptions& o) {
+  if (const auto* a = std::get_if<RemeshOptions>(&o.method)) {
+    check_grid(a->grid);
+    if (!(a->crease_angle_deg >= 0 && a->crease_angle_deg < 180))
+      throw InvalidInput("the crease angle must be in [0, 180) degrees, not " + std::to_string(a->crease_angle_deg));
+  } else {
+    const auto& b = std::get<OverlayOptions>(o.method);
+    if (b.simplify.target_vertices < 0 || !(b.simplify.max_error >= 0))
+      throw InvalidInput("simplify: the vertex target and the error bound must not be negative");
+  }
+  if (o.sphere_map.angle_weight && (!(*o.sphere_map.angle_weight > 0) || !std::isfinite(*o.sphere_map.angle_weight)))
+    throw InvalidInput("the maps' angle weight must be a positive number, not " +
+                       std::to_string(*o.sphere_map.angle_weight));
+  if (o.sphere_map.progress) throw InvalidInput("make_compatible reports progress through CompatOptions::progress");
+  if (!o.sphere_map.targets.empty()) throw InvalidInput("make_compatible sets the maps' targets itself (registration)");
+}
+
+// The vertex a landmark names: an index, or the closest surface point to a point, made a vertex
+// when it is not one already (the face there split in three, or the edge there and its two faces
+// split in two). Returns the index; `added` counts new vertices.
+int landmark_vertex(TriMesh& mesh, const Landmark& l, const std::string& name, int& added) {
+  if (const int* v = std::get_if<int>(&l)) {
+    if (*v < 0 || *v >= mesh.num_vertices())
+      throw InvalidInput("landmarks: " + name + " has no vertex " + std::to_string(*v) + " (it has " +
+                         std::to_string(mesh.num_vertices()) + ")");
+    return *v;
+  }
+  const Vec3 p = std::get<Vec3>(l);
+  if (!p.allFinite()) throw InvalidInput("landmarks: a point of " + name + " is not finite");
+  const ClosestPointQuery query(mesh);
+  const auto hit = query.closest(p);
+  const Tri t = mesh.triangles[hit.face];
+  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+  const Vec3 n = (b - a).cross(c - a);
+  const Vec3 bary = Vec3(n.dot((c - b).cross(hit.point - b)), n.dot((a - c).cross(hit.point - c)),
+                         n.dot((b - a).cross(hit.point - a))) /
+                    n.squaredNorm();
+  const double tiny = 1e-9;
+  for (int k = 0; k < 3; ++k)
+    if (bary[k] > 1 - tiny) return t[k];  // at a corner
+  const int v = mesh.num_vertices();
+  mesh.positions.push_back(hit.point);
+  ++added;
+  for (int k = 0; k < 3; ++k)
+    if (bary[k] < tiny) {  // on the edge opposite corner k: split it and the face across it
+      const int e0 = t[(k + 1) % 3], e1 = t[(k + 2) % 3];
+      const size_t faces = mesh.triangles.size();
+      for (size_t f = 0; f < faces; ++f)
+        for (int s = 0; s < 3; ++s)
+          if (mesh.triangles[f][s] == e1 && mesh.triangles[f][(s + 1) % 3] == e0) {  // the face across the edge
+            const int o = mesh.triangles[f][(s + 2) % 3];
+            mesh.triangles[f] = {e1, v, o};
+            mesh.triangles.push_back({v, e0, o});
+            break;
+          }
+      mesh.triangles[hit.face] = {t[k], e0, v};
+      mesh.triangles.push_back({t[k], v, e1});
+      return v;
+    }
+  mesh.triangles[hit.face] = {t[0], t[1], v};
+  mesh.triangles.push_back({t[1], t[2], v});
+  mesh.triangles.push_back({t[2], t[0], v});
+  return v;
+}
+
+// Every input's landmarks as vertex indices; points become vertices of the inputs.
+std::vector<std::vector<int>> landmark_vertices(std::vector<TriMesh>& meshes, const std::vector<std::string>& names,
+                                                const std::vector<std::vector<Landmark>>& landmarks,
+                                                CompatReport& report) {
+  if (landmarks.empty()) return {};
+  if (landmarks.size() != meshes.size())
+    throw InvalidInput("landmarks: " + std::to_string(landmarks.size()) + " lists for " +
+                       std::to_string(meshes.size()) + " inputs; one list per input is needed");
+  std::vector<std::vector<int>> out(meshes.size());
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    if (landmarks[i].size() != landmarks[0].size() || landmarks[i].empty())
+      throw InvalidInput("landmarks: " + names[i] + " has " + std::to_string(landmarks[i].size()) + " landmarks, " +
+                         names[0] + " has " + std::to_string(landmarks[0].size()));
+    for (const Landmark& l : landmarks[i])
+      out[i].push_back(landmark_vertex(meshes[i], l, names[i], report.inputs[i].landmark_vertices));
+    for (size_t a = 0; a < out[i].size(); ++a)
+      for (size_t b = a + 1; b < out[i].size(); ++b)
+        if (out[i][a] == out[i][b])
+          throw InvalidInput("landmarks: " + names[i] + " has landmarks " + std::to_string(a + 1) + " and " +
+                             std::to_string(b + 1) + " at one point (vertex " + std::to_string(out[i][a]) + ")");
+  }
+  return out;
+}
+
+void normalize_in_place(std::vector<Vec3>& positions) {
+  const BoundingBox box = bounding_box(TriMesh{positions, {}});
+  const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
+  for (Vec3& p : positions) p = (p - box.center()) * scale;
+}
+
+// Each output's similarity onto the first through the correspondence (uniform vertex weights),
+// warnings where it is large, applied as `frame` says.
+void fit_frames(CompatibleSet& set, OutputFrame frame, CompatReport& report) {
+  const std::vector<double> weights(set.num_vertices(), 1.0);
+  for (int k = 1; k < set.num_objects(); ++k) {
+    CompatInputReport& r = report.inputs[k];
+    r.to_first = fit_similarity(set.shapes[k], set.shapes[0], weights, frame != OutputFrame::Rigid);
+    const Similarity scaled =
+        frame == OutputFrame::Rigid ? fit_similarity(set.shapes[k], set.shapes[0], weights) : r.to_first;
+    const double ratio = std::max(scaled.scale, 1.0 / scaled.scale);
+    if (frame == OutputFrame::Own && (r.to_first.angle_deg() > 45 || ratio > 3)) {
+      char text[256];
+      std::snprintf(text, sizeof text, "%s: its correspondence turns it %.0f° and scales it %.2fx onto %s",
+                    r.name.c_str(), r.to_first.angle_deg(), scaled.scale, report.inputs[0].name.c_str());
+      report.frame_warnings.push_back(text);
+    }
+    if (frame != OutputFrame::Own)
+      for (Vec3& p : set.shapes[k]) p = r.to_first(p);
+  }
+}
+
+}  // namespace
+
+double default_angle_weight(const CompatMethod& method) {
+  const auto* remesh = std::get_if<RemeshOptions>(&method);
+  return !remesh || remesh->grid.kind == GridSpec::Kind::Adaptive ? 10.0 : kDefaultAngleWeight;
+}
+
+CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vector<std::string>& given_names,
+                             const CompatOptions& options) {
+  check_options(options);
+  if (inputs.empty()) throw InvalidInput("make_compatible: no meshes");
+  if (given_names.size() != inputs.size())
+    throw InvalidInput("make_compatible: " + std::to_string(given_names.size()) + " names for " +
+                       std::to_string(inputs.size()) + " meshes");
+  CompatResult result;
+  CompatReport& report = result.report;
+  const std::vector<std::string> names = unique_names(given_names);
+  const size_t n = inputs.size();
+  report.inputs.resize(n);
+  std::vector<TriMesh> meshes = inputs;
+  for (size_t i = 0; i < n; ++i) {
+    CompatInputReport& r = report.inputs[i];
+    r.name = names[i];
+    // An inward-facing input would get a mirror-image map, which no rotation undoes.
+    const MeshReport check = analyze(meshes[i]);
+    if (check.morphable() && (!check.consistently_oriented || check.volume < 0)) {
+      orient_outward(meshes[i]);
+      r.reoriented = true;
+    }
+    require_morphable(meshes[i], names[i]);
+  }
+  const std::vector<std::vector<int>> landmarks = landmark_vertices(meshes, names, options.landmarks, report);
+  for (size_t i = 0; i < n; ++i) {
+    report.inputs[i].input_vertices = meshes[i].num_vertices();
+    report.inputs[i].input_faces = meshes[i].num_faces();
+  }
+  report.angle_weight = options.sphere_map.angle_weight.value_or(default_angle_weight(options.method));
+
+  const std::vector<std::vector<Vec3>> maps =
+      detail::input_maps(meshes, landmarks, options, report.angle_weight, report);
+  if (const auto* remesh = std::get_if<RemeshOptions>(&options.method))
+    result.set = detail::remesh_method(meshes, maps, *remesh, options, report);
+  else
+    result.set = detail::overlay_method(meshes, maps, std::get<OverlayOptions>(options.method), options, report);
+  result.set.names = names;
+  fit_frames(result.set, options.frame, report);
+  if (options.normalize)
+    for (std::vector<Vec3>& shape : result.set.shapes) normalize_in_place(shape);
+  return result;
+}
+
+}  // namespace mm

@@ -1,0 +1,80 @@
+// Method A of make_compatible: every input remeshed on one sphere grid (detail/methods.h).
+#include <tbb/parallel_for.h>
+
+#include "multimorph/compat/detail/methods.h"
+#include "multimorph/core/stopwatch.h"
+
+namespace mm::detail {
+
+InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
+                         const RemeshOptions& method, double tolerance, CompatInputReport& r) {
+  Stopwatch watch;
+  InputRemesh out{sample_surface(surface, locator, grid.directions), grid.directions};
+  r.stage_seconds.push_back({"remesh", watch.lap()});
+  const double distance = tolerance * bounding_box(*surface.mesh).diagonal();
+  if (method.crease_angle_deg > 0) {
+    (void)snap_to_creases(surface, locator, grid.triangles, method.crease_angle_deg, distance, out.directions,
+                          out.positions, &r.creases);
+    r.stage_seconds.push_back({"creases", watch.lap()});
+  }
+  if (method.repair_folds) {
+    const FoldRepairReport repair =
+        repair_folds(surface, locator, grid.triangles, distance, out.directions, out.positions);
+    r.folded_before_repair = repair.folded_before;
+    r.repair_moves = repair.moved;
+    r.stage_seconds.push_back({"fold repair", watch.lap()});
+  }
+  return out;
+}
+
+CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vector<std::vector<Vec3>>& maps,
+                            const RemeshOptions& method, const CompatOptions& options, CompatReport& report) {
+  const GridSpec& spec = method.grid;
+  report.grid = spec.name;
+  Stopwatch total;
+  const size_t n = meshes.size();
+
+  // The common grid.
+  std::vector<MappedSurface> surfaces;
+  for (size_t i = 0; i < n; ++i) surfaces.push_back({&meshes[i], &maps[i]});
+  SphereGrid grid;
+  if (spec.kind == GridSpec::Kind::Adaptive) {
+    AdaptiveGridReport adaptive;
+    grid = adaptive_grid(surfaces, spec, &adaptive, options.progress, method.repair_folds);
+    report.grid_reached_tolerance = adaptive.reached_tolerance;
+    report.grid_worst_error = adaptive.worst_error;
+    report.grid_fold_rounds = adaptive.fold_rounds;
+  } else {
+    grid = make_grid(spec);
+  }
+  report.vertices = static_cast<int>(grid.directions.size());
+  report.faces = static_cast<int>(grid.triangles.size());
+  report.stage_seconds.push_back({"grid", total.lap()});
+
+  // Each input remeshed on it (remesh_input), then measured.
+  const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
+  CompatibleSet set;
+  set.triangles = grid.triangles;
+  set.shapes.resize(n);
+  SerializedProgress progress(options.progress);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    CompatInputReport& r = report.inputs[i];
+    Stopwatch watch;
+    const ProgressCallback input_progress = progress.prefixed(r.name);
+    report_progress(input_progress, ": remesh", 0.0);
+    const SphereLocator locator(meshes[i].triangles, maps[i]);
+    InputRemesh out = remesh_input(surfaces[i], locator, grid, method, tolerance, r);
+    (void)watch.lap();  // remesh_input timed its own stages
+    TriMesh remeshed{std::move(out.positions), grid.triangles};
+    if (options.measure) {
+      report_progress(input_progress, ": measure", 0.0);
+      measure_output(meshes[i], locator, remeshed, out.directions, r);
+      r.stage_seconds.push_back({"measure", watch.lap()});
+    }
+    set.shapes[i] = std::move(remeshed.positions);
+  });
+  report.stage_seconds.push_back({"remesh and measure", total.lap()});
+  return set;
+}
+
+}  // namespace mm::detail
