@@ -5,7 +5,11 @@
 #include <filesystem>
 
 #include "cli_runner.h"
+#include <Eigen/Geometry>
+
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/validate.h"
+#include "multimorph/io/write_mesh.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/param/sphere_map.h"
@@ -21,7 +25,7 @@ class CompatCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = mm::test::scratch_root("compat_cli");
     fs::remove_all(dir_);
-    ASSERT_EQ(run_cli("shapes sphere cube cone capsule torus -r 10 -o '" + (dir_ / "in").string() + "'").exit_code, 0);
+    ASSERT_EQ(run_cli("shapes sphere cube cone capsule torus letter_g -r 10 -o '" + (dir_ / "in").string() + "'").exit_code, 0);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static std::string in(const std::string& name) { return "'" + (dir_ / "in" / (name + ".obj")).string() + "'"; }
@@ -181,6 +185,61 @@ TEST_F(CompatCli, DistanceOfAMeshToItselfIsZero) {
   const CliResult s = run_cli("distance " + in("cube") + " " + in("sphere"));
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_NE(s.out.find("Hausdorff"), std::string::npos);
+}
+
+// The tool is a thin client: the same files through `compat` and through make_compatible give the
+// same bytes, an inward-facing file included (the library flips it; the tool says so).
+TEST_F(CompatCli, TheToolWritesWhatTheLibraryMakes) {
+  TriMesh inward = read_mesh(dir_ / "in" / "cone.obj");
+  for (Tri& t : inward.triangles) std::swap(t[1], t[2]);
+  write_mesh(dir_ / "in" / "inward_cone.obj", inward);
+  const fs::path out = dir_ / "same";
+  const CliResult r = run_cli("compat " + in("capsule") + " " + in("inward_cone") + " -g ico:3 -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("inward_cone.obj: faces re-oriented to point outward"), std::string::npos) << r.err;
+  CompatOptions options;
+  options.method = RemeshOptions{.grid = parse_grid_spec("ico:3")};
+  const CompatResult made =
+      make_compatible({read_mesh(dir_ / "in" / "capsule.obj"), read_mesh(dir_ / "in" / "inward_cone.obj")},
+                      {"capsule", "inward_cone"}, options);
+  EXPECT_TRUE(made.report.inputs[1].reoriented);
+  const fs::path lib = dir_ / "same_library";
+  fs::create_directories(lib);
+  for (int i = 0; i < 2; ++i) {
+    write_mesh(lib / (made.set.names[i] + ".obj"), made.set.mesh(i));
+    EXPECT_EQ(slurp(lib / (made.set.names[i] + ".obj")), slurp(out / (made.set.names[i] + ".obj"))) << made.set.names[i];
+  }
+  write_set_glb(lib / "set.glb", made.set);
+  EXPECT_EQ(slurp(lib / "set.glb"), slurp(out / "set.glb"));
+}
+
+// --register rigid writes a turned copy in the first input's frame; without it compat notes the
+// turn and names the option. Options of the other method are refused.
+TEST_F(CompatCli, RegisterAndMethodOptions) {
+  TriMesh turned = read_mesh(dir_ / "in" / "letter_g.obj");  // no symmetry: one right orientation
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(2.0, Vec3(1, 0.2, 0).normalized()).toRotationMatrix();
+  for (Vec3& p : turned.positions) p = rot * p + Vec3(1, 2, 3);
+  write_mesh(dir_ / "in" / "turned_g.obj", turned);
+  // Creases off: each input decides its own, and a borderline one can go either way (README).
+  const std::string inputs = in("letter_g") + " " + in("turned_g") + " -g ico:3 --crease-angle 0 --no-measure";
+  const CliResult own = run_cli("compat " + inputs + " -o '" + (dir_ / "own").string() + "'");
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.err.find("--register rigid"), std::string::npos) << own.err;
+  const CliResult rigid = run_cli("compat " + inputs + " --register rigid -o '" + (dir_ / "rigid").string() + "'");
+  ASSERT_EQ(rigid.exit_code, 0) << rigid.err;
+  EXPECT_EQ(rigid.err.find("--register"), std::string::npos) << rigid.err;
+  const TriMesh a = read_mesh(dir_ / "rigid" / "letter_g.obj"), b = read_mesh(dir_ / "rigid" / "turned_g.obj");
+  double worst = 0;
+  for (int v = 0; v < a.num_vertices(); ++v) worst = std::max(worst, (a.positions[v] - b.positions[v]).norm());
+  EXPECT_LT(worst, 0.002 * bounding_box(a).diagonal()) << rigid.out << rigid.err;
+  const auto j = nlohmann::json::parse(slurp(dir_ / "rigid" / "report.json"));
+  EXPECT_NEAR(j["inputs"][1]["registration"]["orientation_deg"].get<double>(), 2.0 * 180 / 3.14159265358979, 5.0);
+  for (const std::string& bad : {"--method overlay -g ico:3", "--method overlay --crease-angle 10", "--schedule pairwise",
+                                 "--register sideways", "--align upright"}) {
+    const CliResult r = run_cli("compat " + in("cone") + " " + in("capsule") + " " + bad + " -o '" + (dir_ / "bad").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << bad << ": " << r.err;
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/shapes/shapes.h"
@@ -193,6 +194,103 @@ TEST(MakeCompatible, BadInputs) {
   CompatOptions with_progress;
   with_progress.sphere_map.progress = [](std::string_view, double) {};  // progress goes to CompatOptions::progress
   EXPECT_THROW((void)make_compatible({cube, cube}, {"a", "b"}, with_progress), InvalidInput);
+}
+
+// An inward-facing input (every face flipped) would get a mirror-image map that no rotation undoes;
+// make_compatible flips it back and says so, so it corresponds as the outward one does.
+TEST(MakeCompatible, AnInwardFacingInputCorrespondsAsTheOutwardOne) {
+  const TriMesh pin = make_shape("bowling_pin", {.resolution = 12}), cone = make_shape("cone", {.resolution = 12});
+  TriMesh inward = cone;
+  for (Tri& t : inward.triangles) std::swap(t[1], t[2]);
+  CompatOptions options = remesh_on("ico:3");
+  options.measure = false;
+  const CompatResult outward = make_compatible({pin, cone}, {"pin", "cone"}, options);
+  const CompatResult flipped = make_compatible({pin, inward}, {"pin", "cone"}, options);
+  EXPECT_FALSE(outward.report.inputs[1].reoriented);
+  EXPECT_TRUE(flipped.report.inputs[1].reoriented);
+  EXPECT_EQ(outward.set.shapes, flipped.set.shapes);
+  EXPECT_EQ(outward.set.triangles, flipped.set.triangles);
+}
+
+TEST(MakeCompatible, NamesAreMadeUnique) {
+  const TriMesh cube = make_shape("cube", {.resolution = 4});
+  CompatOptions options = remesh_on("ico:2");
+  options.measure = false;
+  const CompatResult r = make_compatible({cube, cube, cube}, {"cube", "cube", ""}, options);
+  EXPECT_EQ(r.set.names, (std::vector<std::string>{"cube", "cube-2", "object"}));
+  EXPECT_EQ(r.report.inputs[1].name, "cube-2");
+}
+
+// A landmark point becomes a vertex of its input (inside a face: the face split in three; on an
+// edge: the edge split); two landmarks at one point, or lists of different lengths, are refused
+// with the landmarks named.
+TEST(MakeCompatible, LandmarkPointsBecomeVerticesAndBadListsAreRefused) {
+  const TriMesh a = make_shape("capsule", {.resolution = 10}), b = make_shape("cylinder", {.resolution = 10});
+  const Tri& t = b.triangles[7];
+  const Vec3 inside = (b.positions[t[0]] + b.positions[t[1]] + 2 * b.positions[t[2]]) / 4;
+  const Vec3 on_edge = (b.positions[t[0]] + b.positions[t[1]]) / 2;
+  CompatOptions options = remesh_on("ico:3");
+  options.measure = false;
+  options.landmarks = {{0, 5, 17}, {inside, on_edge, 3}};
+  const CompatReport report = make_compatible({a, b}, {"a", "b"}, options).report;
+  EXPECT_EQ(report.inputs[1].landmark_vertices, 2);
+  EXPECT_EQ(report.inputs[1].input_vertices, b.num_vertices() + 2);
+  EXPECT_EQ(report.inputs[1].input_faces, b.num_faces() + 4);  // 1 -> 3 and 2 -> 4
+  options.landmarks = {{0, 5}, {b.positions[3], 3}};
+  try {
+    (void)make_compatible({a, b}, {"a", "b"}, options);
+    ADD_FAILURE() << "two landmarks at one vertex were accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("b has landmarks 1 and 2 at one point"), std::string::npos) << e.what();
+  }
+  options.landmarks = {{0, 5}, {3}};
+  EXPECT_THROW((void)make_compatible({a, b}, {"a", "b"}, options), InvalidInput);
+  options.landmarks = {{0, 5}, {3, b.num_vertices()}};
+  EXPECT_THROW((void)make_compatible({a, b}, {"a", "b"}, options), InvalidInput);
+}
+
+// Outputs keep their own frames unless asked; a turned copy is noted, and OutputFrame::Rigid puts
+// it where the first is.
+TEST(MakeCompatible, OutputFramesFollowTheCorrespondence) {
+  const TriMesh pin = make_shape("bowling_pin", {.resolution = 12});
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(2.5, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  TriMesh turned = pin;
+  for (Vec3& p : turned.positions) p = r * p + Vec3(2, 0, 1);
+  CompatOptions options = remesh_on("ico:3");
+  remesh_of(options).crease_angle_deg = 0;
+  options.measure = false;
+  options.align = AlignMode::Principal;  // the maps agree exactly (see above); the frames do not
+  const CompatResult own = make_compatible({pin, turned}, {"a", "b"}, options);
+  ASSERT_EQ(own.report.frame_warnings.size(), 1u);
+  EXPECT_NEAR(own.report.inputs[1].to_first.angle_deg(), 2.5 * 180 / 3.14159265358979, 2.0);
+  options.frame = OutputFrame::Rigid;
+  const CompatResult rigid = make_compatible({pin, turned}, {"a", "b"}, options);
+  EXPECT_TRUE(rigid.report.frame_warnings.empty());
+  double worst = 0;
+  for (int v = 0; v < rigid.set.num_vertices(); ++v)
+    worst = std::max(worst, (rigid.set.shapes[1][v] - rigid.set.shapes[0][v]).norm());
+  EXPECT_LT(worst, 1e-6 * bounding_box(pin).diagonal());
+}
+
+// One input: its remesh on the grid, as compat makes it among others.
+TEST(MakeCompatible, OneInputIsItsRemesh) {
+  const TriMesh cube = make_shape("cube", {.resolution = 6});
+  const CompatResult r = make_compatible({cube}, {"cube"}, remesh_on("ico:4"));
+  EXPECT_EQ(r.set.num_objects(), 1);
+  EXPECT_EQ(r.set.num_vertices(), 2562);
+  EXPECT_LT(r.report.inputs[0].hausdorff, 1e-9);  // creases followed: a cube on a uniform grid is exact
+}
+
+}  // namespace
+}  // namespace mm
+
+namespace mm {
+namespace {
+
+TEST(UniqueNames, RepeatsGetANumberAndNeverClashWithAGivenName) {
+  EXPECT_EQ(unique_names({"a", "b", "a", "a"}), (std::vector<std::string>{"a", "b", "a-2", "a-3"}));
+  EXPECT_EQ(unique_names({"a", "a", "a-2"}), (std::vector<std::string>{"a", "a-3", "a-2"}));
+  EXPECT_EQ(unique_names({"", ""}), (std::vector<std::string>{"object", "object-2"}));
 }
 
 }  // namespace

@@ -38,7 +38,12 @@ int main(int argc, char** argv) {
   CLI::App app{"multimorph " MM_VERSION " - morph closed triangle meshes with different connectivity", "multimorph"};
   app.set_version_flag("--version", "multimorph " MM_VERSION);
   app.require_subcommand(1);
-  app.failure_message(CLI::FailureMessage::help);
+  // One line: what was wrong, and where the help is.
+  app.failure_message([](const CLI::App* root, const CLI::Error& e) {
+    std::string command = "multimorph";
+    for (const CLI::App* sub : root->get_subcommands()) command += " " + sub->get_name();
+    return "multimorph: " + std::string(e.what()) + " (" + command + " --help lists the options)\n";
+  });
 
   int result = kOk;
   add_info_command(app, result);

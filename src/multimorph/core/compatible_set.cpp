@@ -16,19 +16,21 @@ int CompatibleSet::index_of(const std::string& name) const {
 }
 
 std::vector<std::string> unique_names(const std::vector<std::string>& names) {
+  const std::set<std::string> given(names.begin(), names.end());
+  std::set<std::string> used;
+  std::map<std::string, int> next;  // the next number to try, per name
   std::vector<std::string> out;
-  std::set<std::string> taken(names.begin(), names.end());
-  std::map<std::string, int> seen;
   for (std::string name : names) {
     if (name.empty()) name = "object";
-    if (seen[name]++ == 0) {
+    if (used.insert(name).second) {
       out.push_back(name);
       continue;
     }
+    int& k = next.try_emplace(name, 2).first->second;
     std::string unique;
-    do unique = name + "-" + std::to_string(seen[name]++);
-    while (taken.count(unique));
-    taken.insert(unique);
+    do unique = name + "-" + std::to_string(k++);
+    while (given.count(unique) || used.count(unique));
+    used.insert(unique);
     out.push_back(unique);
   }
   return out;

@@ -220,7 +220,7 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
   const SurfaceSamples in_many = surface_samples(*input.mesh, input.area, 2000);
   const SurfaceSamples ref_many = surface_samples(*ref.mesh, ref.area, 2000);
   const double diag = ref.diagonal;
-  const Alignment as_is = surface_icp(input, in_many, ref, ref_many, start(Mat3::Identity()), 10);
+  const Alignment as_is = surface_icp(input, in_many, ref, ref_many, start(Mat3::Identity()), 20);
   if (!options.orientation_search) {
     r.orientation_score = as_is.score;
     return as_is;
@@ -237,31 +237,28 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
   std::vector<Alignment> coarse(starts.size());
   tbb::parallel_for(size_t{0}, starts.size(), [&](size_t k) { coarse[k] = icp(in_few, ref_few, diag, starts[k], 10); });
   std::sort(coarse.begin(), coarse.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
-  std::vector<Alignment> fine;
-  for (const Alignment& c : coarse) {
-    if (fine.size() == 2) break;
-    bool near = false;
-    for (const Alignment& f : fine)
-      near |= Similarity{c.similarity.rotation * f.similarity.rotation.transpose()}.angle_deg() < 20;
-    if (!near) fine.push_back(icp(in_many, ref_many, diag, c.similarity, 10));
-  }
-  std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
-  Alignment best = as_is;
-  double runner_up = fine.front().score;
   auto apart = [](const Alignment& x, const Alignment& y) {
     return Similarity{x.similarity.rotation * y.similarity.rotation.transpose()}.angle_deg() > 20;
   };
-  if (fine.front().score < options.orientation_margin * as_is.score &&
+  // The best two orientations apart from the frame as it stands and from each other, refined and
+  // scored as the frame as it stands was (surface ICP), so that the scores compare.
+  std::vector<Alignment> fine;
+  for (const Alignment& c : coarse) {
+    if (fine.size() == 2) break;
+    bool near = !apart(c, as_is);
+    for (const Alignment& f : fine) near |= !apart(c, f);
+    if (!near)
+      fine.push_back(
+          surface_icp(input, in_many, ref, ref_many, icp(in_many, ref_many, diag, c.similarity, 10).similarity, 15));
+  }
+  std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
+  Alignment best = as_is;
+  double runner_up = fine.empty() ? 0.0 : fine.front().score;
+  if (!fine.empty() && fine.front().score < options.orientation_margin * as_is.score &&
       fine.front().score <= options.max_shape_residual && apart(fine.front(), as_is)) {
-    best = surface_icp(input, in_many, ref, ref_many, fine.front().similarity, 5);
+    best = fine.front();
     runner_up = as_is.score;
-  } else {
-    runner_up = 0;
-    for (const Alignment& f : fine)
-      if (apart(f, as_is)) {
-        runner_up = f.score;
-        break;
-      }
+    if (fine.size() > 1) runner_up = std::min(runner_up, fine[1].score);
   }
   r.orientation_deg = best.similarity.angle_deg();
   r.orientation_score = best.score;
