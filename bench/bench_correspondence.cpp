@@ -1,19 +1,24 @@
 // Correspondence against ground truth (REFERENCE §12): each shape with copies re-triangulated
-// (isotropic remeshing, midpoint split + decimation), moved rigidly, bent, twisted and stretched by
-// known maps (then re-triangulated), made compatible with the original by `compat`'s defaults. The
-// error of output vertex i is |original_i - map⁻¹(copy_i)| as % of the original's diagonal; the
-// halfway blend's Hausdorff distance to the original is compared with the remesh's own.
-//   bench_correspondence [-g GRID] [SHAPE|MESH.off ...]
+// (isotropic remeshing; midpoint split + decimation), turned and moved, bent, twisted and stretched
+// by known maps (then re-triangulated), each made compatible with the original by `compat`'s
+// defaults (registration on the sphere) and, in the same run, by `--align world` (the maps alone:
+// the yardstick). The error of output vertex i is |original_i - map⁻¹(copy_i)| as % of the
+// original's diagonal; the halfway blend's Hausdorff distance to the original is set against the
+// original's remesh alone. Registration's time is set against the sphere maps' time.
+//   bench_correspondence [-g GRID] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...
+// (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.)
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "multimorph/compat/make_compatible.h"
-#include "multimorph/core/stopwatch.h"
 #include "multimorph/io/read_mesh.h"
+#include "multimorph/io/write_mesh.h"
 #include "multimorph/measure/distance.h"
+#include "multimorph/render/contact_sheet.h"
+#include "multimorph/render/image.h"
 #include "multimorph/shapes/shapes.h"
 #include "support/ground_truth.h"
 
@@ -28,65 +33,102 @@ struct Case {
 std::vector<Case> copies_of(const mm::TriMesh& mesh) {
   using namespace mm::truth;
   const mm::TriMesh iso = isotropic_copy(mesh, 0.012);
-  const mm::TriMesh dec = decimated_copy(mesh, static_cast<int>(0.8 * mesh.num_vertices()));
   std::vector<Case> cases;
-  cases.push_back({"isotropic", iso, identity()});
-  cases.push_back({"decimated", dec, identity()});
+  cases.push_back({"isotropic remesh", iso, identity()});
+  cases.push_back({"split + decimated", decimated_copy(mesh, static_cast<int>(0.8 * mesh.num_vertices())), identity()});
   const Deformation moved = rigid_motion(rotation_about({1, 2, 3}, 137), {0.3, -0.2, 0.5});
-  cases.push_back({"rotated 137° + moved", deformed(iso, moved), moved});
+  cases.push_back({"turned 137° + moved", deformed(iso, moved), moved});
   for (const Deformation& d : {bend(mesh, 60), twist(mesh, 60), stretch(mesh, 1.4)})
     cases.push_back({d.name, isotropic_copy(deformed(mesh, d), 0.012), d});
   return cases;
 }
 
+double seconds_of(const mm::CompatReport& r, const std::string& stage) {
+  for (const auto& [name, s] : r.stage_seconds)
+    if (name == stage) return s;
+  return 0;
+}
+
+// The halfway blend, in the original's frame.
+mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& d) {
+  mm::TriMesh half{set.shapes[0], set.triangles};
+  for (int i = 0; i < set.num_vertices(); ++i)
+    half.positions[i] = 0.5 * (set.shapes[0][i] + d.inverse(set.shapes[1][i]));
+  return half;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string grid = mm::RemeshOptions{}.grid.name;
-  mm::AlignMode align = mm::AlignMode::Auto;
+  std::string grid = mm::RemeshOptions{}.grid.name, picture, copies_dir;
   std::vector<std::string> shapes;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "-g") && i + 1 < argc)
       grid = argv[++i];
-    else if (!std::strcmp(argv[i], "--world"))
-      align = mm::AlignMode::World;  // the yardstick: no registration
+    else if (!std::strcmp(argv[i], "--picture") && i + 1 < argc)
+      picture = argv[++i];
+    else if (!std::strcmp(argv[i], "--copies") && i + 1 < argc)
+      copies_dir = argv[++i];
     else
       shapes.push_back(argv[i]);
   }
-  if (shapes.empty()) shapes = {"bowling_pin", "mushroom"};
+  if (shapes.empty()) shapes = {"letter_g"};
+  std::printf("grid %s; error of vertex i as %% of the diagonal: mean / p95 / max\n\n", grid.c_str());
   std::printf(
-      "grid %s\n\n| shape | copy | mean %% | p95 %% | max %% | halfway Hausdorff %% (remesh %%) | seconds |\n"
-      "|---|---|---|---|---|---|---|\n",
-      grid.c_str());
+      "| shape | copy | registered | own maps (`--align world`) | halfway blend's Hausdorff: registered / own maps "
+      "(remesh alone) | registration s (sphere maps s) |\n|---|---|---|---|---|---|\n");
+  std::vector<std::vector<mm::LabelledTile>> rows;
   for (const std::string& s : shapes) {
     const bool file = s.find('.') != std::string::npos;
     const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
     const std::string name = file ? std::filesystem::path(s).stem().string() : s;
     const double diag = mm::bounding_box(mesh).diagonal();
     const std::vector<Case> copies = copies_of(mesh);
-    for (const Case& c : copies) {
-      mm::CompatOptions options;
-      options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
-      options.align = align;
-      mm::Stopwatch watch;
-      const auto [set, report] = mm::make_compatible({mesh, c.mesh}, {name, "copy"}, options);
-      const double seconds = watch.lap();
-      const mm::truth::CorrespondenceError e = mm::truth::correspondence_error(set, 0, 1, c.deformation, diag);
-      // The halfway blend, in the original's frame.
-      mm::TriMesh half{set.shapes[0], set.triangles};
-      for (int i = 0; i < set.num_vertices(); ++i)
-        half.positions[i] = 0.5 * (set.shapes[0][i] + c.deformation.inverse(set.shapes[1][i]));
-      const double hausdorff = mm::surface_distance(half, mesh).hausdorff() / diag;
-      const mm::InputRegistration& g = report.inputs[report.inputs[0].registration.reference ? 1 : 0].registration;
-      std::printf(
-          "| %s (%d v) | %s (%d v) | %.3f | %.3f | %.3f | %.3f (%.3f) | %.1f | orient %.0f° %.4f/%.4f resid %.4f->%.4f "
-          "%s fold %.3f dist %.1f %.2fs\n",
-          name.c_str(), mesh.num_vertices(), c.name.c_str(), c.mesh.num_vertices(), 100 * e.mean, 100 * e.p95,
-          100 * e.max, 100 * hausdorff, 100 * report.inputs[0].hausdorff, seconds, g.orientation_deg,
-          g.orientation_score, g.runner_up_score, g.residual_before, g.residual, g.registered ? "warped" : "kept",
-          g.targets_folded, g.distortion_ratio, g.seconds);
-      std::fflush(stdout);
+    if (!copies_dir.empty()) {
+      std::filesystem::create_directories(copies_dir);
+      for (size_t k = 0; k < copies.size(); ++k)
+        mm::write_mesh(std::filesystem::path(copies_dir) / (name + "_" + std::to_string(k) + ".obj"), copies[k].mesh);
+      continue;
     }
+    for (const Case& c : copies) {
+      mm::CompatResult runs[2];
+      mm::truth::CorrespondenceError errors[2];
+      double hausdorff[2];
+      for (int k = 0; k < 2; ++k) {
+        mm::CompatOptions options;
+        options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
+        options.align = k == 0 ? mm::AlignMode::Auto : mm::AlignMode::World;
+        runs[k] = mm::make_compatible({mesh, c.mesh}, {name, "copy"}, options);
+        errors[k] = mm::truth::correspondence_error(runs[k].set, 0, 1, c.deformation, diag);
+        hausdorff[k] = mm::surface_distance(halfway(runs[k].set, c.deformation), mesh).hausdorff() / diag;
+      }
+      const mm::CompatReport& r = runs[0].report;
+      std::printf(
+          "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | %.2f (%.2f) |\n",
+          name.c_str(), mesh.num_vertices(), c.name.c_str(), c.mesh.num_vertices(), 100 * errors[0].mean,
+          100 * errors[0].p95, 100 * errors[0].max, 100 * errors[1].mean, 100 * errors[1].p95, 100 * errors[1].max,
+          100 * hausdorff[0], 100 * hausdorff[1], 100 * r.inputs[0].hausdorff, seconds_of(r, "registration"),
+          seconds_of(r, "sphere maps") - seconds_of(r, "registration"));
+      std::fflush(stdout);
+      if (!picture.empty() && rows.empty()) {
+        auto label = [](const char* what, double h) {
+          char text[64];
+          std::snprintf(text, sizeof text, "Hausdorff %.2f %%", 100 * h);
+          return std::vector<std::string>{what, text};
+        };
+        rows.push_back(
+            {{mesh, {name, "original"}},
+             {mm::truth::deformed(c.mesh, {"back", c.deformation.inverse, c.deformation.forward}), {"copy", c.name}},
+             {halfway(runs[1].set, c.deformation), label("halfway, own maps", hausdorff[1])},
+             {halfway(runs[0].set, c.deformation), label("halfway, registered", hausdorff[0])}});
+      }
+    }
+  }
+  if (!picture.empty() && !rows.empty()) {
+    mm::SheetOptions sheet;
+    sheet.tile = {.width = 320, .height = 320};
+    mm::write_png(picture, mm::labelled_sheet(rows, sheet));
+    std::printf("\nwrote %s\n", picture.c_str());
   }
   return 0;
 }

@@ -1,12 +1,11 @@
 // The options and the run of `compat`, shared with `view` (compat_options.h).
 #include "compat_options.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "cli.h"
 #include "multimorph/core/errors.h"
@@ -36,13 +35,16 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
                      "overlay: direct (all maps at once) or pairwise (the thesis's log2 n passes); the same supermesh")
           ->check(CLI::IsMember({"direct", "pairwise"}))
           ->capture_default_str(),
-      cmd.add_option("--simplify", a.simplify,
-                     "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
+      cmd.add_option(
+             "--simplify", a.simplify,
+             "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
           ->check(CLI::Range(4, std::numeric_limits<int>::max())),
-      cmd.add_option("-g,--grid", a.grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")->capture_default_str(),
-      cmd.add_option("--angle-weight", a.angle_weight,
-                     "The maps' angle weight: higher keeps angles, lower equalizes areas (default 10 for adaptive grids "
-                     "and overlay, 0.1 for uniform grids)")
+      cmd.add_option("-g,--grid", a.grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")
+          ->capture_default_str(),
+      cmd.add_option(
+             "--angle-weight", a.angle_weight,
+             "The maps' angle weight: higher keeps angles, lower equalizes areas (default 10 for adaptive grids "
+             "and overlay, 0.1 for uniform grids)")
           ->check(CLI::Range(1e-3, 1e3)),
       cmd.add_option("--crease-angle", a.crease_angle,
                      "remesh: put grid vertices on each input's edges sharper than this many degrees (0: off)")
@@ -50,14 +52,16 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
           ->capture_default_str(),
       cmd.add_flag("--no-fold-repair", a.no_fold_repair,
                    "remesh: leave folded faces as the grid makes them (no vertex moves to unfold them)"),
-      cmd.add_option("--align", a.align,
-                     "Map alignment: auto (world, then inputs alike in shape oriented and registered to one reference), "
-                     "world (shapes as they stand, about their centroids), principal (principal frames) or none")
+      cmd.add_option(
+             "--align", a.align,
+             "Map alignment: auto (world, then inputs alike in shape oriented and registered to one reference), "
+             "world (shapes as they stand, about their centroids), principal (principal frames) or none")
           ->check(CLI::IsMember({"auto", "world", "principal", "none"}))
           ->capture_default_str(),
-      cmd.add_option("--register", a.frame,
-                     "Output frames: none (each input's own coordinates), rigid (every output turned and moved onto the "
-                     "first through the correspondence) or similarity (and scaled)")
+      cmd.add_option(
+             "--register", a.frame,
+             "Output frames: none (each input's own coordinates), rigid (every output turned and moved onto the "
+             "first through the correspondence) or similarity (and scaled)")
           ->check(CLI::IsMember({"none", "rigid", "similarity"}))
           ->capture_default_str(),
       cmd.add_option("--landmarks", a.landmarks, "JSON file of corresponding landmarks per input"),
@@ -73,24 +77,25 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
 CompatOptions compat_options(const CompatArgs& a, const std::vector<std::string>& names) {
   const bool overlay = a.method == "overlay";
   for (CLI::Option* o : overlay ? a.remesh_only : a.overlay_only)
-    if (o->count() > 0)
-      throw InvalidInput(o->get_name() + " applies to --method " + (overlay ? "remesh" : "overlay"));
+    if (o->count() > 0) throw InvalidInput(o->get_name() + " applies to --method " + (overlay ? "remesh" : "overlay"));
   CompatOptions options;
   if (overlay) {
     OverlayOptions b;
     b.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
-    if (a.simplify > 0) b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
+    if (a.simplify > 0)
+      b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
     options.method = b;
   } else {
-    options.method = RemeshOptions{.grid = parse_grid_spec(a.grid),
-                                   .crease_angle_deg = a.crease_angle,
-                                   .repair_folds = !a.no_fold_repair};
+    options.method = RemeshOptions{
+        .grid = parse_grid_spec(a.grid), .crease_angle_deg = a.crease_angle, .repair_folds = !a.no_fold_repair};
   }
   options.align = a.align == "none"        ? AlignMode::None
                   : a.align == "principal" ? AlignMode::Principal
                   : a.align == "world"     ? AlignMode::World
                                            : AlignMode::Auto;
-  options.frame = a.frame == "rigid" ? OutputFrame::Rigid : a.frame == "similarity" ? OutputFrame::Similarity : OutputFrame::Own;
+  options.frame = a.frame == "rigid"        ? OutputFrame::Rigid
+                  : a.frame == "similarity" ? OutputFrame::Similarity
+                                            : OutputFrame::Own;
   if (a.angle_weight > 0) options.sphere_map.angle_weight = a.angle_weight;
   options.normalize = a.normalize;
   options.measure = !a.no_measure;
@@ -125,10 +130,12 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
 void print_compat_report(const CompatibleSet& set, const CompatReport& report, bool measured) {
   std::printf("compatible set: %d objects, %d vertices, %d faces each (%s %s)\n", set.num_objects(), set.num_vertices(),
               static_cast<int>(set.triangles.size()), report.method == "overlay" ? "supermesh," : "grid",
-              report.method != "overlay" ? report.grid.c_str() : report.simplify.vertices_before > 0 ? "simplified" : "exact");
+              report.method != "overlay"            ? report.grid.c_str()
+              : report.simplify.vertices_before > 0 ? "simplified"
+                                                    : "exact");
   for (size_t p = 0; p < report.passes.size(); ++p) {
-    std::printf("  overlay pass %zu (%s): %d merge(s), %d crossings, supermesh vertices", p + 1, report.schedule.c_str(),
-                report.passes[p].merges, report.passes[p].crossings);
+    std::printf("  overlay pass %zu (%s): %d merge(s), %d crossings, supermesh vertices", p + 1,
+                report.schedule.c_str(), report.passes[p].merges, report.passes[p].crossings);
     for (int v : report.passes[p].vertices) std::printf(" %d", v);
     std::printf(" (%.2f s)\n", report.passes[p].seconds);
   }
@@ -136,15 +143,16 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     std::printf("  exact clean-up: %d -> %d vertices\n", report.cleanup.vertices_before, report.cleanup.vertices_after);
   if (report.simplify.vertices_before > 0)
     std::printf("  simplified: %d -> %d vertices\n", report.simplify.vertices_before, report.simplify.vertices_after);
-  std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff", "RMS",
-              "normals", "folded area");
+  std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff",
+              "RMS", "normals", "folded area");
   for (const CompatInputReport& r : report.inputs) {
     if (measured)
-      std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f° %10.4f%%\n", r.name.c_str(), r.input_vertices, r.input_faces,
-                  r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms, r.max_normal_deviation_deg,
-                  100 * r.folded_area_fraction);
+      std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f° %10.4f%%\n", r.name.c_str(), r.input_vertices,
+                  r.input_faces, r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms,
+                  r.max_normal_deviation_deg, 100 * r.folded_area_fraction);
     else
-      std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio);
+      std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces,
+                  r.sphere_map.mean_log_area_ratio);
   }
   for (const CompatInputReport& r : report.inputs) {
     const InputRegistration& g = r.registration;
@@ -152,9 +160,13 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
       std::printf("  registration: %s is the reference\n", r.name.c_str());
       continue;
     }
-    if (g.orientation_score == 0 && !g.registered) continue;  // not registered at all
-    std::printf("  registration: %s turned %.0f° (residual %.2f%%, runner-up %.2f%%), %s\n", r.name.c_str(), g.orientation_deg,
-                100 * g.orientation_score, 100 * g.runner_up_score,
+    if (g.kept_because.empty() && !g.registered && !g.alike) continue;  // not registered at all (--align world, ...)
+    if (!g.alike) {
+      std::printf("  registration: %s not matched: %s\n", r.name.c_str(), g.kept_because.c_str());
+      continue;
+    }
+    std::printf("  registration: %s turned %.0f° (residual %.2f%%, runner-up %.2f%%), %s\n", r.name.c_str(),
+                g.orientation_deg, 100 * g.orientation_score, 100 * g.runner_up_score,
                 g.registered ? ("warped: " + fmt_percent(g.residual_before) + " -> " + fmt_percent(g.residual)).c_str()
                              : ("own map kept: " + g.kept_because).c_str());
   }
@@ -166,12 +178,15 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
   if (on_creases > 0) std::printf("  creases: %d vertices put on %d crease(s)\n", on_creases, creases);
   if (before > 0 && measured) {
     std::printf("  fold repair: %d folded faces -> %d (%d vertex moves", before, after, moves);
-    if (report.grid_fold_rounds > 0) std::printf("; the grid split %d more time(s) where folds stayed", report.grid_fold_rounds);
+    if (report.grid_fold_rounds > 0)
+      std::printf("; the grid split %d more time(s) where folds stayed", report.grid_fold_rounds);
     std::printf(")\n");
   }
   if (!report.grid_reached_tolerance)
-    std::printf("  note: the adaptive grid hit its vertex limit before every input was within tolerance "
-                "(worst %.3f%%)\n", 100 * report.grid_worst_error);
+    std::printf(
+        "  note: the adaptive grid hit its vertex limit before every input was within tolerance "
+        "(worst %.3f%%)\n",
+        100 * report.grid_worst_error);
 }
 
 }  // namespace mm::cli

@@ -38,6 +38,7 @@ nlohmann::json registration_json(const InputRegistration& g) {
           {"orientation_residual_percent", 100 * g.orientation_score},
           {"runner_up_residual_percent", 100 * g.runner_up_score},
           {"to_reference", similarity_json(g.to_reference)},
+          {"alike", g.alike},
           {"warped", g.registered},
           {"kept_because", g.kept_because},
           {"targets_folded_percent", 100 * g.targets_folded},

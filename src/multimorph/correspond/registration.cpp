@@ -185,15 +185,19 @@ Alignment surface_icp(const Shape& input, const SurfaceSamples& in, const Shape&
   for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
   for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
   double score = 0;
+  std::vector<Vec3> last(a + b);  // the last closest points, in the searched surface's frame
   for (int it = 0; it <= iterations; ++it) {
     const Similarity inv = s.inverse();
     tbb::parallel_for(size_t{0}, a + b, [&](size_t i) {
+      // The last closest point's distance bounds the next search (the point moved with s).
       if (i < a) {
         from[i] = in.points[i];
-        to[i] = ref.query.closest(s(from[i])).point;
+        const Vec3 p = s(from[i]);
+        to[i] = last[i] = (it == 0 ? ref.query.closest(p) : ref.query.closest(p, (p - last[i]).norm())).point;
       } else {
         to[i] = rs.points[i - a];
-        from[i] = input.query.closest(inv(to[i])).point;
+        const Vec3 p = inv(to[i]);
+        from[i] = last[i] = (it == 0 ? input.query.closest(p) : input.query.closest(p, (p - last[i]).norm())).point;
       }
     });
     score = rms_residual(s, from, to, w) / ref.diagonal;
@@ -217,10 +221,11 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
   };
   const SurfaceSamples in_few = surface_samples(*input.mesh, input.area, 200);
   const SurfaceSamples ref_few = surface_samples(*ref.mesh, ref.area, 200);
-  const SurfaceSamples in_many = surface_samples(*input.mesh, input.area, 2000);
-  const SurfaceSamples ref_many = surface_samples(*ref.mesh, ref.area, 2000);
+  // Exact closest points cost microseconds each: the surface ICP uses fewer samples.
+  const SurfaceSamples in_exact = surface_samples(*input.mesh, input.area, 500);
+  const SurfaceSamples ref_exact = surface_samples(*ref.mesh, ref.area, 500);
   const double diag = ref.diagonal;
-  const Alignment as_is = surface_icp(input, in_many, ref, ref_many, start(Mat3::Identity()), 20);
+  const Alignment as_is = surface_icp(input, in_exact, ref, ref_exact, start(Mat3::Identity()), 20);
   if (!options.orientation_search) {
     r.orientation_score = as_is.score;
     return as_is;
@@ -247,9 +252,7 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
     if (fine.size() == 2) break;
     bool near = !apart(c, as_is);
     for (const Alignment& f : fine) near |= !apart(c, f);
-    if (!near)
-      fine.push_back(
-          surface_icp(input, in_many, ref, ref_many, icp(in_many, ref_many, diag, c.similarity, 10).similarity, 15));
+    if (!near) fine.push_back(surface_icp(input, in_exact, ref, ref_exact, c.similarity, 15));
   }
   std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
   Alignment best = as_is;
@@ -352,6 +355,16 @@ void turn_map(const Shape& input, const std::vector<Vec3>& placed, const Shape& 
   for (Vec3& d : map) d = (q * d).normalized();
 }
 
+// A map's distortion energy over its lower bound, without a data term.
+double distortion_energy(const TriMesh& mesh, const std::vector<Vec3>& map, SphereMapOptions o) {
+  o.max_iterations = 0;
+  o.targets = {};
+  return improve_sphere_map(mesh, map, o).report.energy;
+}
+
+// Targets missed by this much (RMS, radians) after the coarse-to-fine map: its coarse levels were trapped.
+constexpr double kTrapped = 0.2;
+
 std::string percent(double fraction) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f %%", 100 * fraction);
@@ -422,6 +435,7 @@ std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
       r.seconds = watch.lap();
       return;
     }
+    r.alike = true;
     turn_map(input, placed, reference, ref_map, maps[i]);
     if (!options.warp) {
       r.seconds = watch.lap();
@@ -440,13 +454,24 @@ std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
       r.seconds = watch.lap();
       return;
     }
-    SphereMap reg = sphere_map(meshes[i], o);
+    // The map remade coarse to fine with the data term. A strong pull can trap the coarse levels
+    // (a few vertices cannot all reach targets far apart: the man's limbs), which shows as targets
+    // missed by far or a map distorted beyond the bound; then a pull ten times weaker, which the
+    // polish below tightens again.
+    const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
+    SphereMap reg;
+    for (const double strength : {o.targets.strength, 0.1 * o.targets.strength}) {
+      o.targets.strength = strength;
+      reg = sphere_map(meshes[i], o);
+      r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
+      if (reg.report.target_rms < kTrapped && r.distortion_ratio <= options.max_distortion_ratio) break;
+    }
     // One more round pulled 10x harder, from the map just made: it starts close to its answer.
     // (More rounds fit the vertices better but make the map jagged where targets disagree.)
     o.targets.strength *= 10;
     o.max_iterations = 100;
     reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
-    r.distortion_ratio = reports[i].energy > 0 ? reg.report.energy / reports[i].energy : 1.0;
+    r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
     if (r.distortion_ratio > options.max_distortion_ratio) {
       char why[96];
       std::snprintf(why, sizeof why, "the match would distort its map %.0fx", r.distortion_ratio);

@@ -45,6 +45,7 @@ struct InputRegistration {
   double orientation_deg = 0;    //!< the rotation of to_reference
   double orientation_score = 0;  //!< its residual after shape ICP (fraction of the reference's diagonal)
   double runner_up_score = 0;    //!< the best residual of an orientation not chosen (0: none tried)
+  bool alike = false;            //!< alike in shape: its map was turned to the reference, and a warp tried
   bool registered = false;       //!< its map was warped (else its own map, turned, was kept)
   std::string kept_because;      //!< why a warp was not kept (empty: it was, or none was tried)
   double targets_folded = 0;     //!< share of its triangles that fold with every vertex at its target

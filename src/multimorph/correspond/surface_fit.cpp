@@ -42,6 +42,9 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
 
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
+  // Each vertex's last closest point: its distance from the moved vertex bounds the next search.
+  std::vector<Vec3> last(nv);
+  std::vector<char> known(nv, 0);
   Eigen::MatrixXd rhs(nv, 3);
   SparseCholesky solver;
   for (size_t stage = 0; stage < options.stages.size(); ++stage) {
@@ -51,8 +54,9 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
     Eigen::SparseMatrix<double> A = L;
     for (int v = 0; v < nv; ++v) A.coeffRef(v, v) += mu * area[v] + 1e-12 * unit;
     solver.factorize(A);
+    // The normals that gate closest points, once per stage (they change little within one).
+    const std::vector<Vec3> normals = vertex_normals(TriMesh{y, source.triangles});
     for (int it = 0; it < options.iterations; ++it) {
-      const std::vector<Vec3> normals = vertex_normals(TriMesh{y, source.triangles});
       tbb::parallel_for(0, nv, [&](int v) {
         // Local step: the rotation that best turns the rest ring into the current one.
         Mat3 cov = Mat3::Zero();
@@ -66,7 +70,9 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
         if (guided) {
           q = (*guide)[v];
         } else {
-          const auto hit = query.closest(y[v]);
+          const auto hit = known[v] ? query.closest(y[v], (y[v] - last[v]).norm()) : query.closest(y[v]);
+          last[v] = hit.point;
+          known[v] = 1;
           if (normals[v].dot(target_normals[hit.face].normalized()) > 0.3) q = hit.point;
         }
         Vec3 b = mu * area[v] * q;

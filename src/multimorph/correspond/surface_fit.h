@@ -12,7 +12,7 @@ namespace mm {
 struct SurfaceFitOptions {
   //! The data term's weight relative to the stiffness, stage by stage (low: nearly rigid, so the
   //! shape as a whole finds its place first; high: every part settles on the surface).
-  std::vector<double> stages = {0.03, 0.3, 3, 30};
+  std::vector<double> stages = {0.05, 1, 20};
   int iterations = 3;  //!< closest points, rotations and a solve, per stage
 };
 

@@ -70,7 +70,8 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
   if (d < state->best.distance) {
     state->best = {d, static_cast<int>(args->primID), q};
     // Shrink the search sphere (float, rounded up so the true closest stays inside).
-    args->query->radius = std::nextafter(static_cast<float>(d), std::numeric_limits<float>::infinity()) * 1.0001f + 1e-30f;
+    args->query->radius =
+        std::nextafter(static_cast<float>(d), std::numeric_limits<float>::infinity()) * 1.0001f + 1e-30f;
     return true;
   }
   return false;
@@ -105,16 +106,24 @@ ClosestPointQuery::ClosestPointQuery(ClosestPointQuery&&) noexcept = default;
 ClosestPointQuery& ClosestPointQuery::operator=(ClosestPointQuery&&) noexcept = default;
 
 ClosestPointQuery::Result ClosestPointQuery::closest(const Vec3& p) const {
+  return closest(p, std::numeric_limits<double>::infinity());
+}
+
+ClosestPointQuery::Result ClosestPointQuery::closest(const Vec3& p, double bound) const {
   QueryState state{impl_->mesh, p, {std::numeric_limits<double>::infinity(), -1, p}};
   RTCPointQuery query;
   query.x = static_cast<float>(p.x());
   query.y = static_cast<float>(p.y());
   query.z = static_cast<float>(p.z());
   query.time = 0.0f;
-  query.radius = std::numeric_limits<float>::infinity();
+  // The search sphere is in float around the rounded point: widened by the rounding.
+  const double rounding = 1e-6 * p.cwiseAbs().maxCoeff() + 1e-30;
+  query.radius =
+      std::isfinite(bound) ? static_cast<float>((bound + rounding) * 1.0001) : std::numeric_limits<float>::infinity();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   rtcPointQuery(impl_->scene, &query, &context, closest_callback, &state);
+  if (state.best.face < 0 && std::isfinite(bound)) return closest(p);  // the bound was wrong: search everywhere
   return state.best;
 }
 
@@ -151,7 +160,8 @@ Samples sample_surface(const TriMesh& m, int face_samples) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   s.interior.reserve(face_samples);
   for (int i = 0; i < face_samples && acc > 0; ++i) {
-    const size_t f = std::min(cdf.size() - 1, static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), u01(rng) * acc) - cdf.begin()));
+    const size_t f = std::min(
+        cdf.size() - 1, static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), u01(rng) * acc) - cdf.begin()));
     double r1 = u01(rng), r2 = u01(rng);
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
     const Tri& t = m.triangles[f];
@@ -198,7 +208,8 @@ OneSidedDistance one_sided(const Samples& from, const ClosestPointQuery& to) {
 void require_measurable(const TriMesh& m, const char* which) {
   if (m.triangles.empty()) throw InvalidInput(std::string("surface distance: mesh ") + which + " has no faces");
   for (const Vec3& p : m.positions)
-    if (!p.allFinite()) throw InvalidInput(std::string("surface distance: mesh ") + which + " has non-finite coordinates");
+    if (!p.allFinite())
+      throw InvalidInput(std::string("surface distance: mesh ") + which + " has non-finite coordinates");
 }
 
 }  // namespace

@@ -23,6 +23,10 @@ class ClosestPointQuery {
   };
   //! Thread-safe.
   [[nodiscard]] Result closest(const Vec3& p) const;
+  //! The same, searching only within `bound` of p first (a known upper bound on the distance, e.g.
+  //! the distance to the previous closest point of a point that moved: much faster), everywhere if
+  //! nothing lies within it.
+  [[nodiscard]] Result closest(const Vec3& p, double bound) const;
 
  private:
   struct Impl;
