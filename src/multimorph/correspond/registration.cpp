@@ -104,6 +104,14 @@ class PointGrid {
     size_t best = 0;
     double d = std::numeric_limits<double>::infinity();
     for (int r = 0;; ++r) {
+      // Far from every point (a poor start) the shells grow with r²: then the rest by brute force.
+      if (static_cast<double>(2 * r + 1) * (2 * r + 1) * 6 > static_cast<double>(points_.size())) {
+        for (size_t k = 0; k < points_.size(); ++k) {
+          const double e = (points_[k] - p).squaredNorm();
+          if (e < d) d = e, best = k;
+        }
+        return best;
+      }
       for (int x = c[0] - r; x <= c[0] + r; ++x)
         for (int y = c[1] - r; y <= c[1] + r; ++y)
           for (int z = c[2] - r; z <= c[2] + r; ++z) {
