@@ -13,8 +13,8 @@
 #include "multimorph/core/normals.h"
 #include "multimorph/io/anim_gltf.h"
 #include "multimorph/io/set_gltf.h"
-#include "test_meshes.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -79,7 +79,8 @@ std::vector<float> floats(const Glb& g, int accessor) {
     for (std::size_t e = 0; e < n; ++e) {
       std::uint32_t i;
       std::memcpy(&i, g.bin.data() + iv["byteOffset"].get<std::size_t>() + 4 * e, 4);
-      std::memcpy(out.data() + width * i, g.bin.data() + vv["byteOffset"].get<std::size_t>() + 4 * width * e, 4 * width);
+      std::memcpy(out.data() + width * i, g.bin.data() + vv["byteOffset"].get<std::size_t>() + 4 * width * e,
+                  4 * width);
     }
   }
   return out;
@@ -105,8 +106,10 @@ std::vector<double> sample(const Glb& g, double t) {
   while (!(t >= in[k] && t < in[k + 1])) ++k;
   const double td = double(in[k + 1]) - in[k], s = (t - in[k]) / td;
   for (std::size_t j = 0; j < m; ++j) {
-    if (kind == "STEP") w[j] = value(k, j);
-    else if (kind == "LINEAR") w[j] = (1 - s) * value(k, j) + s * value(k + 1, j);
+    if (kind == "STEP")
+      w[j] = value(k, j);
+    else if (kind == "LINEAR")
+      w[j] = (1 - s) * value(k, j) + s * value(k + 1, j);
     else {
       const double b = out[(3 * k + 2) * m + j], a = out[(3 * (k + 1)) * m + j];
       w[j] = (2 * s * s * s - 3 * s * s + 1) * value(k, j) + td * (s * s * s - 2 * s * s + s) * b +
@@ -139,7 +142,7 @@ TEST(AnimGltf, SamplerReproducesEvaluateInExactModes) {
       for (int base : {0, 2}) {
         const Animation a = make_animation(kind, mode, base);
         const fs::path path = temp("exact.glb");
-        write_animation_glb(path, make_set(), a);
+        write_animation_glb(path, make_set(), weight_track(a));
         const Glb g = read_glb(path);
         EXPECT_FALSE(g.doc["animations"][0]["extras"]["multimorph"]["resampled"].get<bool>());
         EXPECT_EQ(floats(g, g.doc["animations"][0]["samplers"][0]["input"]).size(), 4u);  // the keys, nothing more
@@ -150,7 +153,8 @@ TEST(AnimGltf, SamplerReproducesEvaluateInExactModes) {
           const auto got = sample(g, t);
           ASSERT_EQ(got.size(), 3u);
           for (int j = 0; j < 3; ++j)
-            EXPECT_NEAR(got[j], want[j], 2e-6) << to_string(kind) << " " << to_string(mode) << " base " << base << " t " << t;
+            EXPECT_NEAR(got[j], want[j], 2e-6)
+                << to_string(kind) << " " << to_string(mode) << " base " << base << " t " << t;
         }
       }
 }
@@ -164,7 +168,7 @@ TEST(AnimGltf, AverageWithEqualKeySumsStaysExact) {
   EXPECT_FALSE(track.resampled);
   EXPECT_EQ(track.interpolation, Interpolation::cubic);
   const fs::path path = temp("avg_exact.glb");
-  write_animation_glb(path, make_set(), a);
+  write_animation_glb(path, make_set(), weight_track(a));
   const Glb g = read_glb(path);
   for (double t : {0.0, 0.3, 0.5, 1.2, 1.9})
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(sample(g, t)[j], target_weights(a.coefficients(t), 0)[j], 2e-6);
@@ -179,7 +183,7 @@ TEST(AnimGltf, AverageIsResampledAtTheFrameRate) {
     // Every frame and every key time is a sample.
     EXPECT_EQ(track.times.size(), 3u * 24 + 1 + 1);  // 1.5 s is frame 36
     const fs::path path = temp("avg.glb");
-    write_animation_glb(path, make_set(), a, {.fps = 24.0});
+    write_animation_glb(path, make_set(), track);
     const Glb g = read_glb(path);
     for (double t : track.times)
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(sample(g, t)[j], target_weights(a.coefficients(t), 0)[j], 2e-6) << t;
@@ -194,7 +198,7 @@ TEST(AnimGltf, GeometryNormalsNamesAndSparseTargets) {
   const CompatibleSet set = make_set();
   const Animation a = make_animation(Interpolation::linear, BlendMode::relative);
   const fs::path path = temp("geometry.glb");
-  write_animation_glb(path, set, a);
+  write_animation_glb(path, set, weight_track(a));
 
   const CompatibleSet back = read_set_glb(path);  // tinygltf
   EXPECT_EQ(back.names, set.names);
@@ -239,11 +243,11 @@ TEST(AnimGltf, RefusesWhatCannotBeExported) {
   const CompatibleSet set = make_set();
   Animation one(4);
   one.add_key(0.0, std::vector<double>{1, 0, 0, 0});
-  EXPECT_THROW(write_animation_glb(temp("x.glb"), set, one), InvalidInput);  // one key
+  EXPECT_THROW((void)weight_track(one), InvalidInput);  // one key
   Animation three(3);
   three.add_key(0.0, std::vector<double>{1, 0, 0});
   three.add_key(1.0, std::vector<double>{0, 1, 0});
-  EXPECT_THROW(write_animation_glb(temp("x.glb"), set, three), InvalidInput);  // wrong count
+  EXPECT_THROW(write_animation_glb(temp("x.glb"), set, weight_track(three)), InvalidInput);  // wrong count
   EXPECT_THROW((void)weight_track(make_animation(Interpolation::linear, BlendMode::relative), 0.0), InvalidInput);
   Animation close(4);
   close.add_key(1.0, std::vector<double>{1, 0, 0, 0});
@@ -252,13 +256,19 @@ TEST(AnimGltf, RefusesWhatCannotBeExported) {
   EXPECT_FALSE(fs::exists(temp("x.glb")));
 }
 
-TEST(AnimGltf, TargetWeightsAroundAnotherBase) {
-  // Base 2, c = (0.1, 0.2, 0, 0.3): M = T2 + Σ c_i (T_i − T2) = T0 + 0.2 (T1−T0) + 0.4 (T2−T0) + 0.3 (T3−T0).
-  const auto g = target_weights(std::vector<double>{0.1, 0.2, 0.0, 0.3}, 2);
-  ASSERT_EQ(g.size(), 3u);
-  EXPECT_DOUBLE_EQ(g[0], 0.2);
-  EXPECT_DOUBLE_EQ(g[1], 0.4);
-  EXPECT_DOUBLE_EQ(g[2], 0.3);
+TEST(AnimGltf, EncodedBytesAreTheFileBytes) {
+  const CompatibleSet set = make_set();
+  for (BlendMode mode : {BlendMode::relative, BlendMode::average}) {
+    const WeightTrack track = weight_track(make_animation(Interpolation::cubic, mode));
+    const fs::path path = temp("encoded.glb");
+    write_animation_glb(path, set, track);
+    std::ifstream in(path, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(encode_animation_glb(set, track), file);
+  }
+  WeightTrack cut = weight_track(make_animation(Interpolation::linear, BlendMode::relative));
+  cut.values.pop_back();
+  EXPECT_THROW((void)encode_animation_glb(set, cut), InvalidInput);
 }
 
 }  // namespace

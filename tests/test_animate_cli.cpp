@@ -10,9 +10,10 @@
 #include "multimorph/blend/blend.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/settings_file.h"
 #include "multimorph/render/video.h"
-#include "test_meshes.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -83,7 +84,8 @@ TEST(AnimateCli, FramesMatchTheLibraryBlend) {
 TEST(AnimateCli, ConvertsXmlToJson) {
   const Dir d = make_dir("convert");
   write_text(d.dir / "keys.xml", kKeysXml);
-  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --save-settings " + d.q("keys.json"));
+  const CliResult r =
+      run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --save-settings " + d.q("keys.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Animation x = read_settings(d.dir / "keys.xml"), j = read_settings(d.dir / "keys.json");
   EXPECT_EQ(format_settings(x, SettingsFormat::xml), format_settings(j, SettingsFormat::xml));
@@ -93,7 +95,8 @@ TEST(AnimateCli, SettingsReusedOnAnotherSetOfTheSameCount) {
   const Dir a = make_dir("reuse_a"), b = make_dir("reuse_b");
   write_text(a.dir / "keys.xml", kKeysXml);
   for (const Dir* d : {&a, &b}) {
-    const CliResult r = run_cli("animate " + d->q("set.glb") + " --keys " + a.q("keys.xml") + " -o " + d->q("anim.glb"));
+    const CliResult r =
+        run_cli("animate " + d->q("set.glb") + " --keys " + a.q("keys.xml") + " -o " + d->q("anim.glb"));
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
 }
@@ -112,7 +115,8 @@ TEST(AnimateCli, ErrorsHaveDocumentedExitCodes) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("exists already"), std::string::npos) << r.err;
 
-  write_text(d.dir / "one.json", R"({"multimorph_animation": 1, "objects": 4, "keys": [{"time": 0, "weights": [1, 0, 0, 0]}]})");
+  write_text(d.dir / "one.json",
+             R"({"multimorph_animation": 1, "objects": 4, "keys": [{"time": 0, "weights": [1, 0, 0, 0]}]})");
   r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("one.json") + " -o " + d.q("anim.glb"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("two keys"), std::string::npos) << r.err;
@@ -123,6 +127,23 @@ TEST(AnimateCli, ErrorsHaveDocumentedExitCodes) {
   EXPECT_EQ(r.exit_code, 2);  // nothing to write
   r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " -o " + d.q("anim.obj"));
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// A key 10⁹ s away in average mode (key sums that differ, so the track is resampled): the glTF
+// costs what the curve needs; frames and videos are refused by their frame limit, before any file.
+TEST(AnimateCli, AKeyFarAwayIsBoundedWork) {
+  const Dir d = make_dir("far_key");
+  write_text(d.dir / "huge.json", R"({"multimorph_animation": 1, "objects": 3, "mode": "average", "keys": [
+      {"time": 0, "weights": [1, 0, 0]}, {"time": 1e9, "weights": [0, 2, 1]}]})");
+  CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("huge.json") + " -o " + d.q("anim.glb"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("resampled"), std::string::npos) << r.out;
+  const CompatibleSet back = read_set_glb(d.dir / "anim.glb");
+  EXPECT_EQ(back.num_objects(), 3);
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("huge.json") + " --frames " + d.q("frames"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("frames"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "frames"));
 }
 
 // Files in `dir` whose name starts with `prefix` (a leftover temporary file would be ".v.mp4.tmp-...").
@@ -145,7 +166,8 @@ TEST(AnimateCli, VideoAndGifHaveOneFramePerFrameTime) {
   EXPECT_TRUE(r.err.empty()) << r.err;  // no progress bar when stderr is not a terminal
 
   // --fps 7.5 over 1 s: 7.5 rounds to 8 intervals, 9 frames.
-  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 7.5 --size 64x48 --video " + d.q("w.mp4"));
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 7.5 --size 64x48 --video " +
+              d.q("w.mp4"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(probed_frames(d.dir / "w.mp4"), 9);
 }
@@ -153,7 +175,8 @@ TEST(AnimateCli, VideoAndGifHaveOneFramePerFrameTime) {
 TEST(AnimateCli, OddVideoSizeIsRefusedBeforeAnyWork) {
   const Dir d = make_dir("odd");
   write_text(d.dir / "keys.xml", kKeysXml);
-  CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 97x64 --video " + d.q("v.mp4"));
+  CliResult r =
+      run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 97x64 --video " + d.q("v.mp4"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("even width and height, e.g. 98x64"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d.dir / "v.mp4"));
@@ -161,7 +184,8 @@ TEST(AnimateCli, OddVideoSizeIsRefusedBeforeAnyWork) {
   EXPECT_EQ(r.exit_code, 2);  // --video is MP4; a GIF is --gif
   if (!find_program("ffmpeg")) return;
   // A GIF has no such limit.
-  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 5 --size 97x63 --gif " + d.q("v.gif"));
+  r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 5 --size 97x63 --gif " +
+              d.q("v.gif"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -172,7 +196,8 @@ TEST(AnimateCli, FailingFfmpegLeavesNoOutputAndExitsThree) {
   fs::create_directories(bin);
   fake_ffmpeg(bin, "for a; do last=$a; done; printf partial > \"$last\"; echo 'fake ffmpeg: no encoder' >&2; exit 1");
   const ScopedPath path(bin.string() + ":/usr/bin:/bin");
-  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 64x48 --video " + d.q("v.mp4"));
+  const CliResult r =
+      run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --size 64x48 --video " + d.q("v.mp4"));
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("ffmpeg failed (exit 1): fake ffmpeg: no encoder"), std::string::npos) << r.err;

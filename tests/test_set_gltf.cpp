@@ -1,20 +1,19 @@
 // The compatible set as glTF 2.0 morph targets (io/set_gltf.h), checked against the file's own
 // bytes the way a glTF viewer reads them.
-#include "multimorph/io/set_gltf.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "multimorph/blend/blend.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
-#include "test_meshes.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -75,7 +74,8 @@ std::vector<float> read_accessor(const Glb& g, int index) {
     const auto& v = g.json["bufferViews"][view_index.get<int>()];
     return g.bin.data() + v.value("byteOffset", 0) + extra;
   };
-  if (a.contains("bufferView")) std::memcpy(out.data(), view_at(a["bufferView"], a.value("byteOffset", 0)), out.size() * 4);
+  if (a.contains("bufferView"))
+    std::memcpy(out.data(), view_at(a["bufferView"], a.value("byteOffset", 0)), out.size() * 4);
   if (a.contains("sparse")) {
     const auto& s = a["sparse"];
     const size_t k = s["count"];
@@ -115,6 +115,26 @@ TEST(SetGlb, RoundTripKeepsNamesConnectivityAndFloatPositions) {
     for (int v = 12; v < set.num_vertices(); ++v) EXPECT_EQ(back.shapes[2][v], back.shapes[0][v]);
   }
   EXPECT_LT(fs::file_size(scratch("sparse.glb")), fs::file_size(scratch("dense.glb")));
+}
+
+TEST(SetGlb, EncodedBytesAreTheFileBytesAndDecodeAsTheFile) {
+  const CompatibleSet set = make_set();
+  const fs::path path = scratch("encoded.glb");
+  write_set_glb(path, set);
+  std::ifstream in(path, std::ios::binary);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = encode_set_glb(set);
+  EXPECT_EQ(bytes, file);
+  const CompatibleSet from_file = read_set_glb(path), from_bytes = decode_set_glb(bytes, "memory");
+  EXPECT_EQ(from_bytes.names, from_file.names);
+  EXPECT_EQ(from_bytes.triangles, from_file.triangles);
+  EXPECT_EQ(from_bytes.shapes, from_file.shapes);
+  try {
+    (void)decode_set_glb(bytes.substr(0, 100), "memory");
+    ADD_FAILURE() << "a cut set decoded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("memory: ", 0), 0u) << e.what();
+  }
 }
 
 TEST(SetGlb, RelativeBlendEqualsWhatAViewerComputes) {

@@ -6,8 +6,9 @@
 
 #include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
-#include "test_meshes.h"
+#include "multimorph/io/settings_file.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -15,8 +16,11 @@ namespace mm {
 namespace {
 
 Animation sample() {
-  Animation a(3, {.interpolation = Interpolation::cubic, .mode = BlendMode::average, .base = 1,
-                  .coordinates = PolygonCoordinates::mean_value, .names = {"cube", "G", "cylinder"}});
+  Animation a(3, {.interpolation = Interpolation::cubic,
+                  .mode = BlendMode::average,
+                  .base = 1,
+                  .coordinates = PolygonCoordinates::mean_value,
+                  .names = {"cube", "G", "cylinder"}});
   a.add_key(0.0, std::vector<double>{0.25, 0.25, 0.5});
   a.add_key(0.1, std::vector<double>{1.0 / 3.0, 0.1, 2e-17});  // digits that need round-trip printing
   a.add_point_key(2.5, {0.1, -0.2});
@@ -71,9 +75,11 @@ TEST(Settings, FilesByExtension) {
 
 TEST(Settings, HandWrittenMinimalFiles) {
   const Animation x = parse_settings(R"(<multimorph-animation objects="2">
-      <key time="0" weights="1,0"/><key time="1" weights="0, 1"/></multimorph-animation>)", "x");
+      <key time="0" weights="1,0"/><key time="1" weights="0, 1"/></multimorph-animation>)",
+                                     "x");
   const Animation j = parse_settings(R"({"multimorph_animation": 1, "objects": 2,
-      "keys": [{"time": 0, "weights": [1, 0]}, {"time": 1, "weights": [0, 1]}]})", "j");
+      "keys": [{"time": 0, "weights": [1, 0]}, {"time": 1, "weights": [0, 1]}]})",
+                                     "j");
   expect_same(x, j);
   EXPECT_EQ(x.options().interpolation, Interpolation::linear);
   EXPECT_EQ(x.options().mode, BlendMode::relative);
@@ -105,12 +111,13 @@ TEST(Settings, BadFilesGiveIoErrorsWithTheSource) {
   const char* bad[] = {
       "",
       "hello",
-      "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,0\"/>",              // unterminated
+      "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,0\"/>",  // unterminated
       "<other/>",
-      "<multimorph-animation><key time=\"0\" weights=\"1,0\"/></multimorph-animation>",    // no count
+      "<multimorph-animation><key time=\"0\" weights=\"1,0\"/></multimorph-animation>",  // no count
       "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,x\"/></multimorph-animation>",
       "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,0,0\"/></multimorph-animation>",
-      "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,0\"/><key time=\"0\" weights=\"0,1\"/></multimorph-animation>",
+      "<multimorph-animation objects=\"2\"><key time=\"0\" weights=\"1,0\"/><key time=\"0\" "
+      "weights=\"0,1\"/></multimorph-animation>",
       "<multimorph-animation objects=\"2\" mode=\"sideways\"><key time=\"0\" weights=\"1,0\"/></multimorph-animation>",
       "<multimorph-animation objects=\"3\"><key time=\"0\" point=\"9,9\"/></multimorph-animation>",
       "{\"multimorph_animation\": 1, \"objects\": 2}",

@@ -1,26 +1,25 @@
 // Tests of io/write_mesh.h and io/atomic_file.h: round trips through every writer, glTF
 // structure, atomic replacement.
-#include "multimorph/io/write_mesh.h"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/read_mesh.h"
-#include "test_meshes.h"
+#include "multimorph/io/write_mesh.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -123,6 +122,27 @@ TEST(WriteMesh, TextAndPlyRoundTripsAreExact) {
   }
 }
 
+TEST(WriteMesh, EncodedBytesAreTheFileBytes) {
+  TempDir dir;
+  const mm::TriMesh mesh = bumpy_icosphere(1);
+  for (const std::string format : mm::writable_formats()) {
+    for (const std::optional<double> crease : {std::optional<double>(), std::optional<double>(30.0)}) {
+      SCOPED_TRACE(format);
+      const mm::WriteOptions options{.crease_angle_deg = crease, .name = "m"};
+      mm::write_mesh(dir / ("m." + format), mesh, options);
+      mm::WriteOptions encoded = options;
+      encoded.format = format;
+      EXPECT_EQ(mm::encode_mesh(mesh, encoded), read_bytes(dir / ("m." + format)));
+    }
+  }
+  const std::vector<mm::TriMesh> meshes{mesh, bumpy_icosphere(2)};
+  const std::vector<std::string> names{"a", "b"};
+  mm::write_meshes_glb(dir / "both.glb", meshes, names);
+  EXPECT_EQ(mm::encode_meshes_glb(meshes, names), read_bytes(dir / "both.glb"));
+  EXPECT_THROW((void)mm::encode_mesh(mesh, {}), mm::InvalidInput);  // no format: nothing to go by
+  EXPECT_THROW((void)mm::encode_mesh(mesh, {.format = "xyz"}), mm::IoError);
+}
+
 TEST(WriteMesh, FloatFormatsRoundTripWithinFloatPrecision) {
   TempDir dir;
   const mm::TriMesh mesh = bumpy_icosphere(2);
@@ -176,9 +196,8 @@ TEST(WriteMesh, BinaryStlLayout) {
   float normal[3];
   std::memcpy(normal, bytes.data() + 84, 12);
   const mm::Tri& t = mesh.triangles[0];
-  const mm::Vec3 expected = (mesh.positions[t[1]] - mesh.positions[t[0]])
-                                .cross(mesh.positions[t[2]] - mesh.positions[t[0]])
-                                .normalized();
+  const mm::Vec3 expected =
+      (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).normalized();
   EXPECT_NEAR(normal[0], expected.x(), 1e-6);
   EXPECT_NEAR(normal[2], expected.z(), 1e-6);
 }
@@ -452,11 +471,13 @@ TEST(WriteNormals, GltfSplitsVerticesOnlyAtCreases) {
     ASSERT_EQ(xyz.size(), c.vertices);
     ASSERT_EQ(normals.size(), c.vertices);
     // The original vertices keep their numbers; the copies come after them.
-    for (std::size_t v = 0; v < c.mesh.positions.size(); ++v) EXPECT_EQ(xyz[v], c.mesh.positions[v].cast<float>().cast<double>());
+    for (std::size_t v = 0; v < c.mesh.positions.size(); ++v)
+      EXPECT_EQ(xyz[v], c.mesh.positions[v].cast<float>().cast<double>());
     // Each vertex's normal is that of the corners using it.
     const std::vector<mm::Vec3> corner = mm::corner_normals(c.mesh, 30.0);
     const auto& primitive = glb.json["meshes"][0]["primitives"][0];
-    const auto& indices_view = glb.json["bufferViews"][glb.json["accessors"][primitive["indices"].get<int>()]["bufferView"].get<int>()];
+    const auto& indices_view =
+        glb.json["bufferViews"][glb.json["accessors"][primitive["indices"].get<int>()]["bufferView"].get<int>()];
     const std::size_t offset = indices_view.value("byteOffset", 0);
     ASSERT_LE(offset + 4 * corner.size(), glb.bin.size());
     for (std::size_t k = 0; k < corner.size(); ++k) {
@@ -592,7 +613,7 @@ TEST(AtomicWrite, ReplacesOnlyOnCommit) {
     EXPECT_EQ(file.temporary().parent_path(), dir.path);
     EXPECT_TRUE(fs::exists(file.temporary()));
     EXPECT_EQ(read_bytes(dir / "t.txt"), "old");  // not yet
-  }  // destroyed without commit
+  }                                               // destroyed without commit
   EXPECT_EQ(read_bytes(dir / "t.txt"), "old");
   EXPECT_EQ(dir.files(), std::vector<std::string>{"t.txt"});
 

@@ -6,16 +6,17 @@
 
 #include "cli.h"
 #include "image_options.h"
-#include "set_input.h"
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/anim_gltf.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/settings_file.h"
 #include "multimorph/io/write_mesh.h"
 #include "multimorph/render/video.h"
 #include "progress_bar.h"
+#include "set_input.h"
 
 namespace mm::cli {
 
@@ -26,11 +27,14 @@ void add_animate_command(CLI::App& app, int& result) {
     ImageArgs image;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "animate", "Animate a compatible set by keyframes: an animated glTF (morph targets + weight animation) or one mesh per frame");
+  CLI::App* cmd = app.add_subcommand("animate",
+                                     "Animate a compatible set by keyframes: an animated glTF (morph targets + weight "
+                                     "animation) or one mesh per frame");
   cmd->add_option("set", opt->set, "A set file (.glb from 'compat')")->required();
-  cmd->add_option("--keys", opt->keys, "Settings file with the keys (.xml or .json; see README 'Animation settings')")->required();
-  cmd->add_option("--fps", opt->fps, "Frame rate for --frames, --video and --gif, and for resampling average mode in glTF")
+  cmd->add_option("--keys", opt->keys, "Settings file with the keys (.xml or .json; see README 'Animation settings')")
+      ->required();
+  cmd->add_option("--fps", opt->fps,
+                  "Frame rate for --frames, --video and --gif, and for resampling average mode in glTF")
       ->check(CLI::Range(0.001, 1000.0))
       ->capture_default_str();
   cmd->add_option("--mode", opt->mode, "Override the settings' mode: relative, average or mean")
@@ -49,7 +53,8 @@ void add_animate_command(CLI::App& app, int& result) {
   cmd->callback([opt, &result] {
     namespace fs = std::filesystem;
     if (opt->output.empty() && opt->frames.empty() && opt->save.empty() && opt->video.empty() && opt->gif.empty())
-      throw InvalidInput("nothing to write: give -o anim.glb, --frames DIR, --video OUT.mp4, --gif OUT.gif or --save-settings FILE");
+      throw InvalidInput(
+          "nothing to write: give -o anim.glb, --frames DIR, --video OUT.mp4, --gif OUT.gif or --save-settings FILE");
     for (const std::string& out : {opt->output, opt->save, opt->video, opt->gif})
       if (!out.empty()) refuse_overwriting_inputs(out, {opt->set, opt->keys});
     // Video options are checked, and ffmpeg looked for, before any file is read.
@@ -59,8 +64,8 @@ void add_animate_command(CLI::App& app, int& result) {
     if (!opt->gif.empty()) videos.push_back({opt->gif, VideoFormat::gif});
     for (const auto& [file, format] : videos) {
       if (video_format_of(file) != format)
-        throw InvalidInput(std::string(format == VideoFormat::mp4 ? "--video" : "--gif") + " writes a ." + to_string(format) +
-                           " file, got '" + file + "'");
+        throw InvalidInput(std::string(format == VideoFormat::mp4 ? "--video" : "--gif") + " writes a ." +
+                           to_string(format) + " file, got '" + file + "'");
       check_video_options(format, frame_options.width, frame_options.height, opt->fps);
     }
     if (!videos.empty()) (void)require_ffmpeg();
@@ -89,7 +94,7 @@ void add_animate_command(CLI::App& app, int& result) {
     }
     if (!opt->output.empty()) {
       const WeightTrack track = weight_track(anim, opt->fps);
-      write_animation_glb(opt->output, set, anim, {.fps = opt->fps});
+      write_animation_glb(opt->output, set, track);
       const char* kind = track.interpolation == Interpolation::step    ? "STEP"
                          : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
                                                                        : "LINEAR";
@@ -99,10 +104,10 @@ void add_animate_command(CLI::App& app, int& result) {
     }
     if (!opt->frames.empty()) {
       const fs::path dir = opt->frames;
+      const std::vector<double> times = frame_times(anim.start_time(), anim.end_time(), opt->fps);
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec || !fs::is_directory(dir)) throw IoError(opt->frames + ": cannot create the directory");
-      const std::vector<double> times = frame_times(anim.start_time(), anim.end_time(), opt->fps);
       const int count = static_cast<int>(times.size());
       const int digits = std::max(4, static_cast<int>(std::to_string(count - 1).size()));
       for (int f = 0; f < count; ++f) {
@@ -116,8 +121,8 @@ void add_animate_command(CLI::App& app, int& result) {
       ProgressBar bar;
       const VideoReport r = write_animation_video(
           file, set, anim, {.render = frame_options, .fps = opt->fps, .progress = bar.callback()});
-      std::printf("wrote %s (%d frames, %dx%d, %g fps, %.2f s; render %.2f s, waiting for ffmpeg %.2f s)\n", file.c_str(),
-                  r.frames, frame_options.width, frame_options.height, opt->fps, r.duration,
+      std::printf("wrote %s (%d frames, %dx%d, %g fps, %.2f s; render %.2f s, waiting for ffmpeg %.2f s)\n",
+                  file.c_str(), r.frames, frame_options.width, frame_options.height, opt->fps, r.duration,
                   r.box_seconds + r.render_seconds, r.ffmpeg_seconds);
     }
     result = kOk;

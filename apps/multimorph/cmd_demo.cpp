@@ -19,6 +19,7 @@
 #include "multimorph/io/atomic_file.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/settings_file.h"
 #include "multimorph/io/write_mesh.h"
 #include "multimorph/measure/distance.h"
 #include "multimorph/param/sphere_map.h"
@@ -68,8 +69,8 @@ CompatResult study_remesh(const TriMesh& mesh, const std::string& name, const st
 
 // One shape and its remeshes on a few grids (make_compatible on that one shape), each with its
 // distance to the shape.
-std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mesh, const std::vector<std::string>& grids,
-                                     std::vector<std::string>& lines) {
+std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mesh,
+                                     const std::vector<std::string>& grids, std::vector<std::string>& lines) {
   std::vector<LabelledTile> row;
   row.push_back({mesh, {name, "original", std::to_string(mesh.num_faces()) + " faces"}});
   for (const std::string& g : grids) {
@@ -78,7 +79,8 @@ std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mes
     const std::string label = g.substr(0, g.find(','));  // "adaptive:0.003,max=..." -> "adaptive:0.003"
     lines.push_back(name + " on " + label + ": " + std::to_string(r.set.num_vertices()) + " vertices, Hausdorff " +
                     percent(q.hausdorff) + ", RMS " + percent(q.rms));
-    row.push_back({r.set.mesh(0), {label, std::to_string(r.set.num_vertices()) + " vertices", "Hausdorff " + percent(q.hausdorff)}});
+    row.push_back({r.set.mesh(0),
+                   {label, std::to_string(r.set.num_vertices()) + " vertices", "Hausdorff " + percent(q.hausdorff)}});
   }
   return row;
 }
@@ -92,8 +94,9 @@ void add_demo_command(CLI::App& app, int& result) {
     std::string grid = "adaptive:0.003,max=30000";
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "demo", "Run the pipeline on the built-in shapes (maps, compatible sets, blends, pictures, animation, video) and say what was written");
+  CLI::App* cmd = app.add_subcommand("demo",
+                                     "Run the pipeline on the built-in shapes (maps, compatible sets, blends, "
+                                     "pictures, animation, video) and say what was written");
   cmd->add_option("-o,--output", opt->dir, "Output directory")->capture_default_str();
   cmd->add_option("-r,--resolution", opt->resolution, "Resolution of the built-in shapes")->capture_default_str();
   cmd->add_option("-g,--grid", opt->grid, "Grid of the compatible sets and of the remesh study's adaptive column")
@@ -110,8 +113,8 @@ void add_demo_command(CLI::App& app, int& result) {
 
     // 1. Shapes, written and read back: the file is what a user gets. 2. Their sphere maps.
     std::printf("1. built-in shapes at resolution %d -> %s/\n", opt->resolution, shapes_dir.string().c_str());
-    std::printf("   %-13s %8s %8s %6s  %-10s %11s %8s\n", "shape", "vertices", "faces", "genus", "verdict", "map |log A|",
-                "map s");
+    std::printf("   %-13s %8s %8s %6s  %-10s %11s %8s\n", "shape", "vertices", "faces", "genus", "verdict",
+                "map |log A|", "map s");
     int failures = 0, maps = 0;
     std::map<std::string, TriMesh> shapes;
     for (const std::string& name : shape_names()) {
@@ -164,13 +167,14 @@ void add_demo_command(CLI::App& app, int& result) {
       for (int i = 0; i < s.set.num_objects(); ++i) write_mesh(dir / (s.objects[i] + ".obj"), s.set.mesh(i));
       write_set_glb(dir / "set.glb", s.set);
       write_file_atomically(dir / "report.json", compat_report_json(s.report).dump(2) + "\n");
-      written.push_back({dir, "the compatible " + s.name + " set: its objects (OBJ), set.glb, report.json",
-                         s.set.num_objects() + 2});
+      written.push_back(
+          {dir, "the compatible " + s.name + " set: its objects (OBJ), set.glb, report.json", s.set.num_objects() + 2});
       for (const CompatInputReport& r : s.report.inputs)
-        std::printf("   %-5s %-13s %9.3f%% %8.3f%% %8.1f°\n", s.name.c_str(), r.name.c_str(), 100 * r.hausdorff, 100 * r.rms,
-                    r.max_normal_deviation_deg);
+        std::printf("   %-5s %-13s %9.3f%% %8.3f%% %8.1f°\n", s.name.c_str(), r.name.c_str(), 100 * r.hausdorff,
+                    100 * r.rms, r.max_normal_deviation_deg);
     }
-    std::printf("   (%d and %d vertices, %.1f s)\n", studies[0].report.vertices, studies[1].report.vertices, step.lap());
+    std::printf("   (%d and %d vertices, %.1f s)\n", studies[0].report.vertices, studies[1].report.vertices,
+                step.lap());
 
     // 4. Blends at the thesis's example weights, each as a mesh and a picture.
     struct Example {
@@ -180,9 +184,16 @@ void add_demo_command(CLI::App& app, int& result) {
       std::vector<double> weights;
     };
     const std::vector<Example> examples = {
-        {&studies[0], "cgc_25_25_50", "cube 25 % + letter_g 25 % + cylinder 50 % (average)", BlendMode::average, {0.25, 0.25, 0.5}},
-        {&studies[0], "cgc_100_100_100", "cube 100 % + letter_g 100 % + cylinder 100 % (relative to the cube)",
-         BlendMode::relative, {1, 1, 1}},
+        {&studies[0],
+         "cgc_25_25_50",
+         "cube 25 % + letter_g 25 % + cylinder 50 % (average)",
+         BlendMode::average,
+         {0.25, 0.25, 0.5}},
+        {&studies[0],
+         "cgc_100_100_100",
+         "cube 100 % + letter_g 100 % + cylinder 100 % (relative to the cube)",
+         BlendMode::relative,
+         {1, 1, 1}},
         {&studies[1], "mbw_centre", "mushroom + bowling_pin + wine_glass at the triangle's centre (average)",
          BlendMode::average, polygon_weights(3, {0, 0}).weights},
     };
@@ -195,7 +206,8 @@ void add_demo_command(CLI::App& app, int& result) {
       write_mesh(blends_dir / (e.file + ".obj"), mesh);
       write_png(blends_dir / (e.file + ".png"), render(mesh, still));
       written.push_back({blends_dir / (e.file + ".obj"), e.what});
-      written.push_back({blends_dir / (e.file + ".png"), "its picture, " + std::to_string(still.width) + "x" + std::to_string(still.height)});
+      written.push_back({blends_dir / (e.file + ".png"),
+                         "its picture, " + std::to_string(still.width) + "x" + std::to_string(still.height)});
       std::printf("   %-16s %s\n", e.file.c_str(), e.what.c_str());
     }
 
@@ -205,18 +217,20 @@ void add_demo_command(CLI::App& app, int& result) {
     sheet_options.blend.mode = BlendMode::average;
     const Image sheet = polygon_sheet(studies[1].set, sheet_options);
     write_png(root / "mbw_sheet.png", sheet);
-    written.push_back({root / "mbw_sheet.png", "contact sheet of the mbw triangle, 5x5 tiles, " + std::to_string(sheet.width) +
-                                                   "x" + std::to_string(sheet.height)});
-    std::printf("   and the contact sheet %s (%.1f s for steps 4-5)\n", (root / "mbw_sheet.png").string().c_str(), step.lap());
+    written.push_back({root / "mbw_sheet.png", "contact sheet of the mbw triangle, 5x5 tiles, " +
+                                                   std::to_string(sheet.width) + "x" + std::to_string(sheet.height)});
+    std::printf("   and the contact sheet %s (%.1f s for steps 4-5)\n", (root / "mbw_sheet.png").string().c_str(),
+                step.lap());
 
     // 6. An animation of the first set: cube -> G -> cylinder -> cube, as glTF and as a video.
-    Animation anim(3, {.interpolation = Interpolation::linear, .mode = BlendMode::average, .names = studies[0].objects});
+    Animation anim(3,
+                   {.interpolation = Interpolation::linear, .mode = BlendMode::average, .names = studies[0].objects});
     anim.add_key(0.0, std::vector<double>{1, 0, 0});
     anim.add_key(1.0, std::vector<double>{0, 1, 0});
     anim.add_key(2.0, std::vector<double>{0, 0, 1});
     anim.add_key(3.0, std::vector<double>{1, 0, 0});
     write_settings(anim_dir / "keys.json", anim);
-    write_animation_glb(anim_dir / "cgc.glb", studies[0].set, anim);
+    write_animation_glb(anim_dir / "cgc.glb", studies[0].set, weight_track(anim));
     written.push_back({anim_dir / "keys.json", "the animation's keys (multimorph animate --keys)"});
     written.push_back({anim_dir / "cgc.glb", "animated glTF: cube -> letter_g -> cylinder -> cube in 3 s"});
     std::printf("6. animation -> %s/{keys.json, cgc.glb", anim_dir.string().c_str());
@@ -224,12 +238,14 @@ void add_demo_command(CLI::App& app, int& result) {
     if (find_program("ffmpeg")) {
       const fs::path video = anim_dir / "cgc.mp4";
       Stopwatch watch;
-      const VideoReport r = write_animation_video(video, studies[0].set, anim,
-                                                  {.render = {.width = 480, .height = 360}, .fps = 30, .progress = bar.callback()});
+      const VideoReport r =
+          write_animation_video(video, studies[0].set, anim,
+                                {.render = {.width = 480, .height = 360}, .fps = 30, .progress = bar.callback()});
       const double total = watch.lap();
       char buf[200];
-      std::snprintf(buf, sizeof buf, "%d frames at 30 fps, 480x360, H.264; %.2f s (render %.2f s, waiting for ffmpeg %.2f s)",
-                    r.frames, total, r.box_seconds + r.render_seconds, r.ffmpeg_seconds);
+      std::snprintf(buf, sizeof buf,
+                    "%d frames at 30 fps, 480x360, H.264; %.2f s (render %.2f s, waiting for ffmpeg %.2f s)", r.frames,
+                    total, r.box_seconds + r.render_seconds, r.ffmpeg_seconds);
       video_line = buf;
       written.push_back({video, "video: " + video_line});
       std::printf(", cgc.mp4}: %s\n", video_line.c_str());
@@ -247,16 +263,20 @@ void add_demo_command(CLI::App& app, int& result) {
     SheetOptions study_options;
     const Image study = labelled_sheet(rows, study_options);
     write_png(root / "remesh_study.png", study);
-    written.push_back({root / "remesh_study.png", "the remesh study: original and remeshes side by side with their error, " +
-                                                      std::to_string(study.width) + "x" + std::to_string(study.height)});
-    std::printf("7. remesh study -> %s (%.1f s for steps 6-7)\n", (root / "remesh_study.png").string().c_str(), step.lap());
+    written.push_back(
+        {root / "remesh_study.png", "the remesh study: original and remeshes side by side with their error, " +
+                                        std::to_string(study.width) + "x" + std::to_string(study.height)});
+    std::printf("7. remesh study -> %s (%.1f s for steps 6-7)\n", (root / "remesh_study.png").string().c_str(),
+                step.lap());
     for (const std::string& line : study_lines) std::printf("   %s\n", line.c_str());
 
     // The summary: every file written, and the quality of the sets.
     std::printf("\nsummary (%.1f s in all):\n", seconds_since(start));
     for (const Written& w : written) {
-      if (w.count > 0) std::printf("  wrote %s/ (%d files: %s)\n", w.path.string().c_str(), w.count, w.what.c_str());
-      else std::printf("  wrote %s (%s)\n", w.path.string().c_str(), w.what.c_str());
+      if (w.count > 0)
+        std::printf("  wrote %s/ (%d files: %s)\n", w.path.string().c_str(), w.count, w.what.c_str());
+      else
+        std::printf("  wrote %s (%s)\n", w.path.string().c_str(), w.what.c_str());
     }
     std::printf("  quality, remesh vs input in %% of the bounding-box diagonal (compat/*/report.json):\n");
     for (const StudySet& s : studies)
@@ -265,8 +285,9 @@ void add_demo_command(CLI::App& app, int& result) {
                     r.name.c_str(), 100 * r.hausdorff, 100 * r.rms, r.max_normal_deviation_deg);
     if (video_line.empty()) std::printf("  no video: ffmpeg not found\n");
 
-    std::printf("done in %.1f s; %s\n", seconds_since(start),
-                failures == 0 ? "all shapes as expected (torus: genus 1, the error case)" : "SOME SHAPES FAILED VALIDATION");
+    std::printf(
+        "done in %.1f s; %s\n", seconds_since(start),
+        failures == 0 ? "all shapes as expected (torus: genus 1, the error case)" : "SOME SHAPES FAILED VALIDATION");
     if (failures) throw Error("demo: " + std::to_string(failures) + " shape(s) failed validation");
     result = kOk;
   });

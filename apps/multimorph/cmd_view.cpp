@@ -17,10 +17,10 @@
 
 #include "cli.h"
 #include "compat_options.h"
-#include "set_input.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
+#include "set_input.h"
 #include "view/http_server.h"
 #include "view/view_api.h"
 #include "view/web_assets.h"
@@ -41,16 +41,13 @@ struct Served {
 };
 
 // `given_glb`: the .glb file `set` was read from, served byte for byte.
-Served serve_set(CompatibleSet set, const fs::path& scratch, const fs::path& given_glb = {}) {
+Served serve_set(CompatibleSet set, const fs::path& given_glb = {}) {
   Served served;
-  const fs::path file = scratch / "set.glb";
   if (!given_glb.empty()) {
     served.set_glb = view::read_bytes(given_glb);
   } else {
-    write_set_glb(file, set);
-    served.set_glb = view::read_bytes(file);
-    set = read_set_glb(file);  // float32, as the served file holds it
-    fs::remove(file);
+    served.set_glb = encode_set_glb(set);
+    set = decode_set_glb(served.set_glb, "set.glb");  // float32, as the served file holds it
   }
   served.set = std::make_shared<const CompatibleSet>(std::move(set));
   return served;
@@ -59,16 +56,17 @@ Served serve_set(CompatibleSet set, const fs::path& scratch, const fs::path& giv
 // A .glb set as given (after checking that it reads as one); a .gltf set or compatible meshes
 // written as set.glb; plain meshes made compatible first as `compat` makes them (always when a
 // compat option is given, else when they do not share one connectivity).
-Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given, const fs::path& scratch) {
+Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given) {
   if (inputs.size() == 1 && is_gltf(inputs[0])) {
     std::string extension = fs::path(inputs[0]).extension().string();
     std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (compat_given) throw InvalidInput(inputs[0] + ": a set file is already compatible; the compat options apply to meshes");
-    return serve_set(read_set_glb(inputs[0]), scratch, extension == ".glb" ? fs::path(inputs[0]) : fs::path());
+    if (compat_given)
+      throw InvalidInput(inputs[0] + ": a set file is already compatible; the compat options apply to meshes");
+    return serve_set(read_set_glb(inputs[0]), extension == ".glb" ? fs::path(inputs[0]) : fs::path());
   }
   if (!compat_given) {
     try {  // quiet: meshes that are not compatible are read again by compat, with its notes
-      return serve_set(load_set(inputs, /*quiet=*/inputs.size() > 1), scratch);
+      return serve_set(load_set(inputs, /*quiet=*/inputs.size() > 1));
     } catch (const TopologyError&) {
       if (inputs.size() < 2) throw;  // one mesh is a set of one; compat needs two
     }
@@ -77,11 +75,9 @@ Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat,
   const std::vector<fs::path> paths(inputs.begin(), inputs.end());
   CompatRun run = run_compat(compat, paths);
   print_compat_report(run.set, run.report, !compat.no_measure);
-  const fs::path originals = scratch / "originals.glb";
-  write_meshes_glb(originals, run.inputs, run.set.names);
-  Served served = serve_set(std::move(run.set), scratch);
-  served.originals_glb = view::read_bytes(originals);
-  fs::remove(originals);
+  std::string originals = encode_meshes_glb(run.inputs, run.set.names);
+  Served served = serve_set(std::move(run.set));
+  served.originals_glb = std::move(originals);
   return served;
 }
 
@@ -94,7 +90,8 @@ void add_view_command(CLI::App& app, int& result) {
     CompatArgs compat;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("view", "Show a compatible set in the browser: serves the viewer page on 127.0.0.1");
+  CLI::App* cmd =
+      app.add_subcommand("view", "Show a compatible set in the browser: serves the viewer page on 127.0.0.1");
   cmd->add_option("inputs", opt->inputs,
                   "A set file (.glb from 'compat'), compatible mesh files (one connectivity), or meshes to make "
                   "compatible first (as 'compat' does, with its options)")
@@ -118,7 +115,6 @@ void add_view_command(CLI::App& app, int& result) {
     sigaction(SIGTERM, &on_stop, nullptr);
 
     const bool compat_given = std::ranges::any_of(compat_options, [](const CLI::Option* o) { return o->count() > 0; });
-    const view::TempDir scratch;
     std::atomic<view::ViewServer*> serving = nullptr;
     std::atomic<bool> finished = false;
     std::thread stopper([&] {
@@ -130,9 +126,8 @@ void add_view_command(CLI::App& app, int& result) {
       while (!finished) {
         view::ViewServer* running = serving;
         if (running == nullptr) {
-          // Still making the set (compat can take minutes): nothing to serve or stop cleanly yet.
-          std::error_code ec;
-          fs::remove_all(scratch.path(), ec);
+          // Still making the set (compat can take minutes): nothing to serve or stop cleanly yet,
+          // and nothing written that would stay behind.
           std::_Exit(128 + signal);
         }
         running->stop();
@@ -147,14 +142,15 @@ void add_view_command(CLI::App& app, int& result) {
     };
     std::optional<view::ViewServer> server;  // outlives the stopper, which may be calling stop()
     try {
-      Served served = prepare(opt->inputs, opt->compat, compat_given, scratch.path());
+      Served served = prepare(opt->inputs, opt->compat, compat_given);
       std::map<std::string, view::Resource> resources;
       for (const view::WebAsset& a : view::web_assets())
         resources[std::string(a.path)] = {std::string(a.content_type), std::string(a.bytes)};
       resources["/set.glb"] = {"model/gltf-binary", std::move(served.set_glb)};
-      if (!served.originals_glb.empty()) resources["/originals.glb"] = {"model/gltf-binary", std::move(served.originals_glb)};
+      if (!served.originals_glb.empty())
+        resources["/originals.glb"] = {"model/gltf-binary", std::move(served.originals_glb)};
 
-      server.emplace(std::move(resources), view::api_handlers(served.set, scratch.path()), view::ServerOptions{.port = opt->port});
+      server.emplace(std::move(resources), view::api_handlers(served.set), view::ServerOptions{.port = opt->port});
       serving = &*server;
       std::printf("multimorph view: serving on %s (Ctrl+C stops)\n", server->url().c_str());
       std::fflush(stdout);

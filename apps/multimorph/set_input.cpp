@@ -86,7 +86,8 @@ std::vector<double> per_object(const std::vector<double>& values, const Compatib
   }
   throw InvalidInput(what + ": " + std::to_string(values.size()) + " entries for " + std::to_string(n) +
                      " objects (give one per object" +
-                     (bo.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") + ")");
+                     (bo.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") +
+                     ")");
 }
 
 }  // namespace
@@ -103,20 +104,25 @@ std::vector<fs::path> WeightArgs::files() const {
 }
 
 std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
-  cmd.add_option("--mode", a.mode, "relative: base + sum w_i (T_i - base); average: sum w_i T_i / sum w_i; mean: weights ignored")
+  cmd.add_option("--mode", a.mode,
+                 "relative: base + sum w_i (T_i - base); average: sum w_i T_i / sum w_i; mean: weights ignored")
       ->check(CLI::IsMember({"relative", "average", "mean"}))
       ->capture_default_str();
   cmd.add_option("--base", a.base, "Base object by name (relative mode; default: the first)");
   cmd.add_flag("--base-weight-counts", a.base_weight_counts,
                "Relative mode: the base's weight counts, weights normalized over all objects");
   auto* w = cmd.add_option("--weights", a.weights, "Weights by position '0.25,0.25,0.5' or by name 'cube=0.25,G=0.5'");
-  auto* p = cmd.add_option("--polygon", a.polygon, "Point X,Y of the regular n-gon morphing space (object i at 90+360i/n degrees)");
-  auto* t = cmd.add_option("--tetra", a.tetra, "Point X,Y,Z of the tetrahedron morphing space (4 objects; object 0 at (0,0,1))");
-  auto* h = cmd.add_option("--polyhedron", a.polyhedron, "Point X,Y,Z of the regular-solid morphing space (4, 6, 8, 12 or 20 objects)");
+  auto* p = cmd.add_option("--polygon", a.polygon,
+                           "Point X,Y of the regular n-gon morphing space (object i at 90+360i/n degrees)");
+  auto* t = cmd.add_option("--tetra", a.tetra,
+                           "Point X,Y,Z of the tetrahedron morphing space (4 objects; object 0 at (0,0,1))");
+  auto* h = cmd.add_option("--polyhedron", a.polyhedron,
+                           "Point X,Y,Z of the regular-solid morphing space (4, 6, 8, 12 or 20 objects)");
   auto* c = cmd.add_option("--csv", a.csv, "Weights from one record of a CSV table (header line of column names)");
   cmd.add_option("--coords", a.coords, "Coordinates: wachspress (default), mean-value, discrete-harmonic (2D only)");
   cmd.add_flag("--clamp", a.clamp, "Move a point outside the morphing space to its nearest boundary point");
-  auto* r = cmd.add_option("--row", a.row, "CSV record, counted from 0 after the header")->check(CLI::NonNegativeNumber);
+  auto* r =
+      cmd.add_option("--row", a.row, "CSV record, counted from 0 after the header")->check(CLI::NonNegativeNumber);
   auto* cols = cmd.add_option("--columns", a.columns, "CSV columns, one per object (or per target), '-' for none");
   cmd.add_flag("--raw", a.raw, "CSV: use the values as they are instead of min/max normalizing each column");
   cmd.add_option("--mask", a.masks, "NAME=FILE: limit a target to the vertices of a mask file (repeatable)")
@@ -157,7 +163,8 @@ std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& se
   if (a.clamp && a.polygon.empty() && a.tetra.empty() && a.polyhedron.empty())
     throw InvalidInput("--clamp applies to --polygon, --tetra and --polyhedron");
   if (!a.weights.empty()) {
-    weights = parse_weights(a.weights, set.names, bo.mode == BlendMode::relative && !bo.base_weight_counts ? bo.base : -1);
+    weights =
+        parse_weights(a.weights, set.names, bo.mode == BlendMode::relative && !bo.base_weight_counts ? bo.base : -1);
   } else if (!a.polygon.empty()) {
     const auto xy = parse_point(a.polygon, 2, "--polygon");
     MorphingSpaceOptions mo{.clamp = a.clamp};
@@ -165,7 +172,8 @@ std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& se
     const auto sw = polygon_weights(n, {xy[0], xy[1]}, mo);
     weights = sw.weights;
     std::printf("point %s in the %s, %s coordinates", point_text(xy).c_str(),
-                n == 2 ? "segment of 2 objects" : (std::to_string(n) + "-gon").c_str(), to_string(mo.coordinates).c_str());
+                n == 2 ? "segment of 2 objects" : (std::to_string(n) + "-gon").c_str(),
+                to_string(mo.coordinates).c_str());
     if (sw.clamped) std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y()}).c_str());
     std::printf("\n");
   } else if (!a.tetra.empty() || !a.polyhedron.empty()) {
@@ -177,10 +185,13 @@ std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& se
     if (!a.coords.empty()) po.coordinates = parse_polyhedron_coordinates(a.coords);
     const auto sw = polyhedron_weights(n, {xyz[0], xyz[1], xyz[2]}, po);
     weights = sw.weights;
-    std::printf("point %s in the %s", point_text(xyz).c_str(),
-                n == 4 ? "tetrahedron" : ("regular solid of " + std::to_string(n) + " vertices, " + to_string(po.coordinates) +
-                                          " coordinates").c_str());
-    if (sw.clamped) std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y(), sw.point.z()}).c_str());
+    std::printf(
+        "point %s in the %s", point_text(xyz).c_str(),
+        n == 4 ? "tetrahedron"
+               : ("regular solid of " + std::to_string(n) + " vertices, " + to_string(po.coordinates) + " coordinates")
+                     .c_str());
+    if (sw.clamped)
+      std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y(), sw.point.z()}).c_str());
     std::printf("\n");
   } else if (!a.csv.empty()) {
     const DataTable table = read_csv(a.csv);
@@ -198,7 +209,8 @@ std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& se
   return weights;
 }
 
-void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo, const std::vector<double>& weights) {
+void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
+                   const std::vector<double>& weights) {
   const int n = set.num_objects();
   const bool have_weights = a.given();
   std::string line = "weights (" + to_string(bo.mode);
@@ -218,15 +230,19 @@ void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOpt
 TriMesh write_blend(const fs::path& output, const CompatibleSet& set, std::span<const double> weights,
                     const BlendOptions& options, std::optional<double> crease_deg) {
   TriMesh mesh = blend(set, weights, options);
-  WriteOptions write;
-  write.crease_angle_deg = crease_deg;
-  write_mesh(output, mesh, write);
+  write_mesh(output, mesh, {.crease_angle_deg = crease_deg});
   return mesh;
+}
+
+std::string encode_blend(const CompatibleSet& set, std::span<const double> weights, const BlendOptions& options,
+                         std::optional<double> crease_deg, const std::string& format) {
+  return encode_mesh(blend(set, weights, options), {.format = format, .crease_angle_deg = crease_deg, .name = "blend"});
 }
 
 void require_playable(const Animation& animation, const std::string& source) {
   if (animation.keys().size() < 2)
-    throw InvalidInput(source + ": an animation needs at least two keys to play, it has " + std::to_string(animation.keys().size()));
+    throw InvalidInput(source + ": an animation needs at least two keys to play, it has " +
+                       std::to_string(animation.keys().size()));
 }
 
 std::string fmt(double x) {

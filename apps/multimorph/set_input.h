@@ -72,6 +72,9 @@ inline constexpr double kDefaultCreaseDeg = 30.0;
 //! Returns the mesh. \throw as blend and write_mesh.
 TriMesh write_blend(const std::filesystem::path& output, const CompatibleSet& set, std::span<const double> weights,
                     const BlendOptions& options, std::optional<double> crease_deg);
+//! The bytes write_blend writes to blend.FORMAT. \throw as blend and encode_mesh.
+std::string encode_blend(const CompatibleSet& set, std::span<const double> weights, const BlendOptions& options,
+                         std::optional<double> crease_deg, const std::string& format);
 
 //! animate's --fps default (also the rate an animated glTF is resampled at where it must be).
 inline constexpr double kDefaultFps = 30.0;

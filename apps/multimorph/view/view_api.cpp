@@ -1,16 +1,13 @@
 #include "view/view_api.h"
 
-#include <nlohmann/json.hpp>
-
-#include <stdlib.h>
-
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "set_input.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/anim_gltf.h"
+#include "set_input.h"
 
 namespace mm::cli::view {
 namespace {
@@ -63,7 +60,8 @@ BlendRequest blend_request(const std::string& body, int objects) {
     r.weights.push_back(w.get<double>());
   }
   if (static_cast<int>(r.weights.size()) != objects)
-    throw InvalidInput("weights: " + std::to_string(r.weights.size()) + " values for " + std::to_string(objects) + " objects");
+    throw InvalidInput("weights: " + std::to_string(r.weights.size()) + " values for " + std::to_string(objects) +
+                       " objects");
   if (j.contains("mode")) {
     if (!j["mode"].is_string()) throw InvalidInput("mode: expected relative, average or mean");
     r.mode = j["mode"].get<std::string>();
@@ -83,17 +81,6 @@ BlendRequest blend_request(const std::string& body, int objects) {
 
 }  // namespace
 
-TempDir::TempDir(const fs::path& parent) {
-  std::string pattern = (parent / "multimorph-view-XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw IoError(pattern + ": cannot create a temporary folder");
-  path_ = pattern;
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -102,12 +89,12 @@ std::string read_bytes(const fs::path& path) {
   return s.str();
 }
 
-std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set, fs::path scratch_dir) {
+std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set) {
   std::map<std::string, ApiHandler> api;
 
   // What `blend SET --weights ... --mode M --base NAME [--base-weight-counts] [--no-normals]
   // -o blend.FORMAT` writes, through the same functions.
-  api["/api/blend"] = [set, scratch_dir](const ApiRequest& req) {
+  api["/api/blend"] = [set](const ApiRequest& req) {
     const std::string format = query_value(req, "format", {"obj", "glb", "ply", "stl"});
     const BlendRequest r = blend_request(req.body, set->num_objects());
     WeightArgs args;
@@ -115,22 +102,21 @@ std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleS
     args.base_weight_counts = r.base_weight_counts;
     BlendOptions options = blend_options(args, *set);
     options.base = r.base;  // by index: a set read from a foreign file may repeat a name
-    const TempDir dir(scratch_dir);
-    const fs::path file = dir.path() / ("blend." + format);
-    (void)write_blend(file, *set, r.weights, options, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt);
-    const char* type = format == "obj" ? "model/obj" : format == "glb" ? "model/gltf-binary" : format == "stl" ? "model/stl"
-                                                                                                            : "application/octet-stream";
-    return Resource{type, read_bytes(file), "blend." + format};
+    const std::string bytes =
+        encode_blend(*set, r.weights, options, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt, format);
+    const char* type = format == "obj"   ? "model/obj"
+                       : format == "glb" ? "model/gltf-binary"
+                       : format == "stl" ? "model/stl"
+                                         : "application/octet-stream";
+    return Resource{type, bytes, "blend." + format};
   };
 
   // What `animate SET --keys settings -o anim.glb` writes (its default frame rate).
-  api["/api/animation"] = [set, scratch_dir](const ApiRequest& req) {
+  api["/api/animation"] = [set](const ApiRequest& req) {
     const Animation animation = settings_for(req, *set);
     require_playable(animation, kSettingsSource);
-    const TempDir dir(scratch_dir);
-    const fs::path file = dir.path() / "anim.glb";
-    write_animation_glb(file, *set, animation, {.fps = kDefaultFps});
-    return Resource{"model/gltf-binary", read_bytes(file), "animation.glb"};
+    return Resource{"model/gltf-binary", encode_animation_glb(*set, weight_track(animation, kDefaultFps)),
+                    "animation.glb"};
   };
 
   // The settings file `animate --save-settings animation.FORMAT` writes.

@@ -17,25 +17,10 @@
 namespace mm::cli::view {
 
 //! The API's handlers for `set` (as read from the set.glb served, so the results equal the CLI's
-//! on that file). Files are written in `scratch_dir`, one folder per request, and removed.
-std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set, std::filesystem::path scratch_dir);
+//! on that file). Every answer is made in memory by the writers' encode_* functions.
+std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set);
 
-//! A private temporary folder (mkdtemp in `parent`), removed with its contents when destroyed:
-//! the server's scratch folder, and one inside it per request (requests run on several threads,
-//! and the writers name their outputs, so each gets the name the CLI would write).
-class TempDir {
- public:
-  explicit TempDir(const std::filesystem::path& parent = std::filesystem::temp_directory_path());
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-//! The bytes of a file (one the server was given or wrote). \throw IoError when it cannot be read.
+//! The bytes of a file (a set file the server was given). \throw IoError when it cannot be read.
 std::string read_bytes(const std::filesystem::path& path);
 
 }  // namespace mm::cli::view

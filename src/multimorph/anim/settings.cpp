@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "multimorph/core/errors.h"
-#include "multimorph/io/atomic_file.h"
 
 namespace mm {
 namespace {
@@ -28,7 +27,9 @@ std::string number_list(std::span<const double> xs) {
   return s;
 }
 
-[[noreturn]] void bad(std::string_view source, const std::string& what) { throw IoError(std::string(source) + ": " + what); }
+[[noreturn]] void bad(std::string_view source, const std::string& what) {
+  throw IoError(std::string(source) + ": " + what);
+}
 
 double parse_number(std::string_view text, std::string_view source, const std::string& what) {
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
@@ -45,8 +46,8 @@ std::vector<double> parse_list(std::string_view text, std::string_view source, c
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    xs.push_back(parse_number(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start),
-                              source, what));
+    xs.push_back(parse_number(
+        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start), source, what));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -72,7 +73,8 @@ Animation build(const Parsed& p, std::string_view source) {
       const auto& key = p.keys[k];
       try {
         if (key.point) {
-          if (key.values.size() != 2) throw InvalidInput("a point has 2 coordinates, got " + std::to_string(key.values.size()));
+          if (key.values.size() != 2)
+            throw InvalidInput("a point has 2 coordinates, got " + std::to_string(key.values.size()));
           a.add_point_key(key.time, {key.values[0], key.values[1]});
         } else {
           a.add_key(key.time, key.values);
@@ -108,16 +110,19 @@ Animation parse_xml(std::string_view text, std::string_view source) {
   const auto objects = root.attribute("objects");
   if (!objects) bad(source, "missing attribute objects (the object count)");
   const double n = parse_number(objects.value(), source, "objects");
-  if (n != std::floor(n) || n < 1 || n > 1e6) bad(source, std::string("objects: '") + objects.value() + "' is not a count");
+  if (n != std::floor(n) || n < 1 || n > 1e6)
+    bad(source, std::string("objects: '") + objects.value() + "' is not a count");
   p.objects = static_cast<int>(n);
   if (const auto a = root.attribute("interpolation"))
     p.options.interpolation = field(source, "interpolation", [&] { return parse_interpolation(a.value()); });
-  if (const auto a = root.attribute("mode")) p.options.mode = field(source, "mode", [&] { return parse_blend_mode(a.value()); });
+  if (const auto a = root.attribute("mode"))
+    p.options.mode = field(source, "mode", [&] { return parse_blend_mode(a.value()); });
   if (const auto a = root.attribute("coordinates"))
     p.options.coordinates = field(source, "coordinates", [&] { return parse_polygon_coordinates(a.value()); });
   if (const auto a = root.attribute("base")) {
     const double b = parse_number(a.value(), source, "base");
-    if (b != std::floor(b) || b < 0 || b >= p.objects) bad(source, std::string("base: '") + a.value() + "' is not an object index");
+    if (b != std::floor(b) || b < 0 || b >= p.objects)
+      bad(source, std::string("base: '") + a.value() + "' is not an object index");
     p.options.base = static_cast<int>(b);
   }
   for (const pugi::xml_node o : root.children("object")) p.options.names.emplace_back(o.attribute("name").value());
@@ -127,8 +132,10 @@ Animation parse_xml(std::string_view text, std::string_view source) {
     const double time = parse_number(t.value(), source, "key time");
     const auto w = k.attribute("weights");
     const auto pt = k.attribute("point");
-    if (static_cast<bool>(w) == static_cast<bool>(pt)) bad(source, std::string("key at t=") + t.value() + ": give weights or point");
-    p.keys.push_back({time, parse_list(w ? w.value() : pt.value(), source, w ? "weights" : "point"), static_cast<bool>(pt)});
+    if (static_cast<bool>(w) == static_cast<bool>(pt))
+      bad(source, std::string("key at t=") + t.value() + ": give weights or point");
+    p.keys.push_back(
+        {time, parse_list(w ? w.value() : pt.value(), source, w ? "weights" : "point"), static_cast<bool>(pt)});
   }
   return build(p, source);
 }
@@ -141,17 +148,23 @@ Animation parse_json(std::string_view text, std::string_view source) {
     bad(source, std::string("malformed JSON: ") + e.what());
   }
   try {
-    if (!j.is_object() || !j.contains("multimorph_animation")) bad(source, "not a multimorph animation (no \"multimorph_animation\")");
-    if (j.at("multimorph_animation") != 1) bad(source, "unsupported version " + j.at("multimorph_animation").dump() + " (this reads 1)");
+    if (!j.is_object() || !j.contains("multimorph_animation"))
+      bad(source, "not a multimorph animation (no \"multimorph_animation\")");
+    if (j.at("multimorph_animation") != 1)
+      bad(source, "unsupported version " + j.at("multimorph_animation").dump() + " (this reads 1)");
     Parsed p;
     const auto& n = j.at("objects");
-    if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 1000000) bad(source, "objects: not a count");
+    if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 1000000)
+      bad(source, "objects: not a count");
     p.objects = n.get<int>();
     if (j.contains("interpolation"))
-      p.options.interpolation = field(source, "interpolation", [&] { return parse_interpolation(j.at("interpolation").get<std::string>()); });
-    if (j.contains("mode")) p.options.mode = field(source, "mode", [&] { return parse_blend_mode(j.at("mode").get<std::string>()); });
+      p.options.interpolation =
+          field(source, "interpolation", [&] { return parse_interpolation(j.at("interpolation").get<std::string>()); });
+    if (j.contains("mode"))
+      p.options.mode = field(source, "mode", [&] { return parse_blend_mode(j.at("mode").get<std::string>()); });
     if (j.contains("coordinates"))
-      p.options.coordinates = field(source, "coordinates", [&] { return parse_polygon_coordinates(j.at("coordinates").get<std::string>()); });
+      p.options.coordinates = field(source, "coordinates",
+                                    [&] { return parse_polygon_coordinates(j.at("coordinates").get<std::string>()); });
     if (j.contains("base")) {
       const auto& b = j.at("base");
       if (!b.is_number_integer() || b.get<long long>() < 0 || b.get<long long>() >= p.objects)
@@ -161,7 +174,8 @@ Animation parse_json(std::string_view text, std::string_view source) {
     if (j.contains("names")) p.options.names = j.at("names").get<std::vector<std::string>>();
     if (!j.contains("keys") || !j.at("keys").is_array()) bad(source, "missing \"keys\" (an array)");
     for (const auto& k : j.at("keys")) {
-      if (!k.is_object() || !k.contains("time") || !k.at("time").is_number()) bad(source, "a key without a numeric time");
+      if (!k.is_object() || !k.contains("time") || !k.at("time").is_number())
+        bad(source, "a key without a numeric time");
       const bool w = k.contains("weights"), pt = k.contains("point");
       if (w == pt) bad(source, "key at t=" + k.at("time").dump() + ": give weights or point");
       p.keys.push_back({k.at("time").get<double>(), k.at(w ? "weights" : "point").get<std::vector<double>>(), pt});
@@ -189,8 +203,10 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
     for (const Keyframe& k : a.keys()) {
       nlohmann::ordered_json key;
       key["time"] = k.time;
-      if (k.point) key["point"] = {k.point->x(), k.point->y()};
-      else key["weights"] = k.weights;
+      if (k.point)
+        key["point"] = {k.point->x(), k.point->y()};
+      else
+        key["weights"] = k.weights;
       j["keys"].push_back(std::move(key));
     }
     return j.dump(2) + "\n";
@@ -207,8 +223,10 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
   for (const Keyframe& k : a.keys()) {
     pugi::xml_node key = root.append_child("key");
     key.append_attribute("time") = number(k.time).c_str();
-    if (k.point) key.append_attribute("point") = (number(k.point->x()) + "," + number(k.point->y())).c_str();
-    else key.append_attribute("weights") = number_list(k.weights).c_str();
+    if (k.point)
+      key.append_attribute("point") = (number(k.point->x()) + "," + number(k.point->y())).c_str();
+    else
+      key.append_attribute("weights") = number_list(k.weights).c_str();
   }
   std::ostringstream s;
   doc.save(s, "  ");
@@ -221,21 +239,6 @@ Animation parse_settings(std::string_view text, std::string_view source) {
   if (text[first] == '<') return parse_xml(text, source);
   if (text[first] == '{') return parse_json(text, source);
   bad(source, "neither XML nor JSON settings");
-}
-
-void write_settings(const std::filesystem::path& path, const Animation& animation) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".xml" && ext != ".json") throw IoError(path.string() + ": settings are .xml or .json");
-  write_file_atomically(path, format_settings(animation, ext == ".xml" ? SettingsFormat::xml : SettingsFormat::json));
-}
-
-Animation read_settings(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string() + ": " + (std::filesystem::exists(path) ? "cannot open the file" : "no such file"));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_settings(s.str(), path.string());
 }
 
 void check_applies_to(const Animation& animation, const CompatibleSet& set) {

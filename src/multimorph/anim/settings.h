@@ -16,7 +16,7 @@
 //! Defaults when absent: interpolation linear, mode relative, base 0, coordinates wachspress, no
 //! names. A key with a point gets the weights of that point of the 2D morphing space of N objects.
 //! Numbers are written as shortest round-trip decimals, so write → read reproduces the animation.
-#include <filesystem>
+//! Settings files are read and written by io/settings_file.h.
 #include <string>
 #include <string_view>
 
@@ -33,12 +33,6 @@ enum class SettingsFormat { xml, json };
 //! \throw IoError "<source>: <problem>" for malformed text, a missing or wrong field, an invalid
 //! key (duplicate time, wrong weight count, point outside the space).
 [[nodiscard]] Animation parse_settings(std::string_view text, std::string_view source);
-
-//! Writes atomically; the format from the extension (.xml or .json). \throw IoError for another
-//! extension or a write failure.
-void write_settings(const std::filesystem::path& path, const Animation& animation);
-//! \throw IoError as parse_settings, or when the file cannot be read.
-[[nodiscard]] Animation read_settings(const std::filesystem::path& path);
 
 //! Checks that settings for animation.object_count() objects apply to `set`.
 //! \throw InvalidInput "settings for N objects, the set has M" otherwise.

@@ -2,17 +2,18 @@
 // binary chunk streamed from the arrays) so that a large set is not copied into one buffer.
 #include "multimorph/io/anim_gltf.h"
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
-#include <nlohmann/json.hpp>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
@@ -45,7 +46,7 @@ class Bin {
     return static_cast<int>(views.size()) - 1;
   }
   [[nodiscard]] std::size_t size() const { return size_; }
-  void write(AtomicFile& file) const {
+  void write(ByteSink& file) const {
     static const char zeros[4] = {};
     for (const auto& [data, bytes] : parts_) {
       file.write(data, bytes);
@@ -149,101 +150,23 @@ std::vector<float> unit_normals(const std::vector<Vec3>& p, const std::vector<Tr
 
 json string_array(const std::vector<std::string>& s) { return json(s); }
 
-}  // namespace
-
-std::vector<double> target_weights(std::span<const double> c, int base) {
-  const int n = static_cast<int>(c.size());
-  if (base < 0 || base >= n) throw InvalidInput("base " + std::to_string(base) + " out of range");
-  std::vector<double> g(n > 0 ? n - 1 : 0);
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i)
-    if (i != base) sum += c[i];
-  for (int j = 1; j < n; ++j) g[j - 1] = j == base ? 1.0 - sum : c[j];
-  return g;
-}
-
-WeightTrack weight_track(const Animation& animation, double fps) {
-  const int n = animation.object_count();
-  if (n < 2) throw InvalidInput("a set of one object has no morph targets to animate");
-  if (animation.keys().size() < 2)
-    throw InvalidInput("an animation needs at least two keys to play, it has " + std::to_string(animation.keys().size()));
-  if (!(fps > 0.0 && fps <= 1000.0)) throw InvalidInput("frame rate " + std::to_string(fps) + " not in (0, 1000]");
-  const auto& keys = animation.keys();
-  const BlendOptions bo = animation.blend_options();
-  WeightTrack track;
-  track.interpolation = animation.options().interpolation;
-
-  // Is the coefficient map affine in the weights? Average mode only when every key sum is the same.
-  bool affine = bo.mode != BlendMode::average || track.interpolation == Interpolation::step;
-  double sum0 = 0.0;
-  if (!affine) {
-    for (double w : keys[0].weights) sum0 += w;
-    affine = true;
-    for (const Keyframe& k : keys) {
-      double s = 0.0;
-      for (double w : k.weights) s += w;
-      if (std::abs(s - sum0) > 1e-12 * std::max(1.0, std::abs(sum0))) affine = false;
-    }
-  }
-  if (affine) {
-    for (const Keyframe& k : keys) track.times.push_back(k.time);
-  } else {
-    track.resampled = true;
-    track.interpolation = Interpolation::linear;
-    const double t0 = keys.front().time, t1 = keys.back().time;
-    std::size_t next_key = 0;
-    for (long long f = 0;; ++f) {
-      const double t = t0 + static_cast<double>(f) / fps;
-      while (next_key < keys.size() && keys[next_key].time <= t + 1e-3 / fps) track.times.push_back(keys[next_key++].time);
-      if (t >= t1) break;
-      if (std::abs(t - track.times.back()) > 1e-3 / fps) track.times.push_back(t);
-    }
-  }
-  for (std::size_t k = 1; k < track.times.size(); ++k)
-    if (!(static_cast<float>(track.times[k]) > static_cast<float>(track.times[k - 1])))
-      throw InvalidInput("key times " + std::to_string(track.times[k - 1]) + " and " + std::to_string(track.times[k]) +
-                         " are the same time in glTF (float32)");
-
-  const auto push = [&](const std::vector<double>& g) { track.values.insert(track.values.end(), g.begin(), g.end()); };
-  if (track.interpolation != Interpolation::cubic) {
-    if (affine) {
-      for (const Keyframe& k : keys) push(target_weights(relative_coefficients(k.weights, bo), bo.base));
-    } else {
-      for (double t : track.times) push(target_weights(animation.coefficients(t), bo.base));
-    }
-    return track;
-  }
-  // Cubic and affine: values map by the affine map, tangents by its linear part.
-  const auto tangents = animation.cubic_tangents();
-  const std::vector<double> zero(n, 0.0);
-  const std::vector<double> g0 = target_weights(zero, bo.base);
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    std::vector<double> dc(n, 0.0);  // the coefficients' derivative
-    if (bo.mode == BlendMode::relative) {
-      for (int i = 0; i < n; ++i) dc[i] = i == bo.base ? 0.0 : tangents[k][i];
-    } else if (bo.mode == BlendMode::average) {
-      for (int i = 0; i < n; ++i) dc[i] = tangents[k][i] / sum0;
-    }  // mean: constant
-    std::vector<double> dg = target_weights(dc, bo.base);
-    for (std::size_t j = 0; j < dg.size(); ++j) dg[j] -= g0[j];
-    push(dg);
-    push(target_weights(relative_coefficients(keys[k].weights, bo), bo.base));
-    push(dg);
-  }
-  return track;
-}
-
-void write_animation_glb(const std::filesystem::path& path, const CompatibleSet& set, const Animation& animation,
-                         const AnimationGlbOptions& options) {
+// The animated set as glTF binary bytes into `out`; `name` (the file, or "encode_animation_glb")
+// starts every message.
+void encode(ByteSink& out, const std::string& name, const CompatibleSet& set, const WeightTrack& track,
+            const AnimationGlbOptions& options) {
   const int n = set.num_objects();
-  if (animation.object_count() != n)
-    throw InvalidInput("the animation is for " + std::to_string(animation.object_count()) + " objects, the set has " +
+  if (track.objects != n)
+    throw InvalidInput(name + ": the animation is for " + std::to_string(track.objects) + " objects, the set has " +
                        std::to_string(n));
-  const WeightTrack track = weight_track(animation, options.fps);
+  const std::size_t keys = track.times.size(), m = static_cast<std::size_t>(n - 1);
+  if (keys < 2 || track.values.size() != keys * m * (track.interpolation == Interpolation::cubic ? 3 : 1))
+    throw InvalidInput(name + ": the weight track has " + std::to_string(keys) + " times and " +
+                       std::to_string(track.values.size()) + " values for " + std::to_string(m) + " targets");
+  if (track.base < 0 || track.base >= n) throw InvalidInput(name + ": the track's base is out of range");
   const std::size_t nv = static_cast<std::size_t>(set.num_vertices());
-  if (nv == 0 || set.triangles.empty()) throw InvalidInput(path.string() + ": glTF cannot hold an empty mesh");
+  if (nv == 0 || set.triangles.empty()) throw InvalidInput(name + ": glTF cannot hold an empty mesh");
   for (const auto& s : set.shapes)
-    if (s.size() != nv) throw InvalidInput(path.string() + ": the set's shapes have different vertex counts");
+    if (s.size() != nv) throw InvalidInput(name + ": the set's shapes have different vertex counts");
   std::vector<std::uint32_t> indices(3 * set.triangles.size());
   bool indices_in_range = true;
   for (std::size_t f = 0; f < set.triangles.size(); ++f)
@@ -252,7 +175,7 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
       indices_in_range &= v >= 0 && static_cast<std::size_t>(v) < nv;
       indices[3 * f + k] = static_cast<std::uint32_t>(v);
     }
-  if (!indices_in_range) throw InvalidInput(path.string() + ": triangle index out of range");
+  if (!indices_in_range) throw InvalidInput(name + ": triangle index out of range");
   std::vector<std::string> names = set.names;
   names.resize(n);
   for (int i = 0; i < n; ++i)
@@ -271,7 +194,7 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
         const double x = i == 0 ? B[v][k] : set.shapes[i][v][k] - B[v][k];  // deltas in double, rounded once
         p[3 * v + k] = static_cast<float>(x);
         if (!std::isfinite(p[3 * v + k]) && failure[i].empty())
-          failure[i] = path.string() + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32";
+          failure[i] = name + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32";
       }
     if (options.normals) nrm[i] = unit_normals(set.shapes[i], set.triangles, scratch.local());
   });
@@ -298,15 +221,18 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
     return static_cast<int>(accessors.size()) - 1;
   };
   json attributes;
-  attributes["POSITION"] = add_accessor(min_max(pos[0], {{"bufferView", 0}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}}));
+  attributes["POSITION"] =
+      add_accessor(min_max(pos[0], {{"bufferView", 0}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}}));
   bin.add(std::move(pos[0]), views, kArrayBuffer);  // view 0
   if (options.normals) {
     const int view = bin.add(std::move(nrm[0]), views, kArrayBuffer);
-    attributes["NORMAL"] = add_accessor({{"bufferView", view}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}});
+    attributes["NORMAL"] =
+        add_accessor({{"bufferView", view}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", nv}});
   }
   const std::size_t index_count = indices.size();
   const int index_view = bin.add(std::move(indices), views, kElementArrayBuffer);
-  const int index_accessor = add_accessor({{"bufferView", index_view}, {"componentType", kUint}, {"type", "SCALAR"}, {"count", index_count}});
+  const int index_accessor =
+      add_accessor({{"bufferView", index_view}, {"componentType", kUint}, {"type", "SCALAR"}, {"count", index_count}});
   json targets = json::array();
   for (int i = 1; i < n; ++i) {
     json t;
@@ -321,36 +247,44 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
   const std::size_t key_count = times.size(), value_count = values.size();
   const float tmin = times.front(), tmax = times.back();
   const int tv = bin.add(std::move(times), views);
-  const int input = add_accessor({{"bufferView", tv}, {"componentType", kFloat}, {"type", "SCALAR"}, {"count", key_count},
-                                  {"min", {tmin}}, {"max", {tmax}}});
+  const int input = add_accessor({{"bufferView", tv},
+                                  {"componentType", kFloat},
+                                  {"type", "SCALAR"},
+                                  {"count", key_count},
+                                  {"min", {tmin}},
+                                  {"max", {tmax}}});
   const int vv = bin.add(std::move(values), views);
-  const int output = add_accessor({{"bufferView", vv}, {"componentType", kFloat}, {"type", "SCALAR"}, {"count", value_count}});
+  const int output =
+      add_accessor({{"bufferView", vv}, {"componentType", kFloat}, {"type", "SCALAR"}, {"count", value_count}});
   const char* sampler_kind = track.interpolation == Interpolation::step    ? "STEP"
                              : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
                                                                            : "LINEAR";
-  const BlendOptions bo = animation.blend_options();
-  json animation_json = {
-      {"name", options.name},
-      {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}},
-      {"samplers", {{{"input", input}, {"output", output}, {"interpolation", sampler_kind}}}},
-      {"extras", {{"multimorph", {{"interpolation", to_string(animation.options().interpolation)},
-                                  {"mode", to_string(bo.mode)},
-                                  {"base", names[bo.base]},
-                                  {"resampled", track.resampled},
-                                  {"fps", options.fps}}}}}};
+  json animation_json = {{"name", options.name},
+                         {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}},
+                         {"samplers", {{{"input", input}, {"output", output}, {"interpolation", sampler_kind}}}},
+                         {"extras",
+                          {{"multimorph",
+                            {{"interpolation", to_string(track.key_interpolation)},
+                             {"mode", to_string(track.mode)},
+                             {"base", names[track.base]},
+                             {"resampled", track.resampled},
+                             {"fps", track.fps}}}}}};
 
-  const std::vector<double> first = target_weights(animation.coefficients(animation.start_time()), bo.base);
+  const std::vector<double> first = track.first_weights();
   json primitive = {{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}, {"targets", targets}};
   json gltf = {
-      {"asset", {{"version", "2.0"}, {"generator", "multimorph"},
-                 {"extras", {{"multimorph", {{"version", 1}, {"objects", string_array(names)}}}}}}},
+      {"asset",
+       {{"version", "2.0"},
+        {"generator", "multimorph"},
+        {"extras", {{"multimorph", {{"version", 1}, {"objects", string_array(names)}}}}}}},
       {"scene", 0},
       {"scenes", {{{"nodes", {0}}}}},
       {"nodes", {{{"name", names[0]}, {"mesh", 0}}}},
-      {"meshes", {{{"name", names[0]},
-                   {"primitives", {primitive}},
-                   {"weights", first},
-                   {"extras", {{"targetNames", string_array(std::vector<std::string>(names.begin() + 1, names.end()))}}}}}},
+      {"meshes",
+       {{{"name", names[0]},
+         {"primitives", {primitive}},
+         {"weights", first},
+         {"extras", {{"targetNames", string_array(std::vector<std::string>(names.begin() + 1, names.end()))}}}}}},
       {"accessors", std::move(accessors)},
       {"bufferViews", std::move(views)},
       {"buffers", {{{"byteLength", bin.size()}}}},
@@ -360,19 +294,34 @@ void write_animation_glb(const std::filesystem::path& path, const CompatibleSet&
   text.resize((text.size() + 3) & ~std::size_t{3}, ' ');
   const std::uint64_t total = 12 + 8 + text.size() + 8 + bin.size();
   if (total > std::numeric_limits<std::uint32_t>::max())
-    throw IoError(path.string() + ": the set is too large for one glTF binary (4 GiB)");
+    throw IoError(name + ": the set is too large for one glTF binary (4 GiB)");
   const auto u32 = [](std::uint64_t x) {
     const std::uint32_t v = static_cast<std::uint32_t>(x);
     std::string s(4, '\0');
     std::memcpy(s.data(), &v, 4);  // glTF is little-endian, as every platform we build for
     return s;
   };
+  out.reserve(total);
+  out.write("glTF" + u32(2) + u32(total));
+  out.write(u32(text.size()) + "JSON");
+  out.write(text);
+  out.write(u32(bin.size()) + "BIN" + std::string(1, '\0'));
+  bin.write(out);
+}
+
+}  // namespace
+
+std::string encode_animation_glb(const CompatibleSet& set, const WeightTrack& track,
+                                 const AnimationGlbOptions& options) {
+  StringSink out;
+  encode(out, "encode_animation_glb", set, track, options);
+  return std::move(out).take();
+}
+
+void write_animation_glb(const std::filesystem::path& path, const CompatibleSet& set, const WeightTrack& track,
+                         const AnimationGlbOptions& options) {
   AtomicFile file(path);
-  file.write("glTF" + u32(2) + u32(total));
-  file.write(u32(text.size()) + "JSON");
-  file.write(text);
-  file.write(u32(bin.size()) + "BIN" + std::string(1, '\0'));
-  bin.write(file);
+  encode(file, path.string(), set, track, options);
   file.commit();
 }
 

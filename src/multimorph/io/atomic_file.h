@@ -5,14 +5,17 @@
 #include <string>
 #include <string_view>
 
+#include "multimorph/io/byte_sink.h"
+
 namespace mm {
 
 //! A file written under a temporary name in the target's directory and renamed over the target
 //! by commit() (rename(2) is atomic within one file system). Destroyed without commit() (an
 //! exception, an early return) it removes the temporary file and leaves the target untouched.
 //! A symbolic link as target is followed: the file it points to is replaced.
-class AtomicFile {
+class AtomicFile final : public ByteSink {
  public:
+  using ByteSink::write;
   //! \throw IoError "<target>: <why>" when the temporary file cannot be created.
   explicit AtomicFile(const std::filesystem::path& target);
   ~AtomicFile();
@@ -20,8 +23,7 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   //! Appends bytes (buffered). \throw IoError (disk full, ...).
-  void write(std::string_view bytes);
-  void write(const void* data, std::size_t size) { write(std::string_view(static_cast<const char*>(data), size)); }
+  void write(std::string_view bytes) override;
   //! Flushes, closes and renames over the target. \throw IoError; the target is then untouched.
   void commit();
 

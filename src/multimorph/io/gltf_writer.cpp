@@ -65,7 +65,7 @@ tinygltf::Accessor accessor(int view, int component_type, int type, std::size_t 
 
 }  // namespace
 
-void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> entries, bool binary) {
+void encode_gltf(ByteSink& out, const std::string& name, std::span<const GltfMesh> entries, bool binary) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "multimorph";
@@ -77,7 +77,7 @@ void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> ent
     const TriMesh& input = entry.mesh;
     const IndexedNormals* normals = entry.normals;
     if (input.positions.empty() || input.triangles.empty()) {
-      throw IoError(path.string() + ": glTF cannot hold an empty mesh (accessor counts must be at least 1)");
+      throw IoError(name + ": glTF cannot hold an empty mesh (accessor counts must be at least 1)");
     }
     std::vector<int> normal_of;
     const TriMesh split = normals != nullptr ? split_by_normal(input, *normals, normal_of) : TriMesh{};
@@ -93,7 +93,8 @@ void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> ent
       for (int k = 0; k < 3; ++k) {
         const float x = static_cast<float>(mesh.positions[v][k]);
         if (!std::isfinite(x)) {
-          throw IoError(path.string() + ": vertex " + std::to_string(v) + " is not finite in float32; glTF needs finite positions");
+          throw IoError(name + ": vertex " + std::to_string(v) +
+                        " is not finite in float32; glTF needs finite positions");
         }
         xyz[3 * v + k] = x;
         lo[k] = std::min(lo[k], static_cast<double>(x));  // min/max of the stored float values
@@ -119,7 +120,8 @@ void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> ent
     const int view = static_cast<int>(model.bufferViews.size());
     const int first = static_cast<int>(model.accessors.size());
     model.bufferViews.push_back(buffer_view(at, position_bytes, TINYGLTF_TARGET_ARRAY_BUFFER));
-    model.bufferViews.push_back(buffer_view(at + position_bytes + normal_bytes, index_bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER));
+    model.bufferViews.push_back(
+        buffer_view(at + position_bytes + normal_bytes, index_bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER));
     tinygltf::Accessor positions = accessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
     positions.minValues = lo;
     positions.maxValues = hi;
@@ -152,9 +154,9 @@ void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> ent
   std::ostringstream stream;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/!binary, binary) || !stream) {
-    throw IoError(path.string() + ": tinygltf could not serialize the mesh");
+    throw IoError(name + ": tinygltf could not serialize the mesh");
   }
-  write_file_atomically(path, stream.view());
+  out.write(stream.view());
 }
 
 }  // namespace mm::detail

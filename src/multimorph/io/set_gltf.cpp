@@ -86,7 +86,8 @@ ViewReader view_reader(const std::filesystem::path& path, const tinygltf::Model&
     bad(path, what + ": buffer " + std::to_string(view.buffer) + " does not exist");
   const auto& buf = model.buffers[view.buffer].data;
   const std::size_t stride = (allow_stride && view.byteStride != 0) ? view.byteStride : element_bytes;
-  if (stride < element_bytes) bad(path, what + ": byte stride " + std::to_string(stride) + " is smaller than an element");
+  if (stride < element_bytes)
+    bad(path, what + ": byte stride " + std::to_string(stride) + " is smaller than an element");
   const std::size_t need = count == 0 ? 0 : byte_offset + (count - 1) * stride + element_bytes;
   if (view.byteOffset > buf.size() || view.byteLength > buf.size() - view.byteOffset || need > view.byteLength)
     bad(path, what + ": data runs past the end of its buffer");
@@ -95,7 +96,8 @@ ViewReader view_reader(const std::filesystem::path& path, const tinygltf::Model&
 
 std::uint32_t read_index(const unsigned char* p, int component_type) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return *p;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
       std::uint16_t x;
       std::memcpy(&x, p, 2);
@@ -111,10 +113,14 @@ std::uint32_t read_index(const unsigned char* p, int component_type) {
 
 std::size_t index_size(const std::filesystem::path& path, int component_type, const std::string& what) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return 4;
-    default: bad(path, what + ": indices must be unsigned byte, short or int");
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return 4;
+    default:
+      bad(path, what + ": indices must be unsigned byte, short or int");
   }
 }
 
@@ -143,8 +149,8 @@ std::vector<Vec3> read_vec3(const std::filesystem::path& path, const tinygltf::M
     const std::size_t k = static_cast<std::size_t>(std::max(0, a.sparse.count));
     const std::size_t isize = index_size(path, a.sparse.indices.componentType, what + " (sparse)");
     const ViewReader ir = view_reader(path, model, a.sparse.indices.bufferView,
-                                      static_cast<std::size_t>(std::max(0, a.sparse.indices.byteOffset)), k, isize, false,
-                                      what + " (sparse indices)");
+                                      static_cast<std::size_t>(std::max(0, a.sparse.indices.byteOffset)), k, isize,
+                                      false, what + " (sparse indices)");
     const ViewReader vr = view_reader(path, model, a.sparse.values.bufferView,
                                       static_cast<std::size_t>(std::max(0, a.sparse.values.byteOffset)), k, 12, false,
                                       what + " (sparse values)");
@@ -169,18 +175,17 @@ std::string string_or(const tinygltf::Value& v, const std::string& fallback) {
   return v.IsString() && !v.Get<std::string>().empty() ? v.Get<std::string>() : fallback;
 }
 
-}  // namespace
-
-void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, const SetGlbOptions& options) {
+// The set as glTF binary bytes; `name` (the file, or "encode_set_glb") starts every message.
+std::string encode(const CompatibleSet& set, const SetGlbOptions& options, const std::string& name) {
   const int n = set.num_objects();
-  if (n == 0) throw InvalidInput(path.string() + ": a set needs at least one object");
+  if (n == 0) throw InvalidInput(name + ": a set needs at least one object");
   const std::size_t nv = static_cast<std::size_t>(set.num_vertices());
-  if (nv == 0 || set.triangles.empty()) throw InvalidInput(path.string() + ": glTF cannot hold an empty mesh");
+  if (nv == 0 || set.triangles.empty()) throw InvalidInput(name + ": glTF cannot hold an empty mesh");
   for (const auto& s : set.shapes)
-    if (s.size() != nv) throw InvalidInput(path.string() + ": the set's shapes have different vertex counts");
+    if (s.size() != nv) throw InvalidInput(name + ": the set's shapes have different vertex counts");
   for (const Tri& t : set.triangles)
     for (int v : t)
-      if (v < 0 || static_cast<std::size_t>(v) >= nv) throw InvalidInput(path.string() + ": triangle index out of range");
+      if (v < 0 || static_cast<std::size_t>(v) >= nv) throw InvalidInput(name + ": triangle index out of range");
 
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -205,7 +210,7 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
     for (int k = 0; k < 3; ++k) {
       base[3 * v + k] = static_cast<float>(B[v][k]);
       if (!std::isfinite(base[3 * v + k]))
-        throw IoError(path.string() + ": vertex " + std::to_string(v) + " of " + names[0] + " is not finite in float32");
+        throw IoError(name + ": vertex " + std::to_string(v) + " of " + names[0] + " is not finite in float32");
     }
     base_box.add(&base[3 * v]);
   }
@@ -241,7 +246,7 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
       for (int k = 0; k < 3; ++k) {
         delta[3 * v + k] = static_cast<float>(T[v][k] - B[v][k]);  // in double, rounded once
         if (!std::isfinite(delta[3 * v + k]))
-          throw IoError(path.string() + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32");
+          throw IoError(name + ": vertex " + std::to_string(v) + " of " + names[i] + " is not finite in float32");
       }
       box.add(&delta[3 * v]);
       if (delta[3 * v] != 0.0f || delta[3 * v + 1] != 0.0f || delta[3 * v + 2] != 0.0f)
@@ -294,13 +299,27 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
   std::ostringstream stream;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false, /*writeBinary=*/true) || !stream)
-    throw IoError(path.string() + ": tinygltf could not serialize the set");
-  write_file_atomically(path, stream.view());
+    throw IoError(name + ": tinygltf could not serialize the set");
+  return std::move(stream).str();
+}
+
+}  // namespace
+
+std::string encode_set_glb(const CompatibleSet& set, const SetGlbOptions& options) {
+  return encode(set, options, "encode_set_glb");
+}
+
+void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, const SetGlbOptions& options) {
+  write_file_atomically(path, encode(set, options, path.string()));
 }
 
 CompatibleSet read_set_glb(const std::filesystem::path& path) {
   const detail::FileBytes file = detail::read_file(path);  // one read, no copies
-  const std::string_view bytes = file.view();
+  return decode_set_glb(file.view(), path.string(), path.parent_path().string());
+}
+
+CompatibleSet decode_set_glb(std::string_view bytes, std::string_view name_for_errors, const std::string& base_dir) {
+  const std::filesystem::path path(name_for_errors);
   if (bytes.empty()) bad(path, "empty file");
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) bad(path, "file too large for glTF");
 
@@ -310,11 +329,11 @@ CompatibleSet read_set_glb(const std::filesystem::path& path) {
   bool ok = false;
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   if (bytes.compare(0, 4, "glTF") == 0) {
-    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()),
-                                     path.parent_path().string());
-  } else if (bytes.find_first_not_of(" \t\r\n") != std::string::npos && bytes[bytes.find_first_not_of(" \t\r\n")] == '{') {
+    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir);
+  } else if (bytes.find_first_not_of(" \t\r\n") != std::string::npos &&
+             bytes[bytes.find_first_not_of(" \t\r\n")] == '{') {
     ok = loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                    path.parent_path().string());
+                                    base_dir);
   } else {
     bad(path, "not a glTF file (neither a .glb binary nor .gltf JSON)");
   }
@@ -345,7 +364,8 @@ CompatibleSet read_set_glb(const std::filesystem::path& path) {
     if (a.type != TINYGLTF_TYPE_SCALAR || a.sparse.isSparse || a.bufferView < 0)
       bad(path, "indices must be a plain scalar accessor");
     const std::size_t isize = index_size(path, a.componentType, "indices");
-    if (a.count % 3 != 0 || a.count == 0) bad(path, "index count " + std::to_string(a.count) + " is not a positive multiple of 3");
+    if (a.count % 3 != 0 || a.count == 0)
+      bad(path, "index count " + std::to_string(a.count) + " is not a positive multiple of 3");
     const ViewReader r = view_reader(path, model, a.bufferView, a.byteOffset, a.count, isize, true, "indices");
     set.triangles.reserve(a.count / 3);
     for (std::size_t f = 0; f < a.count / 3; ++f) {
@@ -369,7 +389,8 @@ CompatibleSet read_set_glb(const std::filesystem::path& path) {
     if (it == prim.targets[i].end()) bad(path, what + " has no POSITION");
     const int ai = it->second;
     if (ai >= 0 && ai < static_cast<int>(model.accessors.size()) && model.accessors[ai].count != nv)
-      bad(path, what + " has " + std::to_string(model.accessors[ai].count) + " vertices, the base " + std::to_string(nv));
+      bad(path,
+          what + " has " + std::to_string(model.accessors[ai].count) + " vertices, the base " + std::to_string(nv));
     std::vector<Vec3> shape = read_vec3(path, model, ai, what, nv);
     for (std::size_t v = 0; v < nv; ++v) shape[v] += set.shapes[0][v];
     set.shapes.push_back(std::move(shape));

@@ -10,6 +10,8 @@
 //! three.js read), asset.extras.multimorph = {"version": 1, "objects": [all N names]}.
 //! mesh.weights is all zeros (a viewer shows the base). Positions round-trip to float32.
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "multimorph/core/compatible_set.h"
 
@@ -23,6 +25,8 @@ struct SetGlbOptions {
 //! \throw InvalidInput for an empty set, shapes of different sizes or triangle indices out of
 //! range; IoError "<path>: <problem>" for positions not finite in float32 or a write failure.
 void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, const SetGlbOptions& options = {});
+//! The bytes write_set_glb writes, in memory. \throw as write_set_glb ("encode_set_glb: <problem>").
+[[nodiscard]] std::string encode_set_glb(const CompatibleSet& set, const SetGlbOptions& options = {});
 
 //! Reads a set back from a glTF 2.0 file (binary .glb, or .gltf with embedded buffers) holding
 //! one mesh with one triangle primitive: the base from POSITION, one object per morph target
@@ -34,5 +38,10 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
 //! something else (no mesh, several meshes or primitives, not triangles, non-float positions, a
 //! target without POSITION, an index out of range).
 [[nodiscard]] CompatibleSet read_set_glb(const std::filesystem::path& path);
+//! read_set_glb of bytes in memory: `name_for_errors` starts each message; a .gltf's external
+//! buffers are looked for in `base_dir` (empty: none can be resolved).
+//! \throw IoError as read_set_glb.
+[[nodiscard]] CompatibleSet decode_set_glb(std::string_view bytes, std::string_view name_for_errors,
+                                           const std::string& base_dir = {});
 
 }  // namespace mm

@@ -20,10 +20,10 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "the binary writers assume a little-endian host");
 
-// Buffered output into an AtomicFile, with shortest round-trip numbers.
+// Buffered output into a sink, with shortest round-trip numbers.
 class Out {
  public:
-  explicit Out(AtomicFile& file) : file_(file) { buffer_.reserve(kChunk + 256); }
+  explicit Out(ByteSink& file) : file_(file) { buffer_.reserve(kChunk + 256); }
   Out& operator<<(std::string_view s) {
     buffer_.append(s);
     return *this;
@@ -65,12 +65,11 @@ class Out {
   void finish() {
     file_.write(buffer_);
     buffer_.clear();
-    file_.commit();
   }
 
  private:
   static constexpr std::size_t kChunk = std::size_t{1} << 20;
-  AtomicFile& file_;
+  ByteSink& file_;
   std::string buffer_;
 };
 
@@ -86,10 +85,10 @@ std::vector<Vec3> file_vertex_normals(const TriMesh& mesh, const WriteOptions& o
   return normals;
 }
 
-void write_obj(AtomicFile& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
+void write_obj(ByteSink& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
   Out out(file);
-  out << "# multimorph: " << std::to_string(mesh.num_vertices()) << " vertices, "
-      << std::to_string(mesh.num_faces()) << " triangles\n";
+  out << "# multimorph: " << std::to_string(mesh.num_vertices()) << " vertices, " << std::to_string(mesh.num_faces())
+      << " triangles\n";
   for (const Vec3& x : mesh.positions) {
     out << "v ";
     out.numbers(x) << '\n';
@@ -118,7 +117,7 @@ void write_obj(AtomicFile& file, const TriMesh& mesh, const detail::IndexedNorma
   out.finish();
 }
 
-void write_off(AtomicFile& file, const TriMesh& mesh, const std::vector<Vec3>& normals) {
+void write_off(ByteSink& file, const TriMesh& mesh, const std::vector<Vec3>& normals) {
   Out out(file);
   out << (normals.empty() ? "OFF" : "NOFF") << "\n# multimorph\n";
   out.integer(mesh.num_vertices()) << ' ';
@@ -142,7 +141,7 @@ void write_off(AtomicFile& file, const TriMesh& mesh, const std::vector<Vec3>& n
   out.finish();
 }
 
-void write_ply(AtomicFile& file, const TriMesh& mesh, bool ascii, const std::vector<Vec3>& normals) {
+void write_ply(ByteSink& file, const TriMesh& mesh, bool ascii, const std::vector<Vec3>& normals) {
   Out out(file);
   out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\ncomment multimorph\n";
   out << "element vertex " << std::to_string(mesh.num_vertices()) << '\n';
@@ -151,8 +150,10 @@ void write_ply(AtomicFile& file, const TriMesh& mesh, bool ascii, const std::vec
   out << "element face " << std::to_string(mesh.num_faces()) << '\n';
   out << "property list uchar int vertex_indices\nend_header\n";
   const auto vec = [&](const Vec3& x) {
-    if (ascii) out.numbers(x);
-    else out.raw(x.x()).raw(x.y()).raw(x.z());
+    if (ascii)
+      out.numbers(x);
+    else
+      out.raw(x.x()).raw(x.y()).raw(x.z());
   };
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     vec(mesh.positions[v]);
@@ -177,7 +178,7 @@ void write_ply(AtomicFile& file, const TriMesh& mesh, bool ascii, const std::vec
   out.finish();
 }
 
-void write_stl(AtomicFile& file, const TriMesh& mesh) {
+void write_stl(ByteSink& file, const TriMesh& mesh) {
   Out out(file);
   std::array<char, 80> header{};
   constexpr std::string_view kTitle = "multimorph binary STL";  // must not begin with "solid"
@@ -217,7 +218,7 @@ void write_vrml_faces(Out& out, std::size_t faces, const Index& index) {
   }
 }
 
-void write_wrl(AtomicFile& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
+void write_wrl(ByteSink& file, const TriMesh& mesh, const detail::IndexedNormals* normals) {
   Out out(file);
   out << "#VRML V2.0 utf8\n# multimorph\n";
   out << "Shape {\n  geometry IndexedFaceSet {\n    coord Coordinate {\n      point [\n";
@@ -281,12 +282,12 @@ IndexedNormals indexed_corner_normals(const TriMesh& mesh, double crease_angle_d
 namespace {
 
 // \throw InvalidInput for a triangle index out of range (the writers' precondition).
-void check_triangles(const std::filesystem::path& path, const TriMesh& mesh) {
+void check_triangles(const std::string& name, const TriMesh& mesh) {
   const auto nv = mesh.num_vertices();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     for (const int v : mesh.triangles[f]) {
       if (v < 0 || v >= nv) {
-        throw InvalidInput("write_mesh " + path.string() + ": triangle " + std::to_string(f) + " references vertex " +
+        throw InvalidInput("write_mesh " + name + ": triangle " + std::to_string(f) + " references vertex " +
                            std::to_string(v) + " of " + std::to_string(nv));
       }
     }
@@ -297,51 +298,94 @@ void check_triangles(const std::filesystem::path& path, const TriMesh& mesh) {
 
 std::vector<std::string> writable_formats() { return {"glb", "gltf", "obj", "off", "ply", "stl", "wrl"}; }
 
-void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
+namespace {
+
+// The format `options` or else `path`'s extension names, after checking `mesh` and `options`
+// (`name`: the file or "encode_mesh", for messages).
+std::string checked_format(const std::string& name, const std::filesystem::path& path, const TriMesh& mesh,
+                           const WriteOptions& options) {
   std::string format = options.format.empty() ? path.extension().string() : options.format;
   if (!format.empty() && format.front() == '.') format.erase(0, 1);
   for (char& c : format) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (format == "vrml") format = "wrl";
   const auto formats = writable_formats();
   if (std::find(formats.begin(), formats.end(), format) == formats.end()) {
-    if (format.empty()) {
-      throw IoError(path.string() + ": no extension to choose a format by; writable formats: " + format_list());
-    }
-    throw IoError(path.string() + ": cannot write '" + format + "' files; writable formats: " + format_list());
+    if (format.empty())
+      throw IoError(name + ": no format or extension to choose one by; writable formats: " + format_list());
+    throw IoError(name + ": cannot write '" + format + "' files; writable formats: " + format_list());
   }
-  check_triangles(path, mesh);
+  check_triangles(name, mesh);
   if (options.crease_angle_deg && !(*options.crease_angle_deg >= 0.0 && *options.crease_angle_deg <= 180.0)) {
-    throw InvalidInput("write_mesh " + path.string() + ": crease angle " + std::to_string(*options.crease_angle_deg) +
+    throw InvalidInput("write_mesh " + name + ": crease angle " + std::to_string(*options.crease_angle_deg) +
                        " is not in [0, 180] degrees");
   }
+  return format;
+}
+
+// Encodes a checked mesh in `format` into `out`; `stem` names a glTF mesh.
+void encode(ByteSink& out, const std::string& name, const std::string& stem, const TriMesh& mesh,
+            const std::string& format, const WriteOptions& options) {
   std::optional<detail::IndexedNormals> corner;
   if (options.crease_angle_deg && (format == "gltf" || format == "glb" || format == "obj" || format == "wrl")) {
     corner = detail::indexed_corner_normals(mesh, *options.crease_angle_deg);
   }
   const detail::IndexedNormals* normals = corner ? &*corner : nullptr;
   if (format == "gltf" || format == "glb") {
-    const detail::GltfMesh entry{mesh, path.stem().string(), "", normals};
-    return detail::write_gltf(path, std::span(&entry, 1), format == "glb");
+    const detail::GltfMesh entry{mesh, stem, "", normals};
+    return detail::encode_gltf(out, name, std::span(&entry, 1), format == "glb");
   }
-  AtomicFile file(path);
-  if (format == "obj") return write_obj(file, mesh, normals);
-  if (format == "off") return write_off(file, mesh, file_vertex_normals(mesh, options));
-  if (format == "ply") return write_ply(file, mesh, options.ascii, file_vertex_normals(mesh, options));
-  if (format == "stl") return write_stl(file, mesh);
-  write_wrl(file, mesh, normals);
+  if (format == "obj") return write_obj(out, mesh, normals);
+  if (format == "off") return write_off(out, mesh, file_vertex_normals(mesh, options));
+  if (format == "ply") return write_ply(out, mesh, options.ascii, file_vertex_normals(mesh, options));
+  if (format == "stl") return write_stl(out, mesh);
+  write_wrl(out, mesh, normals);
 }
 
-void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes, std::span<const std::string> names) {
+std::vector<detail::GltfMesh> glb_entries(const std::string& name, std::span<const TriMesh> meshes,
+                                          std::span<const std::string> names) {
   if (meshes.empty() || names.size() != meshes.size()) {
-    throw InvalidInput("write_meshes_glb " + path.string() + ": " + std::to_string(meshes.size()) + " meshes and " +
+    throw InvalidInput("write_meshes_glb " + name + ": " + std::to_string(meshes.size()) + " meshes and " +
                        std::to_string(names.size()) + " names");
   }
   std::vector<detail::GltfMesh> entries;
   for (std::size_t i = 0; i < meshes.size(); ++i) {
-    check_triangles(path, meshes[i]);
+    check_triangles(name, meshes[i]);
     entries.push_back({meshes[i], names[i], names[i]});
   }
-  detail::write_gltf(path, entries, /*binary=*/true);
+  return entries;
+}
+
+}  // namespace
+
+void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
+  const std::string format = checked_format(path.string(), path, mesh, options);
+  AtomicFile file(path);
+  encode(file, path.string(), options.name.empty() ? path.stem().string() : options.name, mesh, format, options);
+  file.commit();
+}
+
+std::string encode_mesh(const TriMesh& mesh, const WriteOptions& options) {
+  const std::string name = "encode_mesh";
+  if (options.format.empty()) throw InvalidInput(name + ": no format given; writable formats: " + format_list());
+  const std::string format = checked_format(name, {}, mesh, options);
+  StringSink out;
+  encode(out, name, options.name.empty() ? "mesh" : options.name, mesh, format, options);
+  return std::move(out).take();
+}
+
+void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes,
+                      std::span<const std::string> names) {
+  const std::vector<detail::GltfMesh> entries = glb_entries(path.string(), meshes, names);
+  AtomicFile file(path);
+  detail::encode_gltf(file, path.string(), entries, /*binary=*/true);
+  file.commit();
+}
+
+std::string encode_meshes_glb(std::span<const TriMesh> meshes, std::span<const std::string> names) {
+  const std::vector<detail::GltfMesh> entries = glb_entries("encode_meshes_glb", meshes, names);
+  StringSink out;
+  detail::encode_gltf(out, "encode_meshes_glb", entries, /*binary=*/true);
+  return std::move(out).take();
 }
 
 }  // namespace mm

@@ -1,6 +1,6 @@
 #pragma once
-//! Writing meshes: OBJ, PLY, OFF, STL, glTF 2.0 (.gltf / .glb) and VRML 97, always atomically
-//! (a failed write leaves the target as it was).
+//! Writing meshes: OBJ, PLY, OFF, STL, glTF 2.0 (.gltf / .glb) and VRML 97, to a file always
+//! atomically (a failed write leaves the target as it was), or to bytes in memory (encode_*).
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -28,6 +28,7 @@ struct WriteOptions {
   //! Every normal written has unit length: where there is none (a degenerate face, an unused
   //! vertex, non-finite positions) the vertex normal stands in, else +z.
   std::optional<double> crease_angle_deg;
+  std::string name;  //!< glTF: the mesh's name; empty: the file's stem (write_mesh), "mesh" (encode_mesh)
 };
 
 //! Writes `mesh`. Text formats and PLY keep every double exactly (shortest round-trip text,
@@ -39,11 +40,18 @@ struct WriteOptions {
 //! ones), a glTF of an empty or non-finite mesh, or when the file cannot be written.
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options = {});
 
+//! The bytes write_mesh writes, in memory; options.format names the format (required: there is
+//! no extension). \throw as write_mesh ("encode_mesh: <problem>").
+[[nodiscard]] std::string encode_mesh(const TriMesh& mesh, const WriteOptions& options);
+
 //! Several meshes in one glTF binary, positions and triangles only: one mesh and one node per
 //! entry, both named names[i], in order, in one scene (e.g. the inputs of a compatible set, each
 //! in its own coordinates). \pre names.size() == meshes.size() ≥ 1, triangle indices in range.
 //! \throw InvalidInput otherwise; IoError as write_mesh for glTF.
-void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes, std::span<const std::string> names);
+void write_meshes_glb(const std::filesystem::path& path, std::span<const TriMesh> meshes,
+                      std::span<const std::string> names);
+//! The bytes write_meshes_glb writes, in memory. \throw as write_meshes_glb.
+[[nodiscard]] std::string encode_meshes_glb(std::span<const TriMesh> meshes, std::span<const std::string> names);
 
 //! Lower-case format names (extensions without the dot) write_mesh accepts, sorted.
 [[nodiscard]] std::vector<std::string> writable_formats();

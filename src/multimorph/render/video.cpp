@@ -42,7 +42,13 @@ std::vector<double> frame_times(double start, double end, double fps) {
   if (!(fps > 0.0 && fps <= 1000.0)) throw InvalidInput("frame rate must be in (0, 1000] frames per second");
   if (!std::isfinite(start) || !std::isfinite(end) || end < start) throw InvalidInput("frame times: bad time range");
   const double frames = std::round((end - start) * fps);
-  if (frames >= 1e6) throw InvalidInput("frame times: more than a million frames");
+  if (frames >= kMaxFrames) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "%g s at %g fps is %.3g frames, more than the limit of %.0f (a lower --fps or closer keys)",
+                  end - start, fps, frames + 1, kMaxFrames);
+    throw InvalidInput(what);
+  }
   const int n = static_cast<int>(frames) + 1;
   std::vector<double> times(n, start);
   for (int f = 1; f < n; ++f) times[f] = f == n - 1 ? end : start + (end - start) * f / (n - 1);
@@ -51,7 +57,8 @@ std::vector<double> frame_times(double start, double end, double fps) {
 
 void check_video_options(VideoFormat format, int width, int height, double fps) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw InvalidInput("video size " + std::to_string(width) + "x" + std::to_string(height) + " is not in 1..16384 per side");
+    throw InvalidInput("video size " + std::to_string(width) + "x" + std::to_string(height) +
+                       " is not in 1..16384 per side");
   if (!(fps > 0.0 && fps <= 1000.0)) throw InvalidInput("frame rate must be in (0, 1000] frames per second");
   if (format == VideoFormat::mp4 && (width % 2 || height % 2)) {
     const int w = width + width % 2, h = height + height % 2;
@@ -139,8 +146,8 @@ struct VideoWriter::Process {
   std::unique_ptr<AtomicFile> output;  // the temporary file ffmpeg writes, renamed by commit()
   std::filesystem::path log;           // ffmpeg's stderr
   pid_t pid = -1;
-  int pipe = -1;                       // ffmpeg's stdin
-  int status = 0;                      // waitpid status once waited
+  int pipe = -1;   // ffmpeg's stdin
+  int status = 0;  // waitpid status once waited
 
   // Closes the pipe and waits for ffmpeg; returns its exit code (128 + signal when killed).
   int wait() {
@@ -176,9 +183,9 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, const VideoEncoderOp
     p.log = log;
   }
   const std::string size = std::to_string(o.width) + "x" + std::to_string(o.height);
-  std::vector<std::string> args = {program.string(), "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps_text(o.fps),
-                                   "-i", "pipe:0", "-an"};
+  std::vector<std::string> args = {program.string(), "-hide_banner", "-loglevel", "error", "-y", "-f",
+                                   "rawvideo",       "-pix_fmt",     "rgb24",     "-s",    size, "-r",
+                                   fps_text(o.fps),  "-i",           "pipe:0",    "-an"};
   if (o.format == VideoFormat::mp4) {
     for (const char* a : {"-c:v", "libx264", "-preset", "medium", "-crf"}) args.push_back(a);
     args.push_back(std::to_string(o.crf));
@@ -228,7 +235,8 @@ void VideoWriter::fail_stopped() {
   const int code = process_->wait();
   std::string why = last_line(process_->log);
   process_.reset();  // removes the temporary file
-  throw IoError(path_.string() + ": ffmpeg failed (exit " + std::to_string(code) + ")" + (why.empty() ? "" : ": " + why));
+  throw IoError(path_.string() + ": ffmpeg failed (exit " + std::to_string(code) + ")" +
+                (why.empty() ? "" : ": " + why));
 }
 
 void VideoWriter::write(const Image& frame) {
@@ -252,8 +260,8 @@ void VideoWriter::finish() {
 
 // ---------------------------------------------------------------------------------------------
 
-VideoReport write_animation_video(const std::filesystem::path& path, const CompatibleSet& set, const Animation& animation,
-                                  const AnimationVideoOptions& o) {
+VideoReport write_animation_video(const std::filesystem::path& path, const CompatibleSet& set,
+                                  const Animation& animation, const AnimationVideoOptions& o) {
   const VideoFormat format = video_format_of(path);
   check_video_options(format, o.render.width, o.render.height, o.fps);
   (void)fit_camera({}, o.render);  // option errors before any work
@@ -282,8 +290,8 @@ VideoReport write_animation_video(const std::filesystem::path& path, const Compa
   }
   report.box_seconds = watch.lap();
 
-  VideoWriter video(path, {.format = format, .width = ro.width, .height = ro.height, .fps = o.fps, .crf = o.crf,
-                           .ffmpeg = o.ffmpeg});
+  VideoWriter video(
+      path, {.format = format, .width = ro.width, .height = ro.height, .fps = o.fps, .crf = o.crf, .ffmpeg = o.ffmpeg});
   const int batch = o.batch > 0 ? o.batch : 2 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<Image> frames(std::min(batch, n));
   for (int first = 0; first < n; first += batch) {

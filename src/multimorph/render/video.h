@@ -31,8 +31,12 @@ enum class VideoFormat {
 //! frames evenly spaced, the first at `start` and the last at `end` exactly. Where (end − start)·fps
 //! is an integer (2 s at 30 fps: 61 frames) the spacing is exactly 1/fps; otherwise it is within
 //! half a frame of it, so that the video still ends on the last key.
-//! \throw InvalidInput for fps not in (0, 1000], end < start, values not finite, above 10^6 frames.
+//! \throw InvalidInput for fps not in (0, 1000], end < start, values not finite, kMaxFrames frames
+//! or more (the message says how many and what to change).
 [[nodiscard]] std::vector<double> frame_times(double start, double end, double fps);
+//! Frames an animation may have: 9 hours at 30 fps, and what a frame sequence's memory (a time
+//! and a mesh's positions each) and a disk of meshes can hold.
+inline constexpr double kMaxFrames = 1e6;
 
 //! \throw InvalidInput when `format` cannot hold width × height frames at fps: MP4 needs even
 //! sides (yuv420p halves the colour resolution); GIF at most 50 fps (its delays are 1/100 s, and
@@ -51,8 +55,8 @@ struct VideoEncoderOptions {
   VideoFormat format = VideoFormat::mp4;
   int width = 640, height = 480;
   double fps = 30.0;
-  int crf = 20;                  //!< H.264 quality, 0 (lossless) .. 51; 18–23 look good
-  std::string ffmpeg = "ffmpeg"; //!< the program, looked up in PATH
+  int crf = 20;                   //!< H.264 quality, 0 (lossless) .. 51; 18–23 look good
+  std::string ffmpeg = "ffmpeg";  //!< the program, looked up in PATH
 };
 
 //! An ffmpeg process fed frame by frame. Frames go through a pipe; ffmpeg encodes while the caller
@@ -116,7 +120,7 @@ struct VideoReport {
 //! \pre check_applies_to(animation, set), at least two keys.
 //! \throw InvalidInput as video_format_of, check_video_options, frame_times, render and blend
 //! (Σw = 0 at a frame in average mode); IoError as VideoWriter.
-VideoReport write_animation_video(const std::filesystem::path& path, const CompatibleSet& set, const Animation& animation,
-                                  const AnimationVideoOptions& options = {});
+VideoReport write_animation_video(const std::filesystem::path& path, const CompatibleSet& set,
+                                  const Animation& animation, const AnimationVideoOptions& options = {});
 
 }  // namespace mm

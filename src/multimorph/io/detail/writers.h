@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
+#include "multimorph/io/byte_sink.h"
 
 namespace mm::detail {
 
@@ -30,7 +31,7 @@ struct GltfMesh {
 //! glTF 2.0 with one mesh (one primitive) and one node per entry, in order, all in one scene:
 //! float32 POSITION (with min/max), float32 NORMAL when the entry has normals (vertices split
 //! where their corners differ), uint32 indices, one embedded buffer.
-//! \throw IoError for an empty mesh or non-finite positions.
-void write_gltf(const std::filesystem::path& path, std::span<const GltfMesh> meshes, bool binary);
+//! Encoded into `out`. \throw IoError "<name>: <problem>" for an empty mesh or non-finite positions.
+void encode_gltf(ByteSink& out, const std::string& name, std::span<const GltfMesh> meshes, bool binary);
 
 }  // namespace mm::detail
