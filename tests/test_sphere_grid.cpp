@@ -1,10 +1,9 @@
-#include "multimorph/compat/sphere_grid.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
+#include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 
@@ -67,8 +66,13 @@ TEST(SphereGrid, ParseSpecs) {
   EXPECT_EQ(a.kind, GridSpec::Kind::Adaptive);
   EXPECT_DOUBLE_EQ(a.epsilon, 0.005);
   EXPECT_EQ(a.max_vertices, 50000);
-  for (const char* bad : {"ico", "ico:x", "uv:20", "uv:2x5", "octa:5", "adaptive:0", "adaptive:0.1,max=", "hex:3", "ico:-1"})
+  for (const char* bad :
+       {"ico", "ico:x", "uv:20", "uv:2x5", "octa:5", "adaptive:0", "adaptive:0.1,max=", "hex:3", "ico:-1",
+        // beyond the limit of 50M grid vertices
+        "uv:100000x100000", "octa:7072", "ico:12", "adaptive:1e-9,max=100000000"})
     EXPECT_THROW(parse_grid_spec(bad), InvalidInput) << bad;
+  EXPECT_EQ(parse_grid_spec("octa:7070").size, 7070);  // 49,984,902 vertices: within the limit
+  EXPECT_EQ(parse_grid_spec("adaptive:0.1,max=50000000").max_vertices, 50000000);
   EXPECT_EQ(make_grid(parse_grid_spec("ico:2")).directions.size(), 162u);
   EXPECT_THROW(make_grid(a), InvalidInput);
 }

@@ -1,8 +1,8 @@
 #include "multimorph/compat/sphere_grid.h"
 
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -47,15 +47,17 @@ GridSpec parse_grid_spec(std::string_view text) {
         !parse_number(args.substr(x + 1), spec.parallels))
       bad_spec(text, "expected uv:NxM with integers N (meridians) and M (parallels)");
     if (spec.meridians < 3 || spec.parallels < 1) bad_spec(text, "needs N >= 3 meridians and M >= 1 parallels");
-    if (static_cast<double>(spec.meridians) * spec.parallels > 5e7) bad_spec(text, "more than 50M vertices");
+    if (static_cast<double>(spec.meridians) * spec.parallels + 2 > kMaxGridVertices)
+      bad_spec(text, "more than the limit of 50,000,000 grid vertices");
   } else if (kind == "ico") {
     spec.kind = GridSpec::Kind::Ico;
     if (!parse_number(args, spec.level) || spec.level < 0 || spec.level > 11)
       bad_spec(text, "expected ico:L with 0 <= L <= 11");
   } else if (kind == "octa") {
     spec.kind = GridSpec::Kind::Octa;
-    if (!parse_number(args, spec.size) || spec.size < 2 || spec.size % 2 != 0 || spec.size > 8192)
-      bad_spec(text, "expected octa:N with N even, 2 <= N <= 8192");
+    if (!parse_number(args, spec.size) || spec.size < 2 || spec.size % 2 != 0 || spec.size > 7070)
+      bad_spec(text,
+               "expected octa:N with N even, 2 <= N <= 7070 (N² + 2 within the limit of 50,000,000 grid vertices)");
   } else if (kind == "adaptive") {
     spec.kind = GridSpec::Kind::Adaptive;
     std::string_view eps = args;
@@ -63,8 +65,9 @@ GridSpec parse_grid_spec(std::string_view text) {
     if (comma != std::string_view::npos) {
       eps = args.substr(0, comma);
       const std::string_view opt = args.substr(comma + 1);
-      if (opt.substr(0, 4) != "max=" || !parse_number(opt.substr(4), spec.max_vertices) || spec.max_vertices < 12)
-        bad_spec(text, "expected adaptive:EPS,max=V with V >= 12");
+      if (opt.substr(0, 4) != "max=" || !parse_number(opt.substr(4), spec.max_vertices) || spec.max_vertices < 12 ||
+          spec.max_vertices > kMaxGridVertices)
+        bad_spec(text, "expected adaptive:EPS,max=V with 12 <= V <= 50,000,000 (the grid limit)");
     }
     if (!parse_number(eps, spec.epsilon) || !(spec.epsilon > 0.0) || spec.epsilon >= 1.0)
       bad_spec(text, "expected adaptive:EPS with 0 < EPS < 1 (a fraction of the bounding-box diagonal)");
@@ -127,7 +130,8 @@ SphereGrid ico_grid(int level) {
     std::unordered_map<std::uint64_t, int> midpoint;
     midpoint.reserve(g.triangles.size() * 2);
     auto mid = [&](int a, int b) {
-      const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint32_t>(std::max(a, b));
+      const std::uint64_t key =
+          static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint32_t>(std::max(a, b));
       auto [it, inserted] = midpoint.try_emplace(key, static_cast<int>(g.directions.size()));
       if (inserted) g.directions.push_back((g.directions[a] + g.directions[b]).normalized());
       return it->second;

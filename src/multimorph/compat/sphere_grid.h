@@ -11,12 +11,16 @@
 namespace mm {
 
 struct SphereGrid {
-  std::string name;             //!< the spec it was made from, e.g. "ico:5"
-  std::vector<Vec3> directions; //!< #V unit vectors
-  std::vector<Tri> triangles;   //!< #F, det[a,b,c] > 0
+  std::string name;              //!< the spec it was made from, e.g. "ico:5"
+  std::vector<Vec3> directions;  //!< #V unit vectors
+  std::vector<Tri> triangles;    //!< #F, det[a,b,c] > 0
 
   [[nodiscard]] TriMesh mesh() const { return {directions, triangles}; }
 };
+
+//! The most vertices a grid may have (ico:11 has 41,943,042): beyond it one grid's arrays alone,
+//! per input, outgrow this machine's memory.
+inline constexpr double kMaxGridVertices = 5e7;
 
 //! A parsed grid name: `uv:NxM`, `ico:L`, `octa:N`, `adaptive:EPS[,max=V]`.
 struct GridSpec {
@@ -30,7 +34,8 @@ struct GridSpec {
   std::string name;                  //!< as given
 };
 
-//! \throw InvalidInput with the accepted forms when `text` is not a grid name.
+//! \throw InvalidInput with the accepted forms when `text` is not a grid name, or one of more than
+//! kMaxGridVertices vertices.
 [[nodiscard]] GridSpec parse_grid_spec(std::string_view text);
 
 //! The thesis's UV sphere: N meridians x M parallels (latitudes uniform in angle, poles excluded)
