@@ -53,7 +53,10 @@ TEST(Render, SphereIsADiskOfTheProjectedRadius) {
 
 TEST(Render, ShadingIsLitFromTheUpperLeft) {
   const Image image = render(sphere(), {.width = 200, .height = 200, .azimuth_deg = 0, .elevation_deg = 0});
-  auto lum = [&](int x, int y) { const Color c = image.at(x, y); return c.r + c.g + c.b; };
+  auto lum = [&](int x, int y) {
+    const Color c = image.at(x, y);
+    return c.r + c.g + c.b;
+  };
   EXPECT_GT(lum(80, 80), lum(120, 120));
   EXPECT_GT(lum(100, 100), lum(130, 100));
 }
@@ -113,10 +116,12 @@ TEST(Render, FrameGivesSeveralMeshesOneScale) {
   for (Vec3& p : small.positions) p *= 0.5;
   RenderOptions o{.width = 160, .height = 120, .supersample = 1};
   o.frame = bounding_box(big);
-  const double ratio = static_cast<double>(render(small, o).count_not(o.background)) / render(big, o).count_not(o.background);
+  const double ratio =
+      static_cast<double>(render(small, o).count_not(o.background)) / render(big, o).count_not(o.background);
   EXPECT_NEAR(ratio, 0.25, 0.03);
   o.frame.reset();  // fitted to itself, the small one fills the picture as the big one does
-  EXPECT_NEAR(static_cast<double>(render(small, o).count_not(o.background)) / render(big, o).count_not(o.background), 1.0, 0.03);
+  EXPECT_NEAR(static_cast<double>(render(small, o).count_not(o.background)) / render(big, o).count_not(o.background),
+              1.0, 0.03);
 }
 
 TEST(Render, BadInputThrowsTheDocumentedErrors) {
@@ -233,13 +238,29 @@ TEST(ContactSheet, PairsSheetHasARowPerPair) {
     int lo = 1 << 30, hi = -1;
     for (int y = r * 24 + 10; y < (r + 1) * 24; ++y)  // below the labels
       for (int x = c * 32; x < (c + 1) * 32; ++x)
-        if (sheet.at(x, y) != o.tile.background && sheet.at(x, y) != o.label_color) lo = std::min(lo, x), hi = std::max(hi, x);
+        if (sheet.at(x, y) != o.tile.background && sheet.at(x, y) != o.label_color)
+          lo = std::min(lo, x), hi = std::max(hi, x);
     return hi - lo;
   };
   EXPECT_GT(width_at(3, 0), width_at(0, 0));
   const CompatibleSet two = make_compatible_set({set.mesh(0), set.mesh(1)}, {"a", "b"});
   EXPECT_EQ(polygon_sheet(two, o).height, 24);  // n = 2: one pair
   EXPECT_THROW((void)pairs_sheet(two, {.grid = 1}), InvalidInput);
+}
+
+TEST(ContactSheet, SheetsBeyondTheLimitAreRefusedBeforeAnyWork) {
+  const CompatibleSet set = three_spheres();
+  // 50 × 50 tiles of 256²: 12800² pixels (164 megapixels); 10⁵ cells would be 10¹⁰ before the tiles.
+  for (int grid : {50, 100000}) {
+    try {
+      (void)polygon_sheet(set, {.grid = grid});
+      ADD_FAILURE() << grid;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("megapixels"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW((void)pairs_sheet(set, {.tile = {.width = 4096, .height = 4096}, .grid = 9}), InvalidInput);
+  EXPECT_EQ(polygon_sheet(set, {.tile = {.width = 8, .height = 8, .supersample = 1}, .grid = 39}).width, 312);
 }
 
 TEST(ContactSheet, LabelledSheetFramesEachRowByItsOwnTiles) {
@@ -252,7 +273,7 @@ TEST(ContactSheet, LabelledSheetFramesEachRowByItsOwnTiles) {
   ASSERT_EQ(sheet.width, 96);
   ASSERT_EQ(sheet.height, 96);
   auto tile_ink = [&](int c, int r) { return mm::tile_ink(sheet, o.tile, c, r); };
-  EXPECT_EQ(tile_ink(1, 0), 0);                // the short row leaves background
+  EXPECT_EQ(tile_ink(1, 0), 0);                    // the short row leaves background
   EXPECT_GT(tile_ink(0, 0), 20 * tile_ink(0, 1));  // alone it fills its tile; beside the big one it is small
   EXPECT_GT(tile_ink(1, 1), 300);
   o.labels = true;

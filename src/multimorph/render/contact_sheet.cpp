@@ -11,7 +11,6 @@
 namespace mm {
 namespace {
 
-
 // Lines of text at the top left of a tile, in the font size that suits the tile.
 void draw_label(Image& tile, const std::vector<std::string>& lines, Color color) {
   const int scale = tile.width >= 400 ? 2 : 1;
@@ -24,6 +23,18 @@ void draw_label(Image& tile, const std::vector<std::string>& lines, Color color)
 
 BoundingBox union_box(const BoundingBox& a, const BoundingBox& b) {
   return {a.min.cwiseMin(b.min), a.max.cwiseMax(b.max)};
+}
+
+// \throw InvalidInput when `columns` × `rows` tiles make a sheet beyond kMaxSheetPixels.
+void check_sheet_size(double columns, double rows, const RenderOptions& tile) {
+  const double width = columns * tile.width, height = rows * tile.height;
+  if (width * height <= kMaxSheetPixels && width <= 65535 && height <= 65535) return;
+  char what[200];
+  std::snprintf(what, sizeof what,
+                "a sheet of %.0f x %.0f tiles of %dx%d is %.0fx%.0f pixels, more than the limit of %.0f megapixels "
+                "(65535 a side): fewer tiles (--grid) or smaller ones (--size)",
+                columns, rows, tile.width, tile.height, width, height, kMaxSheetPixels / 1e6);
+  throw InvalidInput(what);
 }
 
 // Renders tiles one after another (each tile's pixels are parallel inside render()).
@@ -76,13 +87,15 @@ Image pairs_sheet(const CompatibleSet& set, const SheetOptions& o) {
   const int n = set.num_objects();
   if (n < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
   if (o.grid < 2) throw InvalidInput("--grid must be at least 2 for a pairs sheet");
+  check_sheet_size(o.grid, n * (n - 1) / 2.0, o.tile);
   TileRenderer tiles(set, o);
   const int rows = n * (n - 1) / 2;
   Image sheet(o.grid * tiles.tile_width(), rows * tiles.tile_height(), o.tile.background);
   int row = 0;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j, ++row)
-      for (int c = 0; c < o.grid; ++c) tiles.draw(sheet, c, row, pair_weights(n, i, j, static_cast<double>(c) / (o.grid - 1)));
+      for (int c = 0; c < o.grid; ++c)
+        tiles.draw(sheet, c, row, pair_weights(n, i, j, static_cast<double>(c) / (o.grid - 1)));
   return sheet;
 }
 
@@ -91,6 +104,7 @@ Image polygon_sheet(const CompatibleSet& set, const SheetOptions& o) {
   if (n == 2) return pairs_sheet(set, o);
   if (n < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
   if (o.grid < 3) throw InvalidInput("--grid must be at least 3 for a polygon sheet");
+  check_sheet_size(o.grid, o.grid, o.tile);
   const int k = o.grid;
   const std::vector<Vec2> polygon = morphing_polygon(n);
   Vec2 lo = polygon[0], hi = polygon[0];
@@ -138,7 +152,9 @@ Image labelled_sheet(const std::vector<std::vector<LabelledTile>>& rows, const S
     if (row.empty()) throw InvalidInput("a labelled sheet has an empty row");
     columns = std::max(columns, row.size());
   }
-  Image sheet(static_cast<int>(columns) * o.tile.width, static_cast<int>(rows.size()) * o.tile.height, o.tile.background);
+  check_sheet_size(static_cast<double>(columns), static_cast<double>(rows.size()), o.tile);
+  Image sheet(static_cast<int>(columns) * o.tile.width, static_cast<int>(rows.size()) * o.tile.height,
+              o.tile.background);
   for (size_t r = 0; r < rows.size(); ++r) {
     RenderOptions tile = o.tile;
     BoundingBox box = bounding_box(rows[r][0].mesh);
