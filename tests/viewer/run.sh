@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# One viewer test (CTest: ViewerSecurity, ViewerApi, ViewerBrowser): makes a compatible set of three
+# One viewer test (CTest: ViewerSecurity, ViewerApi, ViewerLoad, ViewerBrowser): makes a compatible set of three
 # built-in shapes with the built multimorph in WORK_DIR, then runs the check against
 # `multimorph view` on it. The browser check gets a set of four (the tetrahedron picker needs
 # four objects) and the shapes' directory (plain meshes, for the original-over-remesh overlay).
 # The browser check drives Debian's Chromium with tools/viewer's playwright-core (both installed
 # by scripts/setup.sh); a missing one fails.
-# Usage: run.sh security|api|browser MULTIMORPH WORK_DIR
+# Usage: run.sh security|api|load|browser MULTIMORPH WORK_DIR
 set -euo pipefail
 check=$1 mm=$(realpath "$2") work=$3
 here=$(cd "$(dirname "$0")" && pwd)

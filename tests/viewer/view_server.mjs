@@ -44,6 +44,7 @@ export function startView(mm, set) {
       resolve({
         url: m[0],
         port: Number(m[1]),
+        pid: child.pid,
         //! SIGTERM, then the exit status and everything printed.
         stop() { child.kill("SIGTERM"); return exited; },
       });
