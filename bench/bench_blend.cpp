@@ -14,6 +14,7 @@
 #include <random>
 
 #include "multimorph/blend/blend.h"
+#include "multimorph/blend/blender.h"
 
 namespace {
 
@@ -66,9 +67,10 @@ void copy_bytes(benchmark::State& state, bool parallel) {
     if (!parallel) {
       std::memcpy(dst.data(), src.data(), bytes);
     } else {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bytes, 1 << 20), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::memcpy(dst.data() + r.begin(), src.data() + r.begin(), r.size());
-      });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bytes, 1 << 20),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          std::memcpy(dst.data() + r.begin(), src.data() + r.begin(), r.size());
+                        });
     }
     benchmark::DoNotOptimize(dst.data());
     benchmark::ClobberMemory();

@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "cli.h"
+#include "multimorph/blend/masks.h"
 #include "multimorph/blend/weights.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/io/csv.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
 

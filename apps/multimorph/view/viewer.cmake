@@ -36,6 +36,7 @@ add_custom_command(
   COMMENT "Embedding the viewer page")
 
 target_sources(multimorph_cli PRIVATE ${CMAKE_CURRENT_LIST_DIR}/http_server.cpp ${CMAKE_CURRENT_LIST_DIR}/view_api.cpp
+                                     ${CMAKE_CURRENT_LIST_DIR}/api_requests.cpp
                                      ${MM_WEB_OUT}/web_assets.cpp)
 target_include_directories(multimorph_cli PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)
 target_link_libraries(multimorph_cli PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "multimorph/blend/blender.h"
 #include "multimorph/core/errors.h"
 
 namespace mm {
