@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Builds the fuzz preset and runs every reader fuzzer for SECONDS each (default 60), seeded with
-# the matching files of Debian's assimp-testmodels. Exits non-zero when a fuzzer finds a crash,
-# a leak, a timeout or an out-of-memory input; the inputs are kept in build/fuzz/artifacts/.
+# Builds the fuzz preset and runs every fuzzer for SECONDS each (default 60): the mesh readers
+# (read_*), seeded with the matching files of Debian's assimp-testmodels, and the other parsers
+# (parse_*: set files, settings, masks, CSV, landmarks, the viewer's blend request), seeded with
+# fuzz/seeds. Exits non-zero when a fuzzer finds a crash, a leak, a timeout or an out-of-memory
+# input; the inputs are kept in build/fuzz/artifacts/.
 set -uo pipefail
 
 seconds=${1:-60}
@@ -9,13 +11,14 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 models=${MM_FUZZ_SEEDS:-/usr/share/assimp/models}
 build=$root/build/fuzz
 artifacts=$build/artifacts
-targets=(obj ply off stl wrl assimp)
-# Optional: fuzz only some targets, e.g. `fuzz/run.sh 10 obj ply off stl wrl`.
+targets=(read_obj read_ply read_off read_stl read_wrl read_assimp
+         parse_set_glb parse_settings parse_mask parse_csv parse_landmarks parse_http_blend)
+# Optional: fuzz only some targets, e.g. `fuzz/run.sh 10 read_obj parse_csv`.
 (($# > 1)) && targets=("${@:2}")
 
 cd "$root"
 cmake --preset fuzz >/dev/null || exit 2
-cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_read_}" || exit 2
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" || exit 2
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -23,8 +26,13 @@ mkdir -p "$artifacts"
 
 seed_extensions() {
   case $1 in
-    assimp) echo "3ds ase dae x ms3d ac lwo md2 md3 nff smd obj ply gltf glb fbx b3d cob q3o irrmesh xgl off stl" ;;
-    *) echo "$1" ;;
+    read_assimp) echo "3ds ase dae x ms3d ac lwo md2 md3 nff smd obj ply gltf glb fbx b3d cob q3o irrmesh xgl off stl" ;;
+    read_*) echo "${1#read_}" ;;
+    parse_set_glb) echo "glb gltf" ;;
+    parse_settings) echo "xml json" ;;
+    parse_mask) echo "mask" ;;
+    parse_csv) echo "csv" ;;
+    parse_landmarks | parse_http_blend) echo "json" ;;
   esac
 }
 
@@ -38,11 +46,11 @@ for t in "${targets[@]}"; do
       cp "$f" "$corpus/$(printf '%s' "$f" | md5sum | cut -c1-16).$ext"
     done < <(find "$models" "$root/fuzz/seeds" -type f -iname "*.$ext" -size -256k -print0)
   done
-  echo "== fuzz_read_$t: $(ls "$corpus" | wc -l) seeds, ${seconds}s"
+  echo "== fuzz_$t: $(ls "$corpus" | wc -l) seeds, ${seconds}s"
   # Assimp (Debian's 5.2) leaks on some malformed files; that is not ours to fix.
   leaks=1
-  [[ $t == assimp ]] && leaks=0
-  if ! "$build/fuzz/fuzz_read_$t" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=10 -detect_leaks=$leaks \
+  [[ $t == read_assimp ]] && leaks=0
+  if ! "$build/fuzz/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=10 -detect_leaks=$leaks \
       -rss_limit_mb=2048 -malloc_limit_mb=1024 -artifact_prefix="$artifacts/$t-" -print_final_stats=1 \
       >"$work/$t.log" 2>&1; then
     failed+=("$t")

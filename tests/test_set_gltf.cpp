@@ -1,5 +1,6 @@
 // The compatible set as glTF 2.0 morph targets (io/set_gltf.h), checked against the file's own
 // bytes the way a glTF viewer reads them.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -241,6 +242,27 @@ TEST(SetGlb, CorruptedFilesNeverCrash) {
       EXPECT_EQ(s.shapes.size(), s.names.size());
     } catch (const IoError&) {
     }
+  }
+}
+
+// Assimp pulls in Debian's libdraco, which exports an older copy of tinygltf: if it came first in
+// the lookup order it would serve our tinygltf calls and corrupt memory (fuzz_parse_set_glb found
+// it, on the file below, in a binary linked draco-first). Our tinygltf calls resolve to
+// libtinygltf, and the file is a clean error.
+TEST(SetGlb, TinygltfIsLibtinygltfsNotDracosCopy) {
+  void* load = ::dlsym(RTLD_DEFAULT,
+                       "_ZN8tinygltf8TinyGLTF19LoadASCIIFromStringEPNS_5ModelEPNSt7__cxx1112basic_stringIcSt11char_"
+                       "traitsIcESaIcEEES9_PKcjRKS8_j");
+  ASSERT_NE(load, nullptr);
+  Dl_info info{};
+  ASSERT_NE(::dladdr(load, &info), 0);
+  EXPECT_NE(std::string(info.dli_fname).find("libtinygltf"), std::string::npos) << info.dli_fname;
+  try {
+    (void)read_set_glb(fs::path(MM_TEST_DATA_DIR) / "fuzz/set_glb-tinygltf-from-draco.gltf");
+    ADD_FAILURE() << "a file of 8 meshes read as a set";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected one mesh (a compatible set), found 8"), std::string::npos)
+        << e.what();
   }
 }
 
