@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MM_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(MM_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(MM_BUILD_EXAMPLES "Build the API examples in examples/" ON)
 option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(MM_SANITIZE)
@@ -22,6 +23,9 @@ include(cmake/Dependencies.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps/multimorph)
+if(MM_BUILD_EXAMPLES AND NOT MM_SANITIZE)
+  add_subdirectory(examples)
+endif()
 
 if(MM_BUILD_TESTS OR MM_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)

@@ -5,7 +5,9 @@ install(TARGETS multimorph multimorph_cli EXPORT multimorphTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY src/multimorph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+# Public headers only: detail/ is internal (no public header includes one; a test checks it).
+install(DIRECTORY src/multimorph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+        PATTERN "detail" EXCLUDE)
 install(EXPORT multimorphTargets NAMESPACE multimorph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/multimorph)
 
 configure_package_config_file(cmake/multimorphConfig.cmake.in

@@ -44,8 +44,17 @@ add_dependencies(mm_cli_tests multimorph_cli)
 # The exported CMake package works for another project.
 add_test(NAME InstallAndFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+                 -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
+
+# The API examples (examples/), each run as a test in a scratch folder.
+foreach(example compatible_blend animate_export contact_sheet)
+  if(TARGET example_${example})
+    add_test(NAME Example.${example} COMMAND example_${example} ${CMAKE_BINARY_DIR}/examples-test/${example})
+    set_tests_properties(Example.${example} PROPERTIES TIMEOUT 300 LABELS examples)
+  endif()
+endforeach()
 
 # Real clients of the glTF files we export (tests/clients, installed by scripts/setup.sh): the
 # Khronos glTF-Validator, three.js's GLTFLoader and Blender's importer.

@@ -1,4 +1,5 @@
-# ctest -R Install: install the build into a scratch prefix, build the consumer against it, run it.
+# ctest -R Install: install the build into a scratch prefix, build the consumer and the examples
+# against it (find_package(multimorph)), run them.
 set(prefix ${WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -21,4 +22,24 @@ endif()
 execute_process(COMMAND ${prefix}/bin/multimorph --version RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "the installed multimorph does not run")
+endif()
+
+# The examples, as a project of their own against the installed package.
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${EXAMPLES_DIR} -B ${WORK_DIR}/examples -G Ninja -DCMAKE_PREFIX_PATH=${prefix}
+                        -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "configuring the examples with find_package(multimorph) failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/examples RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "building the examples against the installed package failed")
+endif()
+foreach(example compatible_blend animate_export contact_sheet)
+  execute_process(COMMAND ${WORK_DIR}/examples/example_${example} ${WORK_DIR}/out/${example} RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "the installed example ${example} failed")
+  endif()
+endforeach()
+if(EXISTS ${prefix}/include/multimorph/io/detail OR NOT EXISTS ${prefix}/include/multimorph/multimorph.h)
+  message(FATAL_ERROR "the installed headers: detail/ must not be installed, multimorph.h must")
 endif()
