@@ -1,7 +1,5 @@
 #include "multimorph/compat/overlay.h"
 
-#include <CGAL/Gmpq.h>
-#include <CGAL/Interval_nt.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include <span>
 #include <string>
 
+#include "multimorph/compat/detail/perturbed_predicates.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/sphere_predicates.h"
@@ -24,126 +23,10 @@
 namespace mm {
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Orientation with symbolic perturbation. Map k is rotated by the infinitesimal angle k·eps about
-// kAxis, R_t = exp(t eps K), K x = k×x. Rotations keep determinants, so a test between maps i < j
-// sees only j's rotation relative to i's, R_(j-i): in a pair test "B" is the later map, and its
-// terms scale by positive powers of (j - i), which keeps their signs. det[Rp, q, r] (B-labelled
-// arguments rotated) is a polynomial in eps; its sign is the sign of its first non-zero
-// coefficient. The constant term is det[p, q, r]; the others are evaluated exactly in rationals
-// (rare: exact zeros).
-
-const Vec3 kAxis(0.5772156649015329, 0.3183098861837907, 0.7320508075688772);
-
-template <class NT>
-using V3 = std::array<NT, 3>;
-
-template <class NT>
-V3<NT> cross(const V3<NT>& a, const V3<NT>& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-template <class NT>
-NT det(const V3<NT>& a, const V3<NT>& b, const V3<NT>& c) {
-  const V3<NT> bc = cross(b, c);
-  return a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
-}
-
-// The coefficients of eps and 2 eps² in det[R p0, R p1, R p2], R applied to the B-labelled points.
-template <class NT>
-std::array<NT, 2> perturbation_terms(const std::array<Vec3, 3>& p, const std::array<bool, 3>& is_b) {
-  const V3<NT> k{NT(kAxis.x()), NT(kAxis.y()), NT(kAxis.z())};
-  std::array<V3<NT>, 3> x, kx, kkx;
-  for (int i = 0; i < 3; ++i) {
-    x[i] = {NT(p[i].x()), NT(p[i].y()), NT(p[i].z())};
-    kx[i] = cross(k, x[i]);
-    kkx[i] = cross(k, kx[i]);
-  }
-  auto with = [&](int i, const V3<NT>& vi, int j = -1, const V3<NT>* vj = nullptr) {
-    std::array<V3<NT>, 3> m = x;
-    m[i] = vi;
-    if (j >= 0) m[j] = *vj;
-    return det(m[0], m[1], m[2]);
-  };
-  NT first(0), second(0);
-  for (int i = 0; i < 3; ++i) {
-    if (!is_b[i]) continue;
-    first += with(i, kx[i]);
-    second += with(i, kkx[i]);
-    for (int j = i + 1; j < 3; ++j)
-      if (is_b[j]) second += NT(2) * with(i, kx[i], j, &kx[j]);
-  }
-  return {first, second};
-}
-
-// Sign of det[p0, p1, p2] when it is exactly zero: of the first non-zero perturbation term.
-// Interval arithmetic decides almost always; exact rationals otherwise.
-int perturbed_sign(const std::array<Vec3, 3>& p, const std::array<bool, 3>& is_b) {
-  {
-    const CGAL::Protect_FPU_rounding<true> rounding;
-    const auto t = perturbation_terms<CGAL::Interval_nt<false>>(p, is_b);
-    if (t[0].inf() > 0) return 1;
-    if (t[0].sup() < 0) return -1;
-    if (t[0].inf() == 0 && t[0].sup() == 0) {  // certainly zero: the next term
-      if (t[1].inf() > 0) return 1;
-      if (t[1].sup() < 0) return -1;
-    }
-  }
-  const auto t = perturbation_terms<CGAL::Gmpq>(p, is_b);
-  for (const auto& c : t)
-    if (CGAL::sign(c) != CGAL::ZERO) return CGAL::sign(c) > 0 ? 1 : -1;
-  throw SolverError("overlay: a configuration too degenerate for the perturbation (report this input)");
-}
-
-// ---------------------------------------------------------------------------------------------
-// The order of two crossings along an edge, when they are with edges of two different maps.
-// Edge e (map i) crosses f (map j) at X = s_f (n_e × n_f), n = v0 × v1 the normal of an arc's
-// plane, s_f = +1 when e's v0 lies left of f (then X lies on e's arc); Y = s_g (n_e × n_g) likewise.
-// X comes first along e iff (X × Y)·n_e > 0, and (n_e×n_f)×(n_e×n_g) = n_e det[n_e, n_f, n_g], so the
-// order is s_f s_g sign det[n_e, n_f, n_g]. Perturbed: det[n_e, R_a n_f, R_b n_g] with a = j − i,
-// b = k − i; m! times its eps^m coefficient is  sum_{p+q=m} C(m,p) a^p b^q det[n_e, K^p n_f, K^q n_g].
-// Three arcs through one point give a zero constant term; three arcs on one great circle (three
-// copies of a map) zero terms up to eps^3.
-
-constexpr int kOrderTerms = 5;  // eps^0 .. eps^4
-
-template <class NT>
-V3<NT> v3(const Vec3& p) {
-  return {NT(p.x()), NT(p.y()), NT(p.z())};
-}
-template <class NT>
-V3<NT> arc_normal(const Vec3& p, const Vec3& q) {
-  return cross(v3<NT>(p), v3<NT>(q));
-}
-
-using Arc = std::array<Vec3, 2>;
-
-// Sign of the perturbed det[n_e, n_f, n_g] (see above); `degenerate` counts exact zeros.
-int arc_normals_sign(const Arc& e, const Arc& f, const Arc& g, int a, int b, std::atomic<int>& degenerate) {
-  {
-    const CGAL::Protect_FPU_rounding<true> rounding;
-    using I = CGAL::Interval_nt<false>;
-    const I d = det(arc_normal<I>(e[0], e[1]), arc_normal<I>(f[0], f[1]), arc_normal<I>(g[0], g[1]));
-    if (d.inf() > 0) return 1;
-    if (d.sup() < 0) return -1;
-  }
-  using Q = CGAL::Gmpq;
-  const V3<Q> ne = arc_normal<Q>(e[0], e[1]), k = v3<Q>(kAxis);
-  std::array<V3<Q>, kOrderTerms> kf, kg;  // K^p n_f and K^q n_g
-  kf[0] = arc_normal<Q>(f[0], f[1]);
-  kg[0] = arc_normal<Q>(g[0], g[1]);
-  for (int p = 1; p < kOrderTerms; ++p) kf[p] = cross(k, kf[p - 1]), kg[p] = cross(k, kg[p - 1]);
-  for (int m = 0; m < kOrderTerms; ++m) {
-    Q c(0);
-    double binomial = 1;  // C(m, p); small integers, exact in double
-    for (int p = 0; p <= m; ++p) {
-      c += Q(binomial * std::pow(a, p) * std::pow(b, m - p)) * det(ne, kf[p], kg[m - p]);
-      binomial = binomial * (m - p) / (p + 1);
-    }
-    if (CGAL::sign(c) != CGAL::ZERO) return CGAL::sign(c) > 0 ? 1 : -1;
-    if (m == 0) ++degenerate;
-  }
-  throw SolverError("overlay: three arcs too degenerate for the perturbation (report this input)");
-}
+using detail::Arc;
+using detail::arc_normals_sign;
+using detail::kPerturbationAxis;
+using detail::perturbed_sign;
 
 // ---------------------------------------------------------------------------------------------
 // One map with its topology.
@@ -236,7 +119,7 @@ double crossing_parameter(const Arc& a, const Arc& b) {
   Vec3 n = b[0].cross(b[1]);
   if (orientation_on_sphere(b[0], b[1], a[0]) == 0 && orientation_on_sphere(b[0], b[1], a[1]) == 0) {
     const Vec3 na = a[0].cross(a[1]);
-    Vec3 x = kAxis - kAxis.dot(na) / na.squaredNorm() * na;
+    Vec3 x = kPerturbationAxis - kPerturbationAxis.dot(na) / na.squaredNorm() * na;
     if (x.dot(a[0] + a[1]) < 0) x = -x;
     n = x.cross(na);  // the plane through x normal to a's: it meets a's chord at x's ray
   }
@@ -282,9 +165,8 @@ std::vector<int> locate_all(const Host& host, bool host_b, const MappedShapes& g
   const SphereLocator locator(host.map.triangles, host.map.directions);
   const auto near = locator.locate(guest.directions);
   std::vector<int> face(near.size());
-  tbb::parallel_for(size_t{0}, near.size(), [&](size_t v) {
-    face[v] = locate_exact(host, host_b, pr, near[v].face, guest.directions[v]);
-  });
+  tbb::parallel_for(size_t{0}, near.size(),
+                    [&](size_t v) { face[v] = locate_exact(host, host_b, pr, near[v].face, guest.directions[v]); });
   return face;
 }
 
@@ -292,8 +174,9 @@ std::vector<int> locate_all(const Host& host, bool host_b, const MappedShapes& g
 // walks must find the same crossings, matched by their edge pair.
 PairCrossings cross_pair(const Host& A, const Host& B) {
   const Predicates pr;
-  const auto a_walks = walk_all(B, true, A, pr, locate_all(B, true, A.map, pr));    // B half-edges crossed by each A edge
-  const auto b_walks = walk_all(A, false, B, pr, locate_all(A, false, B.map, pr));  // A half-edges crossed by each B edge
+  const auto a_walks = walk_all(B, true, A, pr, locate_all(B, true, A.map, pr));  // B half-edges crossed by each A edge
+  const auto b_walks =
+      walk_all(A, false, B, pr, locate_all(A, false, B.map, pr));  // A half-edges crossed by each B edge
 
   PairCrossings out;
   auto& crossings = out.crossings;
@@ -366,8 +249,8 @@ void triangulate(std::vector<int> poly, const std::vector<Vec3>& dir, std::vecto
       const int j = i + len;
       double b = -1;
       for (int m = i + 1; m < j; ++m) {
-        const double q = std::min({min_angle(i, m, j), m - i > 1 ? best[i * k + m] : kInf,
-                                   j - m > 1 ? best[m * k + j] : kInf});
+        const double q =
+            std::min({min_angle(i, m, j), m - i > 1 ? best[i * k + m] : kInf, j - m > 1 ? best[m * k + j] : kInf});
         if (q > b) b = q, split[i * k + j] = m;
       }
       best[i * k + j] = b;
@@ -494,8 +377,9 @@ class Arrangement {
   bool comes_before(int m, int e, Key x, Key y) const {
     const Seen a = seen_from(m, x), b = seen_from(m, y);
     if (a.pair == b.pair) return a.pos < b.pos;  // the walk's order
-    const int s = arc_normals_sign(hosts_[m]->arc(e), hosts_[a.other_map]->arc(a.other_edge),
-                                   hosts_[b.other_map]->arc(b.other_edge), a.other_map - m, b.other_map - m, degenerate_);
+    const int s =
+        arc_normals_sign(hosts_[m]->arc(e), hosts_[a.other_map]->arc(a.other_edge),
+                         hosts_[b.other_map]->arc(b.other_edge), a.other_map - m, b.other_map - m, degenerate_);
     return (a.v0_left == b.v0_left) == (s > 0);
   }
 
@@ -588,7 +472,7 @@ MappedShapes Arrangement::build() const {
   auto next = [&](const Step& s) {
     const int count = lists[s.map].count(s.edge);
     const int end = s.dir == 0 ? s.j + 1 : s.j;  // index of the point we arrive at
-    if (end == 0 || end == count + 1) {  // a vertex of this edge's own map: next edge of the face on the left
+    if (end == 0 || end == count + 1) {          // a vertex of this edge's own map: next edge of the face on the left
       const Host& h = *hosts_[s.map];
       const int fwd = h.forward[s.edge];
       const int he = s.dir == 0 ? fwd : h.topo.twin[fwd];
@@ -602,7 +486,8 @@ MappedShapes Arrangement::build() const {
     const int here = c.map[0] == s.map ? 0 : 1, there = 1 - here;
     const bool other_v0_left = c.v0_left[there] == (s.dir == 0);  // the other edge's v0 is on our left
     const int pos = c.pos[there];
-    return other_v0_left ? encode(c.map[there], c.edge[there], pos, 1) : encode(c.map[there], c.edge[there], pos + 1, 0);
+    return other_v0_left ? encode(c.map[there], c.edge[there], pos, 1)
+                         : encode(c.map[there], c.edge[there], pos + 1, 0);
   };
   // A cell lies in one triangle of every map, so it has at most 3 sides per map.
   const size_t max_sides = 3 * static_cast<size_t>(n_);
@@ -647,7 +532,8 @@ MappedShapes Arrangement::build() const {
   // triangle of the vertex's cell.
   out.shapes.assign(shape_base[n_], std::vector<Vec3>(nv));
   tbb::parallel_for(0, nv, [&](int v) {
-    const int own = v < nvm ? static_cast<int>(std::upper_bound(vbase.begin(), vbase.end(), v) - vbase.begin()) - 1 : -1;
+    const int own =
+        v < nvm ? static_cast<int>(std::upper_bound(vbase.begin(), vbase.end(), v) - vbase.begin()) - 1 : -1;
     const Crossing* x = v >= nvm ? &xs[v - nvm] : nullptr;
     for (int k = 0; k < n_; ++k) {
       const MappedShapes& map = hosts_[k]->map;
@@ -664,8 +550,11 @@ MappedShapes Arrangement::build() const {
         put([&](const std::vector<Vec3>& shape) { return shape[ed.v0] + t * (shape[ed.v1] - shape[ed.v0]); });
       } else {
         const Tri& t = map.triangles[cell_triangle[k][vertex_cell[v]]];
-        const Vec3 w = chord_barycentric(map.directions[t[0]], map.directions[t[1]], map.directions[t[2]], out.directions[v]);
-        put([&](const std::vector<Vec3>& shape) { return w[0] * shape[t[0]] + w[1] * shape[t[1]] + w[2] * shape[t[2]]; });
+        const Vec3 w =
+            chord_barycentric(map.directions[t[0]], map.directions[t[1]], map.directions[t[2]], out.directions[v]);
+        put([&](const std::vector<Vec3>& shape) {
+          return w[0] * shape[t[0]] + w[1] * shape[t[1]] + w[2] * shape[t[2]];
+        });
       }
     }
   });
@@ -690,7 +579,8 @@ MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedul
       int vertices = 0;
       for (size_t a = 0; a < g.size(); ++a) {
         vertices += arrangement.map_vertices(g[a]);
-        for (size_t b = a + 1; b < g.size(); ++b) vertices += arrangement.pair_crossings(std::min(g[a], g[b]), std::max(g[a], g[b]));
+        for (size_t b = a + 1; b < g.size(); ++b)
+          vertices += arrangement.pair_crossings(std::min(g[a], g[b]), std::max(g[a], g[b]));
       }
       p.vertices.push_back(vertices);
     }
