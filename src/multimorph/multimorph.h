@@ -37,8 +37,10 @@
 #include "multimorph/correspond/similarity.h"
 #include "multimorph/correspond/surface_fit.h"
 // compat: make_compatible and its parts
+#include "multimorph/compat/adaptive_grid.h"
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/creases.h"
+#include "multimorph/compat/fold_repair.h"
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/overlay.h"
 #include "multimorph/compat/point_location.h"

@@ -30,7 +30,7 @@ struct RemeshOptions {
   //! Put grid vertices on each input's creases, edges whose faces meet at more than this angle
   //! (snap_to_creases in creases.h); 0: off. In [0, 180).
   double crease_angle_deg = 30.0;
-  //! Unfold the remeshes (repair_folds in remesh.h). Without it (and without creases) every output
+  //! Unfold the remeshes (repair_folds in fold_repair.h). Without it (and without creases) every output
   //! vertex is the surface point at its grid direction exactly.
   bool repair_folds = true;
 };

@@ -52,7 +52,7 @@ struct GridSpec {
 //! that each triangle lies in one octahedron face. \pre N even, N >= 2.
 [[nodiscard]] SphereGrid octa_grid(int n);
 
-//! The grid of a non-adaptive spec. \throw InvalidInput for an adaptive spec (see adaptive_grid.h).
+//! The grid of a non-adaptive spec. \throw InvalidInput for an adaptive spec (adaptive_grid.h builds those).
 [[nodiscard]] SphereGrid make_grid(const GridSpec& spec);
 
 }  // namespace mm

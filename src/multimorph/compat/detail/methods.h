@@ -7,6 +7,8 @@
 
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/point_location.h"
+#include "multimorph/compat/adaptive_grid.h"
+#include "multimorph/compat/fold_repair.h"
 #include "multimorph/compat/remesh.h"
 
 namespace mm::detail {

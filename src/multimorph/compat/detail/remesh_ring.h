@@ -30,4 +30,7 @@ namespace mm::detail {
 [[nodiscard]] bool ring_nondegenerate(const std::vector<Tri>& triangles, const std::vector<int>& faces,
                                       const std::vector<Vec3>& positions);
 
+//! normal_agreement of one face with corners (a, b, c) over a surface face of unit normal n.
+double agreement_of(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n);
+
 }  // namespace mm::detail

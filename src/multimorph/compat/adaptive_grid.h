@@ -1,0 +1,28 @@
+#pragma once
+//! The adaptive grid (`adaptive:EPS[,max=V]`): a common sphere grid refined where the inputs need it.
+#include <vector>
+
+#include "multimorph/compat/remesh.h"
+#include "multimorph/compat/sphere_grid.h"
+#include "multimorph/core/progress.h"
+
+namespace mm {
+
+struct AdaptiveGridReport {
+  int passes = 0;
+  int fold_rounds = 0;       //!< passes that split where a remesh stayed folded after repair_folds
+  double worst_error = 0.0;  //!< largest estimated deviation, as a fraction of its input's diagonal
+  bool reached_tolerance = false;
+};
+
+//! A common refinement for all inputs (conforming longest-edge bisection of an icosphere): grid
+//! triangles are split where any input's remesh deviates from that input's surface by more than
+//! spec.epsilon x its bounding-box diagonal (measured at the input's own vertices that fall in the
+//! triangle and at the edge midpoints), until all are within tolerance or spec.max_vertices is
+//! reached. This is what recovers the parts a uniform grid misses (thin legs, long hoses). Then,
+//! when `refine_folds`, for a few rounds also where an input's remesh stays folded after repair_folds.
+[[nodiscard]] SphereGrid adaptive_grid(const std::vector<MappedSurface>& surfaces, const GridSpec& spec,
+                                       AdaptiveGridReport* report = nullptr, const ProgressCallback& progress = {},
+                                       bool refine_folds = true);
+
+}  // namespace mm

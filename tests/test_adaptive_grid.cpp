@@ -1,0 +1,56 @@
+// The adaptive grid refines where an input needs it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "multimorph/compat/adaptive_grid.h"
+#include "multimorph/core/validate.h"
+#include "multimorph/measure/distance.h"
+#include "multimorph/param/sphere_map.h"
+#include "multimorph/shapes/shapes.h"
+#include "radial_surfaces.h"
+
+namespace mm {
+namespace {
+
+using test::ellipsoid;
+using test::Radial;
+
+TEST(AdaptiveGrid, RefinesWhereTheSurfaceIsCompressed) {
+  // A long ellipsoid whose map squeezes the upper half into a tiny polar cap (latitude warped by
+  // theta -> pi (theta/pi)^3, still bijective): what area distortion does to an elongated shape.
+  Radial e = ellipsoid(6, {0.5, 0.5, 10});
+  for (Vec3& d : e.directions) {
+    const double theta = std::acos(std::clamp(d.z(), -1.0, 1.0)), phi = std::atan2(d.y(), d.x());
+    const double t = M_PI * std::pow(theta / M_PI, 3.0);
+    d = Vec3(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi), std::cos(t));
+  }
+  GridSpec spec = parse_grid_spec("adaptive:0.002,max=60000");
+  spec.start_level = 2;
+  AdaptiveGridReport report;
+  const SphereGrid g = adaptive_grid({{&e.mesh, &e.directions}}, spec, &report);
+  EXPECT_TRUE(analyze(g.mesh()).morphable());
+  for (const Tri& t : g.triangles) ASSERT_GT(g.directions[t[0]].dot(g.directions[t[1]].cross(g.directions[t[2]])), 0.0);
+  EXPECT_LE(static_cast<int>(g.directions.size()), 60000 + 60000 / 2);
+  EXPECT_TRUE(report.reached_tolerance) << "worst " << report.worst_error;
+
+  // A uniform grid with at least as many vertices does worse.
+  int level = 0;
+  while (10 * (1 << (2 * level)) + 2 < static_cast<int>(g.directions.size())) ++level;
+  const TriMesh adaptive = remesh({&e.mesh, &e.directions}, g);
+  const TriMesh uniform = remesh({&e.mesh, &e.directions}, ico_grid(level));
+  const double diag = bounding_box(e.mesh).diagonal();
+  const double err_adaptive = surface_distance(adaptive, e.mesh, {.face_samples = 50000}).hausdorff() / diag;
+  const double err_uniform = surface_distance(uniform, e.mesh, {.face_samples = 50000}).hausdorff() / diag;
+  EXPECT_LT(err_adaptive, 0.5 * err_uniform) << g.directions.size() << " vertices vs ico:" << level;
+  EXPECT_LT(err_adaptive, 0.005);
+}
+
+// The hose's equal-area map (α = 0.1) is anisotropic along the tube: grid triangles that straddle an
+// input edge where the map's Jacobian jumps fold, however fine the grid. The repair unfolds nearly all
+// of most of them, keeps the grid a valid spherical triangulation, keeps every vertex on the surface
+// (the sample at its new direction) and moves no vertex further than its nearest grid neighbour.
+}  // namespace
+}  // namespace mm
