@@ -23,11 +23,6 @@ Vec3 closest_on_arc(const Vec3& a, const Vec3& b, const Vec3& w) {
   return w.dot(a) >= w.dot(b) ? a : b;
 }
 
-int find(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 // A grid edge that a sharp edge crosses: its corners not yet on a crease, nearer first (far may be
 // -1), and the sharp edge.
 struct Crossing {
@@ -40,10 +35,16 @@ class CreaseSnapper {
  public:
   CreaseSnapper(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
                 double crease_angle_deg, std::vector<Vec3>& directions, std::vector<Vec3>& positions)
-      : input_(*surface.mesh), U_(*surface.directions), locator_(locator), triangles_(triangles), directions_(directions),
-        positions_(positions), grid_(build_topology(TriMesh{directions, triangles})),
+      : input_(*surface.mesh),
+        U_(*surface.directions),
+        locator_(locator),
+        triangles_(triangles),
+        directions_(directions),
+        positions_(positions),
+        grid_(build_topology(TriMesh{directions, triangles})),
         faces_at_(detail::faces_at_vertices(triangles, static_cast<int>(directions.size()))),
-        snapped_(directions.size(), 0), on_edge_(directions.size(), -1) {
+        snapped_(directions.size(), 0),
+        on_edge_(directions.size(), -1) {
     find_creases(crease_angle_deg);
   }
 
@@ -62,7 +63,8 @@ class CreaseSnapper {
       for (int x : sharp_[s]) {
         if (sharp_at_[x].size() == 2) continue;
         Tri t = triangles_[start_triangle(grid_locator, U_[x])];
-        std::sort(t.begin(), t.end(), [&](int a, int b) { return directions_[a].dot(U_[x]) > directions_[b].dot(U_[x]); });
+        std::sort(t.begin(), t.end(),
+                  [&](int a, int b) { return directions_[a].dot(U_[x]) > directions_[b].dot(U_[x]); });
         touched_.insert(touched_.end(), t.begin(), t.end());
         for (int w : t)
           if (put_on_crease(w, s, U_[x])) break;
@@ -91,10 +93,12 @@ class CreaseSnapper {
     const auto [mean_with, worst_with] = deviation(touched_);
     std::vector<Vec3> on_d, on_p;
     for (int v : moved_) on_d.push_back(directions_[v]), on_p.push_back(positions_[v]);
-    for (size_t k = moved_.size(); k-- > 0;) directions_[moved_[k]] = moved_from_[k], positions_[moved_[k]] = moved_from_position_[k];
+    for (size_t k = moved_.size(); k-- > 0;)
+      directions_[moved_[k]] = moved_from_[k], positions_[moved_[k]] = moved_from_position_[k];
     const auto [mean_without, worst_without] = deviation(touched_);
     const double bound = std::max(worst_without, tolerance);
-    if ((mean_with <= mean_without && worst_with <= bound) || (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
+    if ((mean_with <= mean_without && worst_with <= bound) ||
+        (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
       for (size_t k = 0; k < moved_.size(); ++k) directions_[moved_[k]] = on_d[k], positions_[moved_[k]] = on_p[k];
       return true;
     }
@@ -117,13 +121,12 @@ class CreaseSnapper {
       sharp_at_[e.v1].push_back(static_cast<int>(sharp_.size()));
       sharp_.push_back({e.v0, e.v1});
     }
-    std::vector<int> parent(sharp_.size());
-    std::iota(parent.begin(), parent.end(), 0);
+    DisjointSets chains(static_cast<int>(sharp_.size()));
     for (const std::vector<int>& at : sharp_at_)
-      for (size_t k = 1; k < at.size(); ++k) parent[find(parent, at[k])] = find(parent, at[0]);
+      for (size_t k = 1; k < at.size(); ++k) chains.unite(at[k], at[0]);
     std::vector<int> crease_of(sharp_.size(), -1);
     for (int s = 0; s < static_cast<int>(sharp_.size()); ++s) {
-      int& c = crease_of[find(parent, s)];
+      int& c = crease_of[chains.find(s)];
       if (c < 0) c = static_cast<int>(creases_.size()), creases_.emplace_back();
       creases_[c].push_back(s);
     }
@@ -253,10 +256,13 @@ class CreaseSnapper {
         for (int e : nearby(on_edge_[v])) {
           const Vec3 &a = U_[sharp_[e][0]], &b = U_[sharp_[e][1]];
           if (orientation_on_sphere(a, b, directions_[p]) * orientation_on_sphere(a, b, directions_[q]) >= 0 ||
-              orientation_on_sphere(directions_[p], directions_[q], a) * orientation_on_sphere(directions_[p], directions_[q], b) >= 0)
+              orientation_on_sphere(directions_[p], directions_[q], a) *
+                      orientation_on_sphere(directions_[p], directions_[q], b) >=
+                  0)
             continue;  // no proper crossing
           const Vec3 n = a.cross(b);
-          int near = std::abs(directions_[p].dot(n)) <= std::abs(directions_[q].dot(n)) ? p : q, far = near == p ? q : p;
+          int near = std::abs(directions_[p].dot(n)) <= std::abs(directions_[q].dot(n)) ? p : q,
+              far = near == p ? q : p;
           if (snapped_[near]) near = -1;
           if (snapped_[far]) far = -1;
           if (near < 0) std::swap(near, far);
@@ -286,9 +292,10 @@ class CreaseSnapper {
 
 }  // namespace
 
-std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
-                                  double crease_angle_deg, double tolerance, std::vector<Vec3>& directions,
-                                  std::vector<Vec3>& positions, CreaseSnapReport* report) {
+std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator,
+                                  const std::vector<Tri>& triangles, double crease_angle_deg, double tolerance,
+                                  std::vector<Vec3>& directions, std::vector<Vec3>& positions,
+                                  CreaseSnapReport* report) {
   CreaseSnapper snapper(surface, locator, triangles, crease_angle_deg, directions, positions);
   CreaseSnapReport r;
   r.sharp_edges = snapper.sharp_edges();

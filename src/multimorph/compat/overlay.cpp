@@ -265,17 +265,6 @@ void triangulate(std::vector<int> poly, const std::vector<Vec3>& dir, std::vecto
   emit(emit, 0, k - 1);
 }
 
-// Union-find over cells, for labelling them with the triangle of one map that contains them.
-struct Components {
-  std::vector<int> parent;
-  explicit Components(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
-
 // ---------------------------------------------------------------------------------------------
 // The arrangement of all maps: their pairs' crossings and, per map, each edge's crossings in order.
 class Arrangement {
@@ -514,7 +503,7 @@ MappedShapes Arrangement::build() const {
   // The triangle of map k that holds each cell: cells joined across other maps' edges share it.
   std::vector<std::vector<int>> cell_triangle(n_);
   tbb::parallel_for(0, n_, [&](int k) {
-    Components comp(cells);
+    DisjointSets comp(cells);  // cells joined across the other maps' edges
     for (int s = 0; s < seg_total; ++s)
       if (seg_map[s] != k) comp.unite(cell_of[2 * s], cell_of[2 * s + 1]);
     std::vector<int> at_root(cells, -1);

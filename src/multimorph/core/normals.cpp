@@ -10,6 +10,7 @@
 #include <string>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/topology.h"
 
 namespace mm {
 namespace {
@@ -46,8 +47,7 @@ std::vector<Vec3> vertex_normals(const TriMesh& mesh) {
   const std::vector<Vec3> fn = face_normals(mesh);
   std::vector<Vec3> normals(mesh.positions.size(), Vec3::Zero());
   for (size_t f = 0; f < mesh.triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      normals[mesh.triangles[f][k]] += corner_angle(mesh, mesh.triangles[f], k) * fn[f];
+    for (int k = 0; k < 3; ++k) normals[mesh.triangles[f][k]] += corner_angle(mesh, mesh.triangles[f], k) * fn[f];
   for (Vec3& n : normals) n.normalize();  // Eigen leaves a zero vector as zero
   return normals;
 }
@@ -85,7 +85,8 @@ CornerNormalGroups corner_normal_groups(const TriMesh& mesh, double crease_angle
   out.corner_group.assign(nc, -1);
   tbb::parallel_for(0, chunks, [&](int chunk) {
     std::vector<std::pair<int, int>> ends;  // (other vertex of an edge at v, local corner)
-    std::vector<int> parent, group;
+    DisjointSets groups_of_corners;         // reused per vertex: a group's root is its first corner
+    std::vector<int> group;
     std::vector<Vec3> sum;
     std::vector<Vec3>& normals = chunk_normals[chunk];
     for (int v = chunk * kChunk; v < std::min(nv, (chunk + 1) * kChunk); ++v) {
@@ -98,20 +99,15 @@ CornerNormalGroups corner_normal_groups(const TriMesh& mesh, double crease_angle
         ends.push_back({t[(k + 2) % 3], i});
       }
       std::sort(ends.begin(), ends.end());
-      parent.resize(d);
-      std::iota(parent.begin(), parent.end(), 0);
-      auto find = [&](int x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-      };
+      groups_of_corners.reset(d);
+      const auto find = [&](int x) { return groups_of_corners.find(x); };
       for (size_t r = 0; r < ends.size();) {
         size_t e = r;
         while (e < ends.size() && ends[e].first == ends[r].first) ++e;
         if (e - r == 2 && ends_differ(ends[r], ends[r + 1], v)) {
           const int i = ends[r].second, j = ends[r + 1].second;
           if (fn[corners[first + i] / 3].dot(fn[corners[first + j] / 3]) >= cos_crease) {
-            const int a = find(i), b = find(j);
-            if (a != b) parent[std::max(a, b)] = std::min(a, b);  // a group's root is its first corner
+            groups_of_corners.unite(i, j);
           }
         }
         r = e;
@@ -137,7 +133,8 @@ CornerNormalGroups corner_normal_groups(const TriMesh& mesh, double crease_angle
     }
   });
   std::vector<int> offset(chunks + 1, 0);
-  for (int chunk = 0; chunk < chunks; ++chunk) offset[chunk + 1] = offset[chunk] + static_cast<int>(chunk_normals[chunk].size());
+  for (int chunk = 0; chunk < chunks; ++chunk)
+    offset[chunk + 1] = offset[chunk] + static_cast<int>(chunk_normals[chunk].size());
   out.normals.resize(offset[chunks]);
   tbb::parallel_for(0, chunks, [&](int chunk) {
     std::copy(chunk_normals[chunk].begin(), chunk_normals[chunk].end(), out.normals.begin() + offset[chunk]);

@@ -10,6 +10,11 @@ namespace mm {
 
 DisjointSets::DisjointSets(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
 
+void DisjointSets::reset(int n) {
+  parent_.resize(n);
+  std::iota(parent_.begin(), parent_.end(), 0);
+}
+
 int DisjointSets::find(int x) {
   while (parent_[x] != x) {
     parent_[x] = parent_[parent_[x]];
@@ -79,8 +84,7 @@ MeshTopology build_topology(const TriMesh& mesh) {
   topo.vertex_face_offsets.assign(nv + 1, 0);
   for (const Tri& t : mesh.triangles)
     for (int v : t) ++topo.vertex_face_offsets[v + 1];
-  std::partial_sum(topo.vertex_face_offsets.begin(), topo.vertex_face_offsets.end(),
-                   topo.vertex_face_offsets.begin());
+  std::partial_sum(topo.vertex_face_offsets.begin(), topo.vertex_face_offsets.end(), topo.vertex_face_offsets.begin());
   topo.vertex_faces.resize(3 * static_cast<size_t>(nf));
   std::vector<int> fill(topo.vertex_face_offsets.begin(), topo.vertex_face_offsets.end() - 1);
   for (int f = 0; f < nf; ++f)

@@ -8,15 +8,15 @@
 namespace mm {
 
 struct Edge {
-  int v0, v1;      //!< endpoints, v0 < v1
-  int num_faces;   //!< how many triangles use this edge: 1 boundary, 2 manifold, >2 non-manifold
-  int halfedge;    //!< one half-edge on it
+  int v0, v1;     //!< endpoints, v0 < v1
+  int num_faces;  //!< how many triangles use this edge: 1 boundary, 2 manifold, >2 non-manifold
+  int halfedge;   //!< one half-edge on it
 };
 
 //! Built once in O(F log F); read-only after.
 struct MeshTopology {
-  std::vector<Edge> edges;          //!< #E unique undirected edges
-  std::vector<int> halfedge_edge;   //!< 3F: edge of each half-edge
+  std::vector<Edge> edges;         //!< #E unique undirected edges
+  std::vector<int> halfedge_edge;  //!< 3F: edge of each half-edge
   //! 3F: the opposite half-edge when the edge has exactly two faces, else -1 (boundary or
   //! non-manifold edge). twin[h] may run in the same direction as h (inconsistent orientation).
   std::vector<int> twin;
@@ -31,10 +31,13 @@ struct MeshTopology {
 //! #V entries, -1 for vertices no triangle uses.
 int connected_components(const TriMesh& mesh, std::vector<int>& label);
 
-//! Union-find with path halving; used by components, welding and normals.
+//! Union-find with path halving, a set's root its smallest element; the one union-find of the
+//! library (components, welding, normals, creases, the overlay's cells).
 class DisjointSets {
  public:
-  explicit DisjointSets(int n);
+  explicit DisjointSets(int n = 0);
+  //! n singletons again, reusing the storage.
+  void reset(int n);
   int find(int x);
   //! Returns true when x and y were in different sets.
   bool unite(int x, int y);
