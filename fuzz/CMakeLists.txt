@@ -19,7 +19,7 @@ target_include_directories(mm_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mm_fuzz_io PUBLIC Eigen3::Eigen assimp::assimp TinyGLTF::TinyGLTF)
 target_compile_options(mm_fuzz_io PRIVATE ${MM_SANITIZERS} -fsanitize=fuzzer-no-link)
 
-foreach(format obj ply off stl wrl assimp)
+foreach(format obj ply off stl wrl ase assimp)
   set(target fuzz_read_${format})
   add_executable(${target} read_mesh_fuzzer.cpp)
   # The Assimp target passes no format: content detection, Assimp for everything not native.

@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 models=${MM_FUZZ_SEEDS:-/usr/share/assimp/models}
 build=$root/build/fuzz
 artifacts=$build/artifacts
-targets=(obj ply off stl wrl assimp)
+targets=(obj ply off stl wrl ase assimp)
 # Optional: fuzz only some targets, e.g. `fuzz/run.sh 10 obj ply off stl wrl`.
 (($# > 1)) && targets=("${@:2}")
 

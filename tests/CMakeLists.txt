@@ -28,7 +28,8 @@ function(mm_test_executable name)
   target_link_libraries(${name} PRIVATE multimorph::multimorph mm_truth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     MM_CGAL_DATA_DIR="${MM_CGAL_DATA_DIR}"
-    MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models")
+    MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models"
+    MM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

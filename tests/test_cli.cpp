@@ -1,10 +1,10 @@
 // End-to-end tests of the command-line tool: exit codes, messages, outputs.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -69,13 +69,53 @@ TEST(Cli, AssimpInvalidModelsGiveCleanErrors) {
   EXPECT_GE(checked, 10);
 }
 
+// Fuzzer findings that crashed Assimp or took it to 12-19 GB: one line naming the file, exit 3,
+// within the default budget (1 GB for these sizes).
+TEST(Cli, FuzzerFindingsExitThreeWithOneLine) {
+  const fs::path dir = fs::path(MM_TEST_DATA_DIR) / "fuzz";
+  for (const auto& [name, problem] : {std::pair{"assimp-ase-segfault.ase", "line 26: unbalanced '}'"},
+                                      std::pair{"assimp-dae-19gb.dae", "the importer needed more than 1 GB"},
+                                      std::pair{"assimp-q3o-12gb.q3o", "the importer needed more than 1 GB"}}) {
+    const std::string file = (dir / name).string();
+    const CliResult r = run_cli("info '" + file + "'");
+    EXPECT_EQ(r.exit_code, 3) << name << ": " << r.err;
+    EXPECT_EQ(r.err, "multimorph: " + file + ": " + problem + "\n");
+  }
+}
+
+TEST(Cli, ImporterBudgetOptions) {
+  const std::string dir = std::string(MM_TEST_DATA_DIR) + "/fuzz/";
+  const CliResult memory = run_cli("info --importer-memory 0.5 '" + dir + "assimp-q3o-12gb.q3o'");
+  EXPECT_EQ(memory.exit_code, 3);
+  EXPECT_NE(memory.err.find("assimp-q3o-12gb.q3o: the importer needed more than 0.5 GB"), std::string::npos)
+      << memory.err;
+  // 1 GB takes this file about a second: the clock ends it first.
+  const CliResult time = run_cli("info --importer-time 0.2 --importer-memory 1 '" + dir + "assimp-dae-19gb.dae'");
+  EXPECT_EQ(time.exit_code, 3);
+  EXPECT_NE(time.err.find("assimp-dae-19gb.dae: the importer took more than 0.2 s"), std::string::npos) << time.err;
+  EXPECT_EQ(run_cli("info --importer-memory 0 x.dae").exit_code, 2);
+  EXPECT_EQ(run_cli("info --importer-time -1 x.dae").exit_code, 2);
+  // A valid model still loads through the child process.
+  const CliResult duck = run_cli("info --importer-memory 2 --importer-time 60 '" + std::string(MM_ASSIMP_MODELS_DIR) +
+                                 "/Collada/duck.dae'");
+  EXPECT_EQ(duck.exit_code, 0) << duck.err;
+  EXPECT_NE(duck.out.find("vertices"), std::string::npos);
+  // Every command that reads mesh files has them.
+  for (const char* command : {"info", "param", "compat", "distance", "blend", "render", "view"}) {
+    const CliResult help = run_cli(std::string(command) + " --help");
+    EXPECT_NE(help.out.find("--importer-memory"), std::string::npos) << command;
+    EXPECT_NE(help.out.find("--importer-time"), std::string::npos) << command;
+  }
+}
+
 TEST(Cli, ShapesAreWrittenAndUsable) {
   const fs::path dir = scratch("shapes");
   const CliResult r = run_cli("shapes sphere cube torus --resolution 8 -o '" + dir.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"sphere", "cube", "torus"}) EXPECT_TRUE(fs::exists(dir / (std::string(name) + ".obj")));
 
-  const CliResult ok = run_cli("info --check '" + (dir / "sphere.obj").string() + "' '" + (dir / "cube.obj").string() + "'");
+  const CliResult ok =
+      run_cli("info --check '" + (dir / "sphere.obj").string() + "' '" + (dir / "cube.obj").string() + "'");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("verdict: usable for morphing"), std::string::npos);
 
@@ -129,15 +169,16 @@ TEST(Cli, DemoRunsThePipelineAndWritesWhatItAnnounces) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("all shapes as expected"), std::string::npos) << r.out;
   const std::vector<std::string> files = check_announced_files(r.out);
-  for (const char* end : {"shapes/", "maps/", "compat/cgc/", "compat/mbw/", "blends/cgc_25_25_50.obj", "blends/cgc_25_25_50.png",
-                          "blends/cgc_100_100_100.png", "blends/mbw_centre.obj", "mbw_sheet.png", "animation/cgc.glb",
-                          "animation/keys.json", "remesh_study.png"})
+  for (const char* end : {"shapes/", "maps/", "compat/cgc/", "compat/mbw/", "blends/cgc_25_25_50.obj",
+                          "blends/cgc_25_25_50.png", "blends/cgc_100_100_100.png", "blends/mbw_centre.obj",
+                          "mbw_sheet.png", "animation/cgc.glb", "animation/keys.json", "remesh_study.png"})
     EXPECT_TRUE(announced(files, end)) << end << "\n" << r.out;
   if (mm::find_program("ffmpeg")) {
     EXPECT_TRUE(announced(files, "animation/cgc.mp4")) << r.out;
     EXPECT_EQ(probed_frames(dir / "animation" / "cgc.mp4"), 91);  // 3 s at 30 fps, both ends
   }
-  for (const char* quality : {"Hausdorff", "RMS", "done in"}) EXPECT_NE(r.out.find(quality), std::string::npos) << quality;
+  for (const char* quality : {"Hausdorff", "RMS", "done in"})
+    EXPECT_NE(r.out.find(quality), std::string::npos) << quality;
   EXPECT_TRUE(fs::exists(dir / "shapes" / "torus.obj"));
   EXPECT_FALSE(fs::exists(dir / "maps" / "torus.obj"));
 }
@@ -156,10 +197,10 @@ TEST(Cli, DemoWithoutFfmpegSkipsOnlyTheVideo) {
 }
 
 // CGAL's data meshes: `info` never crashes, and the known closed genus-0 ones are usable.
-constexpr const char* KNOWN_CGAL_GENUS0[] = {"armadillo", "bear",  "bull",     "bunny00", "camel",  "cow",
-                                             "dino",      "diplodocus", "hand", "homer",   "man",    "triceratops",
-                                             "fandisk",   "sphere", "cube",     "octahedron", "tetrahedron", "ellipsoid",
-                                             "cactus",    "blobby"};
+constexpr const char* KNOWN_CGAL_GENUS0[] = {"armadillo",  "bear",        "bull",       "bunny00", "camel",
+                                             "cow",        "dino",        "diplodocus", "hand",    "homer",
+                                             "man",        "triceratops", "fandisk",    "sphere",  "cube",
+                                             "octahedron", "tetrahedron", "ellipsoid",  "cactus",  "blobby"};
 TEST(Cli, InfoOverAllCgalDataMeshes) {
   const fs::path dir = MM_CGAL_DATA_DIR;
   if (!fs::exists(dir)) GTEST_SKIP() << "libcgal-demo data not extracted";
@@ -206,8 +247,9 @@ TEST(Cli, BadMeshesGetTheirExitCodes) {
       {"inf.off", "OFF\n6 8 0\ninf 0 0\n" + octa_v.substr(6) + octa_f, "NaN or infinite", 4},
       {"open.off", "OFF\n6 7 0\n" + octa_v + octa_f.substr(0, octa_f.rfind("3 0 3 5")), "open: 1 boundary loop", 4},
       {"index.off", "OFF\n6 8 0\n" + octa_v + "3 0 2 9\n" + octa_f.substr(8), "vertex", 3},
-      {"two.off", "OFF\n12 16 0\n" + octa_v + "11 0 0\n9 0 0\n10 1 0\n10 -1 0\n10 0 1\n10 0 -1\n" + octa_f +
-                      "3 6 8 10\n3 8 7 10\n3 7 9 10\n3 9 6 10\n3 8 6 11\n3 7 8 11\n3 9 7 11\n3 6 9 11\n",
+      {"two.off",
+       "OFF\n12 16 0\n" + octa_v + "11 0 0\n9 0 0\n10 1 0\n10 -1 0\n10 0 1\n10 0 -1\n" + octa_f +
+           "3 6 8 10\n3 8 7 10\n3 7 9 10\n3 9 6 10\n3 8 6 11\n3 7 8 11\n3 9 7 11\n3 6 9 11\n",
        "2 connected components", 4},
       {"fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n", "non-manifold", 4},
       {"empty.off", "", "empty", 3},
@@ -215,7 +257,8 @@ TEST(Cli, BadMeshesGetTheirExitCodes) {
   };
   for (const Case& c : cases) {
     const std::string path = write(c.file, c.text);
-    for (const std::string& cmd : {"info --check " + path, "param " + path + " -o '" + (dir / "map.obj").string() + "'"}) {
+    for (const std::string& cmd :
+         {"info --check " + path, "param " + path + " -o '" + (dir / "map.obj").string() + "'"}) {
       const CliResult r = run_cli(cmd);
       EXPECT_EQ(r.exit_code, c.code) << cmd << ": " << r.err << r.out;
       EXPECT_NE((r.err + r.out).find(c.message), std::string::npos) << cmd << ": " << r.err << r.out;

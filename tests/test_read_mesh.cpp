@@ -1,28 +1,32 @@
-// Tests of io/read_mesh.h: the native readers, the Assimp path, and the errors bad files give.
-#include "multimorph/io/read_mesh.h"
-
+// Tests of io/read_mesh.h: the native readers, the Assimp path in its child process, and the
+// errors bad files give.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
-#include <unistd.h>
+#include <thread>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/io/detail/readers.h"
+#include "multimorph/io/read_mesh.h"
 #include "multimorph/io/write_mesh.h"
-#include "test_meshes.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kModels = MM_ASSIMP_MODELS_DIR;
+const fs::path kFuzz = fs::path(MM_TEST_DATA_DIR) / "fuzz";  // fuzzer findings (issue 17)
 
 // A fresh directory, removed with everything in it.
 struct TempDir {
@@ -74,13 +78,29 @@ double polygon_area_z(const mm::TriMesh& m) {  // signed area of the projection 
 // ---------------------------------------------------------------- real files
 
 TEST(ReadMesh, AssimpTestModelsGiveMeshes) {
-  for (const char* name :
-       {"OFF/Cube.off", "OFF/Wuson.off", "PLY/cube.ply", "PLY/cube_binary.ply", "PLY/Wuson.ply", "PLY/float-color.ply",
-        "STL/Spider_binary.stl", "STL/Spider_ascii.stl", "STL/3DSMaxExport.STL", "STL/triangle_with_two_solids.stl",
-        "OBJ/box.obj", "OBJ/spider.obj", "OBJ/box_UTF16BE.obj", "OBJ/concave_polygon.obj", "OBJ/WusonOBJ.obj",
-        "OBJ/box_without_lineending.obj", "WRL/Wuson.wrl", "WRL/MotionCaptureROM.WRL", "3DS/RotatingCube.3DS",
-        "Collada/duck.dae", "glTF2/BoxTextured-glTF/BoxTextured.gltf", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
-        "X/Testwuson.X"}) {
+  for (const char* name : {"OFF/Cube.off",
+                           "OFF/Wuson.off",
+                           "PLY/cube.ply",
+                           "PLY/cube_binary.ply",
+                           "PLY/Wuson.ply",
+                           "PLY/float-color.ply",
+                           "STL/Spider_binary.stl",
+                           "STL/Spider_ascii.stl",
+                           "STL/3DSMaxExport.STL",
+                           "STL/triangle_with_two_solids.stl",
+                           "OBJ/box.obj",
+                           "OBJ/spider.obj",
+                           "OBJ/box_UTF16BE.obj",
+                           "OBJ/concave_polygon.obj",
+                           "OBJ/WusonOBJ.obj",
+                           "OBJ/box_without_lineending.obj",
+                           "WRL/Wuson.wrl",
+                           "WRL/MotionCaptureROM.WRL",
+                           "3DS/RotatingCube.3DS",
+                           "Collada/duck.dae",
+                           "glTF2/BoxTextured-glTF/BoxTextured.gltf",
+                           "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
+                           "X/Testwuson.X"}) {
     SCOPED_TRACE(name);
     mm::ReadInfo info;
     const mm::TriMesh m = mm::read_mesh(kModels / name, &info);
@@ -113,7 +133,8 @@ TEST(ReadMesh, SameModelInDifferentFormatsAgrees) {
   EXPECT_EQ(ascii.num_faces(), binary.num_faces());
   EXPECT_GT(binary_info.welded_vertices, 0);  // STL repeats every corner
   EXPECT_EQ(ascii.triangles, binary.triangles);
-  for (int v = 0; v < ascii.num_vertices(); ++v) EXPECT_NEAR((ascii.positions[v] - binary.positions[v]).norm(), 0, 1e-5);
+  for (int v = 0; v < ascii.num_vertices(); ++v)
+    EXPECT_NEAR((ascii.positions[v] - binary.positions[v]).norm(), 0, 1e-5);
 
   const mm::TriMesh off = mm::read_mesh(kModels / "OFF/Wuson.off");
   const mm::TriMesh wrl = mm::read_mesh(kModels / "WRL/Wuson.wrl");
@@ -273,7 +294,8 @@ TEST(ReadObj, ConcavePolygonIsEarClipped) {
 }
 
 TEST(ReadObj, ErrorsSayWhereAndWhat) {
-  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "obj").find("references vertex 9 of 3"), std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "obj").find("references vertex 9 of 3"),
+            std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 abc 0\n", "obj").find("line 2"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 abc 0\n", "obj").find("'abc'"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "obj").find("before the first vertex"),
@@ -282,8 +304,7 @@ TEST(ReadObj, ErrorsSayWhereAndWhat) {
   EXPECT_NE(error_of("v 0 0\n", "obj").find("fewer than 3"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n", "obj").find("2 vertices"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n", "obj").find("'3x'"), std::string::npos);
-  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999\n", "obj").find("too large"),
-            std::string::npos);
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999\n", "obj").find("too large"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\n", "obj").find("no triangles"), std::string::npos);
 }
 
@@ -395,7 +416,8 @@ TEST(ReadOff, Errors) {
   EXPECT_NE(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "off").find("references vertex 3 of 3"),
             std::string::npos);
   EXPECT_NE(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n# a comment long enough to pass the size check\n", "off")
-                .find("truncated: expected 3 vertices"), std::string::npos);
+                .find("truncated: expected 3 vertices"),
+            std::string::npos);
   EXPECT_NE(error_of("OFF\n3 1 0\n0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n", "off").find("'zero'"), std::string::npos);
   EXPECT_NE(error_of("OFF BINARY\n", "off").find("binary"), std::string::npos);
   EXPECT_NE(error_of("OFF\n99999999999 1 0\n0 0 0\n", "off").find("claims"), std::string::npos);
@@ -425,8 +447,9 @@ TEST(ReadStl, BinaryDetectedBySizeEvenWithSolidHeader) {
   EXPECT_EQ(m.num_faces(), 2);
   EXPECT_EQ(m.num_vertices(), 4);  // the two triangles share (0,0,0) and (1,0,0)
   EXPECT_EQ(info.welded_vertices, 2);
-  EXPECT_NE(error_of(binary_stl("solid but binary", 5, 7), "stl").find("truncated: expected 5 triangles, file ends after 4"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(binary_stl("solid but binary", 5, 7), "stl").find("truncated: expected 5 triangles, file ends after 4"),
+      std::string::npos);
   EXPECT_NE(error_of(binary_stl("x", 3, 0, 1u << 30), "stl").find("truncated"), std::string::npos);
 }
 
@@ -438,9 +461,11 @@ TEST(ReadStl, AsciiSolids) {
   EXPECT_EQ(m.num_faces(), 2);
   EXPECT_EQ(m.num_vertices(), 3);
   EXPECT_EQ(info.meshes_merged, 2);
-  EXPECT_NE(error_of("solid a\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n", "stl").find("truncated"),
+  EXPECT_NE(
+      error_of("solid a\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n", "stl").find("truncated"),
+      std::string::npos);
+  EXPECT_NE(error_of("solid a\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 q\n", "stl").find("'q'"),
             std::string::npos);
-  EXPECT_NE(error_of("solid a\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 q\n", "stl").find("'q'"), std::string::npos);
 }
 
 // ---------------------------------------------------------------- VRML
@@ -480,8 +505,7 @@ ROUTE A.b TO C.d
 
 TEST(ReadWrl, ClockwiseAndMirroredFacesAreFlipped) {
   const auto normal_z = [](const std::string& wrapper_open, const std::string& ccw) {
-    const std::string text = "#VRML V2.0 utf8\n" + wrapper_open +
-                             "Shape { geometry IndexedFaceSet { ccw " + ccw +
+    const std::string text = "#VRML V2.0 utf8\n" + wrapper_open + "Shape { geometry IndexedFaceSet { ccw " + ccw +
                              " coord Coordinate { point [ 0 0 0, 1 0 0, 0 1 0, 1 1 0 ] } coordIndex [ 0 1 3 2 ] } }" +
                              (wrapper_open.empty() ? "" : " ] }");
     const mm::TriMesh m = from_text(text, "wrl");
@@ -503,19 +527,181 @@ TEST(ReadWrl, Errors) {
                      "wrl")
                 .find("references vertex 4 of 1"),
             std::string::npos);
-  EXPECT_NE(error_of("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [ 0 0 x ] } } }\n",
-                     "wrl")
-                .find("'x'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [ 0 0 x ] } } }\n", "wrl")
+          .find("'x'"),
+      std::string::npos);
   EXPECT_NE(error_of("#VRML V2.0 utf8\n" + std::string(5000, '['), "wrl").size(), 0u);
   // Exponential instancing: each group uses the previous one twice.
-  std::string bomb = "#VRML V2.0 utf8\nDEF G0 Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 0 0, 1 0 0, "
-                     "0 1 0 ] } coordIndex [ 0 1 2 ] } }\n";
+  std::string bomb =
+      "#VRML V2.0 utf8\nDEF G0 Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 0 0, 1 0 0, "
+      "0 1 0 ] } coordIndex [ 0 1 2 ] } }\n";
   for (int i = 1; i < 60; ++i) {
     bomb += "DEF G" + std::to_string(i) + " Group { children [ USE G" + std::to_string(i - 1) + " USE G" +
             std::to_string(i - 1) + " ] }\n";
   }
   EXPECT_NE(error_of(bomb, "wrl").find("instancing"), std::string::npos);
+}
+
+// ---------------------------------------------------------------- ASE
+
+// A one-object ASE file around a *MESH body.
+std::string ase_file(const std::string& mesh_body) {
+  return "*3DSMAX_ASCIIEXPORT\t200\n*GEOMOBJECT {\n\t*NODE_NAME \"Box\"\n\t*MESH {\n" + mesh_body + "\t}\n}\n";
+}
+const std::string kTetraBody =
+    "\t\t*MESH_NUMVERTEX 4\n\t\t*MESH_NUMFACES 4\n"
+    "\t\t*MESH_VERTEX_LIST {\n"
+    "\t\t\t*MESH_VERTEX 0 0 0 0\n\t\t\t*MESH_VERTEX 1 1 0 0\n\t\t\t*MESH_VERTEX 2 0 1 0\n\t\t\t*MESH_VERTEX 3 0 0 1\n"
+    "\t\t}\n"
+    "\t\t*MESH_FACE_LIST {\n"
+    "\t\t\t*MESH_FACE 0: A: 0 B: 2 C: 1 AB: 1 BC: 1 CA: 0\t *MESH_SMOOTHING 1 \t*MESH_MTLID 0\n"
+    "\t\t\t*MESH_FACE 1: A: 0 B: 1 C: 3 AB: 1 BC: 1 CA: 0\t *MESH_SMOOTHING \t*MESH_MTLID 0\n"
+    "\t\t\t*MESH_FACE 2:A:0 B:3 C:2\n"
+    "\t\t\t*MESH_FACE    3:    A:    1 B:    2 C:    3 AB:    1 BC:    1 CA:    0\n"
+    "\t\t}\n";
+
+// Native and Assimp meshes equal up to vertex and face order: every vertex of `a` within `eps`
+// of its own vertex of `b`, and the same oriented triangles through that map.
+void expect_same_surface(const mm::TriMesh& a, const mm::TriMesh& b, double eps) {
+  ASSERT_EQ(a.num_vertices(), b.num_vertices());
+  ASSERT_EQ(a.num_faces(), b.num_faces());
+  std::vector<int> to_b(a.positions.size(), -1);
+  std::vector<bool> taken(b.positions.size(), false);
+  for (int v = 0; v < a.num_vertices(); ++v) {
+    int best = -1;
+    double best_d = eps;
+    for (int w = 0; w < b.num_vertices(); ++w) {
+      const double d = (a.positions[v] - b.positions[w]).norm();
+      if (d <= best_d && !taken[w]) best = w, best_d = d;
+    }
+    ASSERT_GE(best, 0) << "vertex " << v << " has no counterpart";
+    to_b[v] = best;
+    taken[best] = true;
+  }
+  const auto canonical = [](mm::Tri t) {  // rotated to start at its smallest index: orientation kept
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::vector<mm::Tri> mapped, theirs;
+  for (const mm::Tri& t : a.triangles) mapped.push_back(canonical({to_b[t[0]], to_b[t[1]], to_b[t[2]]}));
+  for (const mm::Tri& t : b.triangles) theirs.push_back(canonical(t));
+  std::sort(mapped.begin(), mapped.end());
+  std::sort(theirs.begin(), theirs.end());
+  EXPECT_EQ(mapped, theirs);
+}
+
+TEST(ReadAse, AgreesWithAssimpOnItsTestModels) {
+  int checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kModels / "ASE")) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || name.find("UTF16") != std::string::npos || name.ends_with(".txt")) continue;
+    SCOPED_TRACE(name);
+    mm::ReadInfo info;
+    const mm::TriMesh native = mm::read_mesh(entry.path(), &info);
+    EXPECT_EQ(info.format, "ase");  // TestFormatDetection has no extension: found by its header
+    const mm::TriMesh assimp = mm::detail::read_mesh_with_assimp(entry.path());
+    // Assimp reads floats and redoes each node's transform: equal to float precision.
+    expect_same_surface(native, assimp, 1e-5 * mm::bounding_box(native).diagonal());
+    EXPECT_NEAR(mm::signed_volume(native), mm::signed_volume(assimp), 1e-5 * std::abs(mm::signed_volume(native)));
+    ++checked;
+  }
+  EXPECT_GE(checked, 13);
+  mm::ReadInfo info;
+  const mm::TriMesh man = mm::read_mesh(kModels / "ASE/MotionCaptureROM.ase", &info);
+  EXPECT_EQ(info.meshes_merged, 26);
+  EXPECT_EQ(man.num_faces(), 2016);
+}
+
+TEST(ReadAse, Utf16ReadsAsAscii) {  // Assimp finds no mesh in these
+  const mm::TriMesh ascii = mm::read_mesh(kModels / "ASE/ThreeCubesGreen.ASE");
+  for (const char* name : {"ASE/ThreeCubesGreen_UTF16BE.ASE", "ASE/ThreeCubesGreen_UTF16LE.ASE"}) {
+    const mm::TriMesh m = mm::read_mesh(kModels / name);
+    EXPECT_EQ(m.triangles, ascii.triangles) << name;
+    EXPECT_EQ(m.positions, ascii.positions) << name;
+  }
+}
+
+TEST(ReadAse, ObjectsInGroupsMergedOtherBlocksSkipped) {
+  const std::string tetra = ase_file(kTetraBody);
+  mm::ReadInfo one;
+  const mm::TriMesh m = from_text(tetra, "ase", &one);
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 4);
+  EXPECT_TRUE(mm::analyze(m).closed());
+  EXPECT_GT(mm::signed_volume(m), 0);  // faces as listed: outward here
+  EXPECT_EQ(one.meshes_merged, 1);
+
+  // Materials with braces in strings, normals, an animation with its own *MESH, a helper, and two
+  // objects in a group sharing the tetrahedron's vertices (welded).
+  const std::string text =
+      "*3DSMAX_ASCIIEXPORT 200\n*COMMENT \"{ not a block\"\n"
+      "*MATERIAL_LIST {\n *MATERIAL 0 {\n  *MATERIAL_NAME \"a } b\"\n  *BITMAP \"C:\\maps\\\"\n }\n}\n"
+      "*HELPEROBJECT {\n *NODE_NAME \"Dummy\"\n *BOUNDINGBOX_MIN 0 0 0\n}\n"
+      "*GROUP \"pair\" {\n" +
+      tetra.substr(tetra.find("*GEOMOBJECT")) + "*GROUP \"inner\" {\n" + tetra.substr(tetra.find("*GEOMOBJECT")) +
+      "}\n}\n"
+      "*GEOMOBJECT {\n *NODE_NAME \"Points\"\n *MESH {\n  *MESH_NUMVERTEX 1\n  *MESH_NUMFACES 0\n"
+      "  *MESH_VERTEX_LIST {\n   *MESH_VERTEX 0 5 5 5\n  }\n  *MESH_NORMALS {\n   *MESH_FACENORMAL 0 0 0 1\n  }\n }\n"
+      " *MESH_ANIMATION {\n  *MESH {\n   *MESH_NUMVERTEX 0\n  }\n }\n}\n";
+  mm::ReadInfo info;
+  const mm::TriMesh merged = from_text(text, "ase", &info);
+  EXPECT_EQ(merged.num_faces(), 8);
+  EXPECT_EQ(info.meshes_merged, 2);
+  EXPECT_EQ(info.welded_vertices, 4);
+  EXPECT_EQ(merged.num_vertices(), 4);  // the point object, without faces, adds nothing
+  EXPECT_NE(std::find(info.notes.begin(), info.notes.end(), "merged 2 objects"), info.notes.end());
+  EXPECT_NE(std::find(info.notes.begin(), info.notes.end(), "skipped 1 object without faces"), info.notes.end());
+  // Found by content too.
+  EXPECT_EQ(from_text(tetra, "").num_faces(), 4);
+}
+
+TEST(ReadAse, ErrorsSayWhereAndWhat) {
+  const auto error = [](const std::string& text) { return error_of(text, "ase"); };
+  const auto body_with = [](const std::string& from, const std::string& to) {
+    std::string b = kTetraBody;
+    const std::size_t at = b.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return ase_file(b.replace(at, from.size(), to));
+  };
+  EXPECT_NE(error("*3DSMAX_ASCIIEXPORT 200\n").find("no faces"), std::string::npos);
+  EXPECT_NE(error("hello").find("*3DSMAX_ASCIIEXPORT"), std::string::npos);
+  // Line numbers count from 1; the tetrahedron's vertex list starts on line 7.
+  EXPECT_NE(
+      error(body_with("*MESH_VERTEX 1 1 0 0", "*MESH_VERTEX 1 1 x 0")).find("line 9: expected a coordinate, found 'x'"),
+      std::string::npos)
+      << error(body_with("*MESH_VERTEX 1 1 0 0", "*MESH_VERTEX 1 1 x 0"));
+  EXPECT_NE(error(body_with("C: 3 AB", "C: 7 AB")).find("face 1 references vertex 7 of 4"), std::string::npos);
+  EXPECT_NE(error(body_with("*MESH_VERTEX 3 0 0 1", "*MESH_VERTEX 4 0 0 1")).find("vertex number 4 of 4"),
+            std::string::npos);
+  EXPECT_NE(error(body_with("*MESH_VERTEX 3 0 0 1", "*MESH_VERTEX 2 0 0 1")).find("given twice"), std::string::npos);
+  EXPECT_NE(error(body_with("*MESH_NUMFACES 4", "*MESH_NUMFACES 5")).find("line 6: *MESH_NUMFACES says 5 but 4"),
+            std::string::npos);
+  EXPECT_NE(error(body_with("*MESH_NUMVERTEX 4", "*MESH_NUMVERTEX -4")).find("expects a count"), std::string::npos);
+  EXPECT_NE(error(body_with("B: 2 C: 1", "B: 2 D: 1")).find("expected 'C:'"), std::string::npos);
+  // A count is not trusted for a reservation: two billion vertices claimed, four given.
+  EXPECT_NE(error(body_with("*MESH_NUMVERTEX 4", "*MESH_NUMVERTEX 2000000000")).find("says 2000000000 but 4"),
+            std::string::npos);
+  EXPECT_NE(error(body_with("*MESH_NUMVERTEX 4", "*MESH_NUMVERTEX 99999999999")).find("expects a count"),
+            std::string::npos);
+  const std::string whole = ase_file(kTetraBody);
+  for (const std::size_t keep : {whole.size() - 3, whole.find("*MESH_FACE 2"), whole.find("B: 2 C: 1") + 3}) {
+    SCOPED_TRACE(keep);
+    EXPECT_NE(error(whole.substr(0, keep)).find("truncated"), std::string::npos) << error(whole.substr(0, keep));
+  }
+  EXPECT_NE(error(whole + "}\n").find("line 21: unbalanced '}'"), std::string::npos) << error(whole + "}\n");
+  EXPECT_NE(error("*3DSMAX_ASCIIEXPORT 200\n*COMMENT \"open\n").find("line 2: unterminated string"), std::string::npos);
+  std::string deep = "*3DSMAX_ASCIIEXPORT 200\n";
+  for (int i = 0; i < 300; ++i) deep += "*GROUP \"g\" {\n";
+  EXPECT_NE(error(deep).find("deeper than 256"), std::string::npos);
+  // The fuzzer's file that crashed Assimp: a material block with a face list's lines in it.
+  try {
+    (void)mm::read_mesh(kFuzz / "assimp-ase-segfault.ase");
+    FAIL();
+  } catch (const mm::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("assimp-ase-segfault.ase: line 26: unbalanced '}'"), std::string::npos)
+        << e.what();
+  }
 }
 
 // ---------------------------------------------------------------- dispatch
@@ -552,9 +738,162 @@ TEST(ReadMesh, AssimpPathAgreesWithNativeReaders) {
   }
 }
 
+// ---------------------------------------------------------------- Assimp in a child process
+
+// The IoError message of reading `path` within a 0.3 GB budget (the time budget only guards
+// against a hang: first touches of fresh pages are slow here, 3-5 s per GB on a loaded machine).
+std::string budgeted_error(const fs::path& path, bool force_assimp = false) {
+  const mm::ReadOptions budget{.importer_memory_bytes = 300'000'000, .importer_seconds = 300};
+  try {
+    if (force_assimp) {
+      (void)mm::detail::read_mesh_with_assimp(path, nullptr, budget);
+    } else {
+      (void)mm::read_mesh(path, nullptr, budget);
+    }
+  } catch (const mm::IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadMesh, FuzzerFindingsInAssimpAreOneLineErrors) {
+  // Without the budget: 19 GB for 20 s, and 12 GB for 45 s.
+  for (const auto& [name, problem] : {std::pair{"assimp-dae-19gb.dae", "the importer needed more than 0.3 GB"},
+                                      std::pair{"assimp-q3o-12gb.q3o", "the importer needed more than 0.3 GB"}}) {
+    const std::string message = budgeted_error(kFuzz / name);
+    EXPECT_EQ(message, (kFuzz / name).string() + ": " + problem);
+  }
+  // The ASE file no longer reaches Assimp; forced there, its crash stays in the child.
+  EXPECT_EQ(budgeted_error(kFuzz / "assimp-ase-segfault.ase", true),
+            (kFuzz / "assimp-ase-segfault.ase").string() + ": the importer crashed on it (signal 11: SIGSEGV)");
+  // From memory, the same isolation.
+  const std::string dae = read_bytes(kFuzz / "assimp-dae-19gb.dae");
+  try {
+    (void)mm::read_mesh_from_memory(std::as_bytes(std::span(dae.data(), dae.size())), "dae", "bytes", nullptr,
+                                    {.importer_memory_bytes = 500'000'000, .importer_seconds = 300});
+    FAIL();
+  } catch (const mm::IoError& e) {
+    EXPECT_STREQ(e.what(), "bytes: the importer needed more than 0.5 GB");
+  }
+}
+
+TEST(ReadMesh, DefaultImporterBudgetScalesWithTheFile) {
+  EXPECT_EQ(mm::default_importer_memory(0), 1'000'000'000u);
+  EXPECT_EQ(mm::default_importer_memory(75'263), 1'000'000'000u);
+  EXPECT_EQ(mm::default_importer_memory(2'000'000), 4'000'000'000u);
+  EXPECT_EQ(mm::default_importer_memory(std::uint64_t{1} << 40), 8'000'000'000u);
+  EXPECT_EQ(mm::default_importer_seconds(1000), 30.0);
+  EXPECT_EQ(mm::default_importer_seconds(100'000'000), 500.0);
+  // A .gltf counts with its buffer files (a sparse 3 GB one here); data: URIs and other files do not.
+  TempDir dir;
+  write_bytes(
+      dir / "scene.gltf",
+      R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "big.bin"}, {"uri": "data:,abc"}, {"byteLength": 1}]})");
+  const std::uint64_t json_bytes = fs::file_size(dir / "scene.gltf");
+  { std::ofstream(dir / "big.bin", std::ios::binary); }
+  fs::resize_file(dir / "big.bin", 3'000'000'000);
+  EXPECT_EQ(mm::detail::import_input_bytes(dir / "scene.gltf", "gltf"), json_bytes + 3'000'000'000);
+  EXPECT_EQ(mm::detail::import_input_bytes(dir / "big.bin", "bin"), 3'000'000'000u);
+  write_bytes(dir / "bad.gltf", "{ not json");
+  EXPECT_EQ(mm::detail::import_input_bytes(dir / "bad.gltf", "gltf"), 10u);
+}
+
+// What import_in_child makes of an import that does `what` (its error message, "" for none).
+template <class Import>
+std::string child_error(Import&& what,
+                        mm::detail::ImporterBudget budget = {.memory_bytes = 200'000'000, .seconds = 20}) {
+  mm::ReadInfo info;
+  try {
+    (void)mm::detail::import_in_child(what, budget, info);
+  } catch (const mm::detail::FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ImportInChild, CrashesOverrunsAndTimeoutsAreErrors) {
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh { std::abort(); }),
+            "the importer crashed on it (signal 6: SIGABRT)");
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh {
+              std::raise(SIGSEGV);
+              return {};
+            }),
+            "the importer crashed on it (signal 11: SIGSEGV)");
+  EXPECT_EQ(child_error(
+                [](mm::ReadInfo&) -> mm::TriMesh {
+                  for (;;) ::pause();
+                },
+                {.memory_bytes = 200'000'000, .seconds = 0.3}),
+            "the importer took more than 0.3 s");
+  // Memory touched in 16 MB blocks until 4 GB: stopped at 0.2 GB.
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh {
+              std::vector<std::unique_ptr<char[]>> blocks;
+              for (int i = 0; i < 256; ++i) {
+                blocks.emplace_back(new char[16 << 20]);
+                std::memset(blocks.back().get(), i, 16 << 20);
+              }
+              return {};
+            }),
+            "the importer needed more than 0.2 GB");
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh { mm::detail::fail("line 3: no\nsecond line"); }),
+            "line 3: no second line");
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh { ::_exit(0); }), "the importer's answer was malformed");
+  EXPECT_EQ(child_error([](mm::ReadInfo&) -> mm::TriMesh { ::_exit(5); }), "the importer failed (exit status 5)");
+}
+
+// A child forked by another thread inherits this import's pipe for a moment; the import still
+// ends when its own child does (not when every copy of the pipe is closed).
+TEST(ImportInChild, ConcurrentImportsDoNotWaitForEachOther) {
+  const auto triangle = [] {
+    mm::TriMesh m;
+    m.positions.resize(3, mm::Vec3::Zero());
+    m.triangles.push_back({0, 1, 2});
+    return m;
+  };
+  std::string slow_error = "not run";
+  std::thread slow([&] {
+    ::usleep(100'000);  // forks while the quick import's child is running
+    slow_error = child_error(
+        [&](mm::ReadInfo&) {
+          ::usleep(2'500'000);
+          return triangle();
+        },
+        {.memory_bytes = 200'000'000, .seconds = 20});
+  });
+  const std::string quick_error = child_error(
+      [&](mm::ReadInfo&) {
+        ::usleep(300'000);
+        return triangle();
+      },
+      {.memory_bytes = 200'000'000, .seconds = 1.5});
+  slow.join();
+  EXPECT_EQ(quick_error, "");
+  EXPECT_EQ(slow_error, "");
+}
+
+TEST(ImportInChild, ALargeMeshComesBackIntact) {
+  const mm::TriMesh sphere = icosphere(6);  // 40,962 vertices, 81,920 faces: 1.9 MB, many pipe buffers
+  mm::ReadInfo info;
+  const mm::TriMesh back = mm::detail::import_in_child(
+      [&](mm::ReadInfo& i) {
+        i.format = "test";
+        i.meshes_merged = 3;
+        i.welded_vertices = 7;
+        i.notes = {"one", "two"};
+        return sphere;
+      },
+      {.memory_bytes = 1'000'000'000, .seconds = 60}, info);
+  EXPECT_EQ(back.positions, sphere.positions);
+  EXPECT_EQ(back.triangles, sphere.triangles);
+  EXPECT_EQ(info.format, "test");
+  EXPECT_EQ(info.meshes_merged, 3);
+  EXPECT_EQ(info.welded_vertices, 7);
+  EXPECT_EQ(info.notes, (std::vector<std::string>{"one", "two"}));
+}
+
 TEST(ReadMesh, ReadableFormats) {
   const auto formats = mm::readable_formats();
-  for (const char* f : {"obj", "ply", "off", "stl", "wrl", "3ds", "dae", "gltf", "glb", "fbx"}) {
+  for (const char* f : {"obj", "ply", "off", "stl", "wrl", "ase", "3ds", "dae", "gltf", "glb", "fbx"}) {
     EXPECT_NE(std::find(formats.begin(), formats.end(), f), formats.end()) << f;
   }
   EXPECT_TRUE(std::is_sorted(formats.begin(), formats.end()));

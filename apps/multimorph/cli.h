@@ -7,16 +7,17 @@
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
+#include "multimorph/io/read_mesh.h"
 
 namespace mm::cli {
 
 //! Documented exit codes (README "Exit codes").
 enum ExitCode : int {
   kOk = 0,
-  kInternal = 1,     //!< a bug or a numerical failure
-  kUsage = 2,        //!< bad command line or option value
-  kFileError = 3,    //!< missing, unreadable, malformed or unsupported file; unwritable output
-  kUnsuitable = 4,   //!< a mesh whose topology or geometry does not suit the command
+  kInternal = 1,    //!< a bug or a numerical failure
+  kUsage = 2,       //!< bad command line or option value
+  kFileError = 3,   //!< missing, unreadable, malformed or unsupported file; unwritable output
+  kUnsuitable = 4,  //!< a mesh whose topology or geometry does not suit the command
 };
 
 //! Each subcommand registers itself and sets `result` when it runs.
@@ -36,7 +37,13 @@ int report_exception();
 //! The same without printing: the exit code, and the one-line message in `message`.
 int classify_exception(std::string& message);
 
-//! Reads a mesh for a command; notes from the reader go to stderr unless quiet.
+//! Adds --importer-memory GB and --importer-time S (the budget of an import through Assimp,
+//! mm::ReadOptions) to a command that reads meshes; load_mesh and read_options() use them.
+void add_import_options(CLI::App& cmd);
+//! The reading options the running command was given.
+const ReadOptions& read_options();
+
+//! Reads a mesh for a command (with read_options()); notes from the reader go to stderr unless quiet.
 TriMesh load_mesh(const std::filesystem::path& path, bool quiet = false);
 
 //! Reads a mesh that is to be morphed: faces pointing inward or inconsistently are re-oriented

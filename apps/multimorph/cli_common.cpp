@@ -1,14 +1,13 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <map>
 
 #include "cli.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/io/read_mesh.h"
-
-#include <map>
 
 namespace mm::cli {
 
@@ -41,9 +40,33 @@ int report_exception() {
   return code;
 }
 
+namespace {
+
+// Set while parsing by the one command that runs (a process runs one command).
+ReadOptions g_read_options;
+
+}  // namespace
+
+void add_import_options(CLI::App& cmd) {
+  cmd.add_option_function<double>(
+         "--importer-memory",
+         [](double gb) { g_read_options.importer_memory_bytes = static_cast<std::uint64_t>(gb * 1e9); },
+         "Memory an import through Assimp (formats without a native reader) may use, in GB (default: 2000 x the "
+         "file's size, 1 to 8 GB)")
+      ->type_name("GB")
+      ->check(CLI::Range(0.001, 1e6));
+  cmd.add_option_function<double>(
+         "--importer-time", [](double s) { g_read_options.importer_seconds = s; },
+         "Seconds an import through Assimp may take (default: 5 per MB of the file, at least 30)")
+      ->type_name("S")
+      ->check(CLI::Range(0.001, 1e6));
+}
+
+const ReadOptions& read_options() { return g_read_options; }
+
 TriMesh load_mesh(const std::filesystem::path& path, bool quiet) {
   ReadInfo info;
-  TriMesh mesh = read_mesh(path, &info);
+  TriMesh mesh = read_mesh(path, &info, g_read_options);
   if (!quiet)
     for (const std::string& note : info.notes) std::cerr << path.string() << ": " << note << "\n";
   return mesh;

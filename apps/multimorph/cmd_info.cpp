@@ -1,8 +1,7 @@
 // multimorph info FILE... [--json] [--weld EPS] [--check]
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli.h"
@@ -61,9 +60,9 @@ void print_text(const std::string& file, const ReadInfo& read, const MeshReport&
   std::printf("  vertices %d, faces %d, edges %d\n", r.num_vertices, r.num_faces, r.num_edges);
   std::printf("  box [%.6g %.6g %.6g] .. [%.6g %.6g %.6g], diagonal %.6g\n", r.box.min.x(), r.box.min.y(),
               r.box.min.z(), r.box.max.x(), r.box.max.y(), r.box.max.z(), r.box.diagonal());
-  std::printf("  closed %s, manifold %s, components %d, genus %s, consistently oriented %s\n", yes_no(r.closed()).c_str(),
-              yes_no(r.manifold()).c_str(), r.components, r.genus >= 0 ? std::to_string(r.genus).c_str() : "undefined",
-              yes_no(r.consistently_oriented).c_str());
+  std::printf("  closed %s, manifold %s, components %d, genus %s, consistently oriented %s\n",
+              yes_no(r.closed()).c_str(), yes_no(r.manifold()).c_str(), r.components,
+              r.genus >= 0 ? std::to_string(r.genus).c_str() : "undefined", yes_no(r.consistently_oriented).c_str());
   std::printf("  boundary edges %d (%d loops), non-manifold edges %d, non-manifold vertices %d\n", r.boundary_edges,
               r.boundary_loops, r.nonmanifold_edges, r.nonmanifold_vertices);
   std::printf("  degenerate faces %d, duplicate faces %d, non-finite vertices %d, unused vertices %d\n",
@@ -91,7 +90,8 @@ void add_info_command(CLI::App& app, int& result) {
     double weld = -1.0;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("info", "Report counts, bounding box, topology and whether each mesh can be morphed");
+  CLI::App* cmd =
+      app.add_subcommand("info", "Report counts, bounding box, topology and whether each mesh can be morphed");
   cmd->add_option("files", opt->files, "Mesh files (any readable format)")->required();
   cmd->add_flag("--json", opt->json, "Print a JSON array instead of text");
   cmd->add_flag("--check", opt->check, "Exit with code 4 unless every mesh is usable for morphing");
@@ -103,7 +103,7 @@ void add_info_command(CLI::App& app, int& result) {
     for (const std::string& file : opt->files) {
       try {
         ReadInfo read;
-        TriMesh mesh = read_mesh(file, &read);
+        TriMesh mesh = read_mesh(file, &read, read_options());
         if (opt->weld >= 0.0) read.welded_vertices += weld_vertices(mesh, opt->weld).merged_vertices;
         const MeshReport report = analyze(mesh);
         if (opt->json)

@@ -27,7 +27,10 @@ void use_huge_pages(char** argv) {
   const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
   if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);  // returns only on failure: run on without
-  if (current) setenv("GLIBC_TUNABLES", current, 1); else unsetenv("GLIBC_TUNABLES");
+  if (current)
+    setenv("GLIBC_TUNABLES", current, 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
 }
 
 }  // namespace
@@ -56,6 +59,10 @@ int main(int argc, char** argv) {
   add_render_command(app, result);
   add_demo_command(app, result);
   add_view_command(app, result);
+  // Every command that reads mesh files (animate reads only sets, demo only its own files).
+  for (const char* name : {"info", "param", "compat", "distance", "blend", "render", "view"}) {
+    add_import_options(*app.get_subcommand(name));
+  }
 
   try {
     app.parse(argc, argv);

@@ -1,10 +1,12 @@
-// read_mesh: picks the reader by extension (or content), turns every failure into one IoError.
+// read_mesh: picks the reader by extension (or content), runs Assimp in a child process, turns
+// every failure into one IoError.
 #include "multimorph/io/read_mesh.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <new>
+#include <nlohmann/json.hpp>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/io/detail/readers.h"
@@ -13,7 +15,7 @@
 namespace mm {
 namespace {
 
-enum class Native { None, Obj, Ply, Off, Stl, Wrl };
+enum class Native { None, Obj, Ply, Off, Stl, Wrl, Ase };
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -32,6 +34,7 @@ Native native_by_name(std::string_view format) {
   if (format == "off") return Native::Off;
   if (format == "stl") return Native::Stl;
   if (format == "wrl" || format == "vrml") return Native::Wrl;
+  if (format == "ase") return Native::Ase;
   return Native::None;
 }
 
@@ -48,18 +51,27 @@ Native native_by_content(std::string_view bytes) {
   const char* p = detail::skip_spaces(bytes.data(), end);
   const std::string_view first = detail::token_at(p, end);
   if (first == "solid") return Native::Stl;
+  if (first == "*3DSMAX_ASCIIEXPORT") return Native::Ase;
   if (first.size() >= 3 && first.size() <= 8 && first.substr(first.size() - 3) == "OFF") return Native::Off;
   return Native::None;
 }
 
 TriMesh read_native(Native format, std::string_view bytes, ReadInfo& info) {
   switch (format) {
-    case Native::Obj: return detail::read_obj(bytes, info);
-    case Native::Ply: return detail::read_ply(bytes, info);
-    case Native::Off: return detail::read_off(bytes, info);
-    case Native::Stl: return detail::read_stl(bytes, info);
-    case Native::Wrl: return detail::read_wrl(bytes, info);
-    case Native::None: break;
+    case Native::Obj:
+      return detail::read_obj(bytes, info);
+    case Native::Ply:
+      return detail::read_ply(bytes, info);
+    case Native::Off:
+      return detail::read_off(bytes, info);
+    case Native::Stl:
+      return detail::read_stl(bytes, info);
+    case Native::Wrl:
+      return detail::read_wrl(bytes, info);
+    case Native::Ase:
+      return detail::read_ase(bytes, info);
+    case Native::None:
+      break;
   }
   detail::fail("no reader");
 }
@@ -82,9 +94,8 @@ TriMesh guarded(std::string_view name, ReadInfo* info, Read&& read) {
     throw error(e.what());
   }
   if (mesh.triangles.empty()) {
-    throw error(mesh.positions.empty() ? "no vertices and no triangles" : "no triangles (only " +
-                                                                              std::to_string(mesh.num_vertices()) +
-                                                                              " vertices)");
+    throw error(mesh.positions.empty() ? "no vertices and no triangles"
+                                       : "no triangles (only " + std::to_string(mesh.num_vertices()) + " vertices)");
   }
   if (info != nullptr) *info = std::move(local);
   return mesh;
@@ -100,9 +111,32 @@ void require_regular_nonempty(const std::filesystem::path& path) {
   }
 }
 
+std::uint64_t file_size_or_zero(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  return ec ? 0 : static_cast<std::uint64_t>(size);
+}
+
+// Assimp in its child process (import_in_child): its crash, memory and time are bounded.
+TriMesh assimp_file(const std::filesystem::path& path, std::string_view ext, const ReadOptions& options,
+                    ReadInfo& info) {
+  const detail::ImporterBudget budget = detail::importer_budget(options, detail::import_input_bytes(path, ext));
+  // Assimp opens the file itself so that the files it references (.mtl, .bin) resolve.
+  return detail::import_in_child([&](ReadInfo& i) { return detail::read_assimp_file(path, i); }, budget, info);
+}
+
 }  // namespace
 
-TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info) {
+std::uint64_t default_importer_memory(std::uint64_t input_bytes) {
+  constexpr std::uint64_t kFloor = 1'000'000'000, kCap = 8'000'000'000, kPerByte = 2000;
+  return std::min(std::max(kFloor, input_bytes > kCap / kPerByte ? kCap : kPerByte * input_bytes), kCap);
+}
+
+double default_importer_seconds(std::uint64_t input_bytes) {
+  return std::max(30.0, 5.0 * static_cast<double>(input_bytes) / 1e6);
+}
+
+TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info, const ReadOptions& options) {
   const std::string name = path.string();
   const std::string ext = extension_of(path);
   Native format = native_by_name(ext);
@@ -110,20 +144,19 @@ TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info) {
   const bool assimp_knows = !ext.empty() && std::find(assimp.begin(), assimp.end(), ext) != assimp.end();
   if (format == Native::None && assimp_knows) {
     require_regular_nonempty(path);
-    // Assimp opens the file itself so that the files it references (.mtl, .bin) resolve.
-    return guarded(name, info, [&](ReadInfo& i) { return detail::read_assimp_file(path, i); });
+    return guarded(name, info, [&](ReadInfo& i) { return assimp_file(path, ext, options, i); });
   }
   const detail::FileBytes bytes = detail::read_file(path);
   if (bytes.size == 0) throw IoError(name + ": file is empty");
   if (format == Native::None) format = native_by_content(bytes.view());
   if (format == Native::None) {
-    return guarded(name, info, [&](ReadInfo& i) { return detail::read_assimp_file(path, i); });
+    return guarded(name, info, [&](ReadInfo& i) { return assimp_file(path, ext, options, i); });
   }
   return guarded(name, info, [&](ReadInfo& i) { return read_native(format, bytes.view(), i); });
 }
 
 TriMesh read_mesh_from_memory(std::span<const std::byte> bytes, std::string_view format,
-                              std::string_view name_for_errors, ReadInfo* info) {
+                              std::string_view name_for_errors, ReadInfo* info, const ReadOptions& options) {
   std::string fmt = lower(format);
   if (!fmt.empty() && fmt.front() == '.') fmt.erase(0, 1);
   if (bytes.empty()) throw IoError(std::string(name_for_errors) + ": file is empty");
@@ -133,12 +166,15 @@ TriMesh read_mesh_from_memory(std::span<const std::byte> bytes, std::string_view
   if (native != Native::None) {
     return guarded(name_for_errors, info, [&](ReadInfo& i) { return read_native(native, text, i); });
   }
-  return guarded(name_for_errors, info, [&](ReadInfo& i) { return detail::read_assimp_memory(bytes, fmt, i); });
+  const detail::ImporterBudget budget = detail::importer_budget(options, bytes.size());
+  return guarded(name_for_errors, info, [&](ReadInfo& i) {
+    return detail::import_in_child([&](ReadInfo& c) { return detail::read_assimp_memory(bytes, fmt, c); }, budget, i);
+  });
 }
 
 std::vector<std::string> readable_formats() {
   std::vector<std::string> formats = detail::assimp_extensions();
-  for (const char* ext : {"obj", "ply", "off", "stl", "wrl", "vrml"}) formats.emplace_back(ext);
+  for (const char* ext : {"obj", "ply", "off", "stl", "wrl", "vrml", "ase"}) formats.emplace_back(ext);
   std::sort(formats.begin(), formats.end());
   formats.erase(std::unique(formats.begin(), formats.end()), formats.end());
   return formats;
@@ -146,9 +182,31 @@ std::vector<std::string> readable_formats() {
 
 namespace detail {
 
-TriMesh read_mesh_with_assimp(const std::filesystem::path& path, ReadInfo* info) {
+std::uint64_t import_input_bytes(const std::filesystem::path& path, std::string_view ext) {
+  std::uint64_t total = file_size_or_zero(path);
+  if (ext != "gltf" || total > (std::uint64_t{64} << 20)) return total;
+  try {  // best effort: a malformed file counts alone
+    const FileBytes bytes = read_file(path);
+    const nlohmann::json gltf = nlohmann::json::parse(bytes.view());
+    for (const nlohmann::json& buffer : gltf.at("buffers")) {
+      const std::string uri = buffer.value("uri", "");
+      if (uri.empty() || uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) continue;
+      total += file_size_or_zero(path.parent_path() / uri);
+    }
+  } catch (const std::exception&) {
+  }
+  return total;
+}
+
+ImporterBudget importer_budget(const ReadOptions& options, std::uint64_t input_bytes) {
+  return {.memory_bytes =
+              options.importer_memory_bytes > 0 ? options.importer_memory_bytes : default_importer_memory(input_bytes),
+          .seconds = options.importer_seconds > 0 ? options.importer_seconds : default_importer_seconds(input_bytes)};
+}
+
+TriMesh read_mesh_with_assimp(const std::filesystem::path& path, ReadInfo* info, const ReadOptions& options) {
   require_regular_nonempty(path);
-  return guarded(path.string(), info, [&](ReadInfo& i) { return read_assimp_file(path, i); });
+  return guarded(path.string(), info, [&](ReadInfo& i) { return assimp_file(path, extension_of(path), options, i); });
 }
 
 }  // namespace detail

@@ -3,6 +3,7 @@
 //! public API (tests and benchmarks use it to force one reader).
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -91,15 +92,40 @@ TriMesh read_ply(std::string_view bytes, ReadInfo& info);
 TriMesh read_off(std::string_view bytes, ReadInfo& info);
 TriMesh read_stl(std::string_view bytes, ReadInfo& info);
 TriMesh read_wrl(std::string_view bytes, ReadInfo& info);
+TriMesh read_ase(std::string_view bytes, ReadInfo& info);
 
-//! Assimp: all meshes of the scene, transformed into world space, merged, welded (exact).
+//! Assimp, in this process: all meshes of the scene, transformed into world space, merged,
+//! welded (exact). read_mesh runs these through import_in_child.
 TriMesh read_assimp_file(const std::filesystem::path& path, ReadInfo& info);
 TriMesh read_assimp_memory(std::span<const std::byte> bytes, std::string_view hint, ReadInfo& info);
 //! Lower-case extensions Assimp 5 can import.
 std::vector<std::string> assimp_extensions();
 
-//! read_mesh through Assimp even for formats a native reader handles (benchmarks, tests).
-//! \throw IoError as read_mesh.
-TriMesh read_mesh_with_assimp(const std::filesystem::path& path, ReadInfo* info = nullptr);
+//! What one import in a child process may use.
+struct ImporterBudget {
+  std::uint64_t memory_bytes = 0;  //!< memory beyond what the child inherits from its parent
+  double seconds = 0;              //!< wall-clock time, start to answer
+};
+
+//! Runs `import` in a forked child process that sends back the mesh and its info through a pipe
+//! and _exits (no exit handlers; the child must not use threads). The parent reads while it
+//! waits, and never hangs: it kills the child past the budget's time or memory (RLIMIT_AS in
+//! the child, and the parent polling its resident memory, which alone bounds sanitizer builds).
+//! \throw FormatError "the importer crashed on it (signal 11: SIGSEGV)", "the importer needed
+//! more than 1 GB", "the importer took more than 30 s", "the importer's answer was malformed", or
+//! the message of what `import` threw.
+TriMesh import_in_child(const std::function<TriMesh(ReadInfo&)>& import, const ImporterBudget& budget, ReadInfo& info);
+
+//! The bytes an import of `path` reads: the file's size, and for a .gltf (`ext`) also that of the
+//! buffer files it names (a small .gltf may come with a large .bin).
+std::uint64_t import_input_bytes(const std::filesystem::path& path, std::string_view ext);
+
+//! The budget for an import of `input_bytes` (options' values, or the defaults of read_mesh.h).
+ImporterBudget importer_budget(const ReadOptions& options, std::uint64_t input_bytes);
+
+//! read_mesh through Assimp (in its child process) even for formats a native reader handles
+//! (benchmarks, tests). \throw IoError as read_mesh.
+TriMesh read_mesh_with_assimp(const std::filesystem::path& path, ReadInfo* info = nullptr,
+                              const ReadOptions& options = {});
 
 }  // namespace mm::detail
