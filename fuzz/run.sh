@@ -11,7 +11,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 models=${MM_FUZZ_SEEDS:-/usr/share/assimp/models}
 build=$root/build/fuzz
 artifacts=$build/artifacts
-targets=(read_obj read_ply read_off read_stl read_wrl read_assimp
+targets=(read_obj read_ply read_off read_stl read_wrl read_ase read_assimp
          parse_set_glb parse_settings parse_mask parse_csv parse_landmarks parse_http_blend)
 # Optional: fuzz only some targets, e.g. `fuzz/run.sh 10 read_obj parse_csv`.
 (($# > 1)) && targets=("${@:2}")
