@@ -40,11 +40,11 @@ struct Served {
   std::string originals_glb;  //!< empty when the inputs were a set
 };
 
-// `given_glb`: the .glb file `set` was read from, served byte for byte.
-Served serve_set(CompatibleSet set, const fs::path& given_glb = {}) {
+// `set` served as set.glb: encoded, or `given_glb`, the bytes of the .glb file it was read from.
+Served serve_set(CompatibleSet set, std::string given_glb = {}) {
   Served served;
   if (!given_glb.empty()) {
-    served.set_glb = view::read_bytes(given_glb);
+    served.set_glb = std::move(given_glb);
   } else {
     served.set_glb = encode_set_glb(set);
     set = decode_set_glb(served.set_glb, "set.glb");  // float32, as the served file holds it
@@ -62,7 +62,9 @@ Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat,
     std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
     if (compat_given)
       throw InvalidInput(inputs[0] + ": a set file is already compatible; the compat options apply to meshes");
-    return serve_set(read_set_glb(inputs[0]), extension == ".glb" ? fs::path(inputs[0]) : fs::path());
+    std::string bytes;
+    CompatibleSet set = read_set_glb(inputs[0], extension == ".glb" ? &bytes : nullptr);  // one read
+    return serve_set(std::move(set), std::move(bytes));
   }
   if (!compat_given) {
     try {  // quiet: meshes that are not compatible are read again by compat, with its notes

@@ -1,8 +1,6 @@
 #include "view/view_api.h"
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
@@ -13,7 +11,6 @@
 namespace mm::cli::view {
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Where a request's source is named in messages (parse_settings' "<source>: <problem>").
@@ -36,14 +33,6 @@ Animation settings_for(const ApiRequest& req, const CompatibleSet& set) {
 }
 
 }  // namespace
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (!in || in.bad()) throw IoError(path.string() + ": cannot read the file");
-  return s.str();
-}
 
 std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set) {
   std::map<std::string, ApiHandler> api;

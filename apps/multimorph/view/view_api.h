@@ -20,7 +20,4 @@ namespace mm::cli::view {
 //! on that file). Every answer is made in memory by the writers' encode_* functions.
 std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set);
 
-//! The bytes of a file (a set file the server was given). \throw IoError when it cannot be read.
-std::string read_bytes(const std::filesystem::path& path);
-
 }  // namespace mm::cli::view

@@ -313,9 +313,11 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
   write_file_atomically(path, encode(set, options, path.string()));
 }
 
-CompatibleSet read_set_glb(const std::filesystem::path& path) {
+CompatibleSet read_set_glb(const std::filesystem::path& path, std::string* file_bytes) {
   const detail::FileBytes file = detail::read_file(path);  // one read, no copies
-  return decode_set_glb(file.view(), path.string(), path.parent_path().string());
+  CompatibleSet set = decode_set_glb(file.view(), path.string(), path.parent_path().string());
+  if (file_bytes != nullptr) file_bytes->assign(file.view());
+  return set;
 }
 
 CompatibleSet decode_set_glb(std::string_view bytes, std::string_view name_for_errors, const std::string& base_dir) {

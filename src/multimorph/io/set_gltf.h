@@ -37,7 +37,8 @@ void write_set_glb(const std::filesystem::path& path, const CompatibleSet& set, 
 //! \throw IoError "<path>: <problem>" when the file is missing, not glTF, malformed, or holds
 //! something else (no mesh, several meshes or primitives, not triangles, non-float positions, a
 //! target without POSITION, an index out of range).
-[[nodiscard]] CompatibleSet read_set_glb(const std::filesystem::path& path);
+//! `file_bytes`, when given, gets the file's bytes (the viewer serves a set file as it is).
+[[nodiscard]] CompatibleSet read_set_glb(const std::filesystem::path& path, std::string* file_bytes = nullptr);
 //! read_set_glb of bytes in memory: `name_for_errors` starts each message; a .gltf's external
 //! buffers are looked for in `base_dir` (empty: none can be resolved).
 //! \throw IoError as read_set_glb.
