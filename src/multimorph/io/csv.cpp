@@ -1,21 +1,14 @@
 // CSV tables (RFC 4180).
 #include "multimorph/io/csv.h"
 
-#include <cctype>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/io/detail/readers.h"
+#include "multimorph/io/detail/text.h"
 
 namespace mm {
-namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-}  // namespace
+using detail::trim;
 
 DataTable parse_csv(std::string_view text, std::string_view source) {
   DataTable table;
@@ -70,7 +63,7 @@ DataTable parse_csv(std::string_view text, std::string_view source) {
     } else {
       cell += ch;
       cell_started = true;
-      if (!std::isspace(static_cast<unsigned char>(ch))) row_has_content = true;
+      if (!detail::is_space(ch)) row_has_content = true;
     }
   }
   if (quoted) throw IoError(table.source + ":" + std::to_string(quote_line) + ": unterminated quoted cell");
