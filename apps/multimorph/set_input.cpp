@@ -232,13 +232,19 @@ void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOpt
 TriMesh write_blend(const fs::path& output, const CompatibleSet& set, std::span<const double> weights,
                     const BlendOptions& options, std::optional<double> crease_deg) {
   TriMesh mesh = blend(set, weights, options);
-  write_mesh(output, mesh, {.crease_angle_deg = crease_deg});
+  WriteOptions write;
+  write.crease_angle_deg = crease_deg;
+  write_mesh(output, mesh, write);
   return mesh;
 }
 
 std::string encode_blend(const CompatibleSet& set, std::span<const double> weights, const BlendOptions& options,
                          std::optional<double> crease_deg, const std::string& format) {
-  return encode_mesh(blend(set, weights, options), {.format = format, .crease_angle_deg = crease_deg, .name = "blend"});
+  WriteOptions write;
+  write.format = format;
+  write.crease_angle_deg = crease_deg;
+  write.name = "blend";  // as write_blend names it after blend.FORMAT
+  return encode_mesh(blend(set, weights, options), write);
 }
 
 void require_playable(const Animation& animation, const std::string& source) {

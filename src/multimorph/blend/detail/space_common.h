@@ -25,8 +25,23 @@ inline std::string fmt(double x) {
   s << x;
   return s.str();
 }
-inline std::string point_text(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
-inline std::string point_text(const Vec3& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ")"; }
+// Appended piece by piece ("(" + std::string&& trips GCC 12's false -Wrestrict, bug 105329).
+inline std::string point_text(const Vec2& p) {
+  std::string s = "(";
+  s += fmt(p.x());
+  s += ", ";
+  s += fmt(p.y());
+  return s += ")";
+}
+inline std::string point_text(const Vec3& p) {
+  std::string s = "(";
+  s += fmt(p.x());
+  s += ", ";
+  s += fmt(p.y());
+  s += ", ";
+  s += fmt(p.z());
+  return s += ")";
+}
 
 //! Turns a clamped-away round-off (|x| below tolerance, negative) into 0 and renormalizes.
 inline void tidy(std::vector<double>& w) {
