@@ -133,5 +133,22 @@ TEST(Validate, OrientOutwardFixesFlippedFaces) {
   EXPECT_NEAR(r.volume, 1.0, 1e-12);
 }
 
+TEST(Validate, PrepareMorphInputFlipsInwardFacesAndRefusesTheUnsuitable) {
+  TriMesh inward = test::cube();
+  for (Tri& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_TRUE(prepare_morph_input(inward, "inward"));
+  EXPECT_NEAR(analyze(inward).volume, 1.0, 1e-12);
+  TriMesh outward = test::cube();
+  EXPECT_FALSE(prepare_morph_input(outward, "outward"));
+  EXPECT_EQ(outward.triangles, test::cube().triangles);
+  TriMesh torus = test::grid_torus();
+  try {
+    prepare_morph_input(torus, "torus");
+    FAIL() << "a torus was accepted";
+  } catch (const TopologyError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("torus: ", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace mm

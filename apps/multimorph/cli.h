@@ -46,8 +46,8 @@ const ReadOptions& read_options();
 //! Reads a mesh for a command (with read_options()); notes from the reader go to stderr unless quiet.
 TriMesh load_mesh(const std::filesystem::path& path, bool quiet = false);
 
-//! Reads a mesh that is to be morphed: faces pointing inward or inconsistently are re-oriented
-//! (with a note), and anything else unsuitable throws TopologyError "<path>: <why>".
+//! Reads a mesh that is to be morphed and prepares it (mm::prepare_morph_input), with a note on
+//! stderr when its faces were re-oriented.
 TriMesh load_morph_input(const std::filesystem::path& path);
 
 //! Object names for input files: their stems, made unique with "-2", "-3", ... on a clash.

@@ -74,12 +74,8 @@ TriMesh load_mesh(const std::filesystem::path& path, bool quiet) {
 
 TriMesh load_morph_input(const std::filesystem::path& path) {
   TriMesh mesh = load_mesh(path);
-  const MeshReport before = analyze(mesh);
-  if (before.morphable() && (!before.consistently_oriented || before.volume < 0)) {
-    orient_outward(mesh);
+  if (prepare_morph_input(mesh, path.string()))
     std::cerr << path.string() << ": faces re-oriented to point outward\n";
-  }
-  require_morphable(mesh, path.string());
   return mesh;
 }
 

@@ -76,7 +76,7 @@ void add_render_command(CLI::App& app, int& result) {
     RenderOptions ro = sheet ? render_options(opt->image, 256, 256) : render_options(opt->image, 800, 600);
     if (!opt->overlay_color.empty()) ro.overlay_color = parse_color(opt->overlay_color);
 
-    const bool is_set = opt->inputs.size() > 1 || is_gltf(opt->inputs[0]);
+    const bool is_set = opt->inputs.size() > 1 || is_set_file(opt->inputs[0]);
     if (!is_set && (opt->weights.given() || sheet || !opt->weights.masks.empty()))
       throw InvalidInput("weights, masks and --sheet need a set (a .glb or several compatible meshes)");
     if (sheet && !opt->overlay.empty()) throw InvalidInput("--overlay does not apply to a sheet");

@@ -57,7 +57,7 @@ Served serve_set(CompatibleSet set, std::string given_glb = {}) {
 // written as set.glb; plain meshes made compatible first as `compat` makes them (always when a
 // compat option is given, else when they do not share one connectivity).
 Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given) {
-  if (inputs.size() == 1 && is_gltf(inputs[0])) {
+  if (inputs.size() == 1 && is_set_file(inputs[0])) {
     std::string extension = fs::path(inputs[0]).extension().string();
     std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
     if (compat_given)

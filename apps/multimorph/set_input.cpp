@@ -9,10 +9,10 @@
 
 #include "cli.h"
 #include "multimorph/blend/masks.h"
-#include "multimorph/blend/weights.h"
+#include "multimorph/blend/weight_source.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/csv.h"
-#include "multimorph/io/set_gltf.h"
+#include "multimorph/io/read_set.h"
 #include "multimorph/io/write_mesh.h"
 
 namespace mm::cli {
@@ -38,26 +38,11 @@ std::vector<double> parse_point(const std::string& text, int dims, const std::st
   return xs;
 }
 
-bool is_gltf(const fs::path& p) {
-  std::string ext = p.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".glb" || ext == ".gltf";
-}
-
-// One set file, or mesh files that must share one connectivity (names: file stems, made unique).
 CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet) {
-  if (inputs.size() == 1 && is_gltf(inputs[0])) return read_set_glb(inputs[0]);
-  std::vector<TriMesh> meshes;
-  for (const std::string& file : inputs) meshes.push_back(load_mesh(file, quiet));
-  CompatibleSet set;
-  try {
-    set = make_compatible_set(meshes, inputs);  // labels: the files as given, for the message
-  } catch (const InvalidInput& e) {
-    throw TopologyError(e.what());  // not the caller's syntax: the meshes do not suit blending
-  }
-  std::vector<std::string> stems;
-  for (const std::string& file : inputs) stems.push_back(fs::path(file).stem().string());
-  set.names = unique_names(stems);
+  std::vector<std::string> notes;
+  CompatibleSet set = read_set(std::vector<fs::path>(inputs.begin(), inputs.end()), read_options(), &notes);
+  if (!quiet)
+    for (const std::string& note : notes) std::fprintf(stderr, "%s\n", note.c_str());
   return set;
 }
 
@@ -73,23 +58,6 @@ std::vector<std::pair<std::string, std::string>> mask_files(const WeightArgs& ar
     files.push_back({m.substr(0, eq), m.substr(eq + 1)});
   }
   return files;
-}
-
-// Values for the entries of a list: N (one per object) or, in relative mode, N-1 (the targets).
-std::vector<double> per_object(const std::vector<double>& values, const CompatibleSet& set, const BlendOptions& bo,
-                               const std::string& what) {
-  const int n = set.num_objects();
-  if (static_cast<int>(values.size()) == n) return values;
-  if (bo.mode == BlendMode::relative && !bo.base_weight_counts && static_cast<int>(values.size()) == n - 1) {
-    std::vector<double> w(n, 0.0);
-    for (int i = 0, j = 0; i < n; ++i)
-      if (i != bo.base) w[i] = values[j++];
-    return w;
-  }
-  throw InvalidInput(what + ": " + std::to_string(values.size()) + " entries for " + std::to_string(n) +
-                     " objects (give one per object" +
-                     (bo.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") +
-                     ")");
 }
 
 }  // namespace
@@ -156,76 +124,49 @@ BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
   return bo;
 }
 
-std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
-                                    bool base_when_none) {
-  const int n = set.num_objects();
-  std::vector<double> weights(n, 0.0);
+WeightSource weight_source(const WeightArgs& a, const CompatibleSet& set) {
   if (!a.coords.empty() && a.polygon.empty() && a.polyhedron.empty())
     throw InvalidInput("--coords applies to --polygon and --polyhedron");
   if (a.clamp && a.polygon.empty() && a.tetra.empty() && a.polyhedron.empty())
     throw InvalidInput("--clamp applies to --polygon, --tetra and --polyhedron");
-  if (!a.weights.empty()) {
-    weights =
-        parse_weights(a.weights, set.names, bo.mode == BlendMode::relative && !bo.base_weight_counts ? bo.base : -1);
-  } else if (!a.polygon.empty()) {
+  if (!a.weights.empty()) return WeightList{a.weights};
+  if (!a.polygon.empty()) {
     const auto xy = parse_point(a.polygon, 2, "--polygon");
-    MorphingSpaceOptions mo{.clamp = a.clamp};
-    if (!a.coords.empty()) mo.coordinates = parse_polygon_coordinates(a.coords);
-    const auto sw = polygon_weights(n, {xy[0], xy[1]}, mo);
-    weights = sw.weights;
-    std::printf("point %s in the %s, %s coordinates", point_text(xy).c_str(),
-                n == 2 ? "segment of 2 objects" : (std::to_string(n) + "-gon").c_str(),
-                to_string(mo.coordinates).c_str());
-    if (sw.clamped) std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y()}).c_str());
-    std::printf("\n");
-  } else if (!a.tetra.empty() || !a.polyhedron.empty()) {
+    PolygonPoint p{.point = {xy[0], xy[1]}, .options = {.clamp = a.clamp}};
+    if (!a.coords.empty()) p.options.coordinates = parse_polygon_coordinates(a.coords);
+    return p;
+  }
+  if (!a.tetra.empty() || !a.polyhedron.empty()) {
     const bool tetra = !a.tetra.empty();
     const auto xyz = parse_point(tetra ? a.tetra : a.polyhedron, 3, tetra ? "--tetra" : "--polyhedron");
-    if (tetra && n != 4)
-      throw InvalidInput("--tetra needs exactly 4 objects, the set has " + std::to_string(n) + " (see --polyhedron)");
-    PolyhedronSpaceOptions po{.clamp = a.clamp};
-    if (!a.coords.empty()) po.coordinates = parse_polyhedron_coordinates(a.coords);
-    const auto sw = polyhedron_weights(n, {xyz[0], xyz[1], xyz[2]}, po);
-    weights = sw.weights;
-    std::printf(
-        "point %s in the %s", point_text(xyz).c_str(),
-        n == 4 ? "tetrahedron"
-               : ("regular solid of " + std::to_string(n) + " vertices, " + to_string(po.coordinates) + " coordinates")
-                     .c_str());
-    if (sw.clamped)
-      std::printf(": outside, clamped to %s", point_text({sw.point.x(), sw.point.y(), sw.point.z()}).c_str());
-    std::printf("\n");
-  } else if (!a.csv.empty()) {
-    const DataTable table = read_csv(a.csv);
-    std::vector<std::string> columns;
-    std::stringstream s(a.columns);
-    for (std::string col; std::getline(s, col, ',');) columns.push_back(col);
-    const auto values = record_weights(table, a.row, columns, {.normalize = !a.raw});
-    weights = per_object(values, set, bo, "--columns");
-    std::printf("record %d of %s, %s\n", a.row, a.csv.c_str(), a.raw ? "raw values" : "min/max normalized");
-  } else if (bo.mode != BlendMode::mean) {
-    if (!base_when_none)
-      throw InvalidInput("no weights: give --weights, --polygon, --tetra, --polyhedron or --csv (or --mode mean)");
-    weights[bo.base] = 1.0;  // the base object alone
+    if (tetra && set.num_objects() != 4)
+      throw InvalidInput("--tetra needs exactly 4 objects, the set has " + std::to_string(set.num_objects()) +
+                         " (see --polyhedron)");
+    PolyhedronPoint p{.point = {xyz[0], xyz[1], xyz[2]}, .options = {.clamp = a.clamp}};
+    if (!a.coords.empty()) p.options.coordinates = parse_polyhedron_coordinates(a.coords);
+    return p;
   }
-  return weights;
+  if (!a.csv.empty()) {
+    TableRecord r{.table = read_csv(a.csv), .record = a.row, .columns = {}, .options = {.normalize = !a.raw}};
+    std::stringstream s(a.columns);
+    for (std::string col; std::getline(s, col, ',');) r.columns.push_back(col);
+    return r;
+  }
+  return std::monostate{};
+}
+
+std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
+                                    bool base_when_none) {
+  if (!a.given() && bo.mode != BlendMode::mean && !base_when_none)
+    throw InvalidInput("no weights: give --weights, --polygon, --tetra, --polyhedron or --csv (or --mode mean)");
+  const ResolvedWeights resolved = mm::resolve_weights(weight_source(a, set), set, bo);
+  if (!resolved.origin.empty()) std::printf("%s\n", resolved.origin.c_str());
+  return resolved.weights;
 }
 
 void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
                    const std::vector<double>& weights) {
-  const int n = set.num_objects();
-  const bool have_weights = a.given();
-  std::string line = "weights (" + to_string(bo.mode);
-  if (bo.mode == BlendMode::relative) line += ", base " + set.names[bo.base];
-  if (bo.base_weight_counts) line += ", base weight counts";
-  line += "):";
-  if (bo.mode == BlendMode::mean && !have_weights) line += " every object 1/" + std::to_string(n);
-  for (int i = 0; i < n && (have_weights || bo.mode != BlendMode::mean); ++i) {
-    line += " " + set.names[i] + "=" + fmt(weights[i]);
-    if (bo.mode == BlendMode::relative && i == bo.base && !bo.base_weight_counts) line += " (base, ignored)";
-  }
-  if (bo.mode == BlendMode::mean && have_weights) line += " (ignored in mean mode)";
-  std::printf("%s\n", line.c_str());
+  std::printf("%s\n", describe_weights(set, bo, weights, a.given()).c_str());
   for (const auto& [name, file] : mask_files(a)) std::printf("mask %s: %s\n", name.c_str(), file.c_str());
 }
 
@@ -251,18 +192,6 @@ void require_playable(const Animation& animation, const std::string& source) {
   if (animation.keys().size() < 2)
     throw InvalidInput(source + ": an animation needs at least two keys to play, it has " +
                        std::to_string(animation.keys().size()));
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
-std::string point_text(const std::vector<double>& p) {
-  std::string s = "(";
-  for (size_t i = 0; i < p.size(); ++i) s += (i ? ", " : "") + fmt(p[i]);
-  return s + ")";
 }
 
 }  // namespace mm::cli

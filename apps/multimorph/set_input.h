@@ -10,19 +10,16 @@
 
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/blend/blend.h"
+#include "multimorph/blend/weight_source.h"
 #include "multimorph/core/compatible_set.h"
+#include "multimorph/io/read_set.h"
 
 namespace mm::cli {
 
 //! `dims` comma-separated finite numbers. \throw InvalidInput "<option>: ..." otherwise.
 std::vector<double> parse_point(const std::string& text, int dims, const std::string& option);
 
-//! Whether the path has a glTF extension (.glb, .gltf; any case).
-bool is_gltf(const std::filesystem::path& p);
-
-//! One set file, or mesh files that must share one connectivity (names: file stems, made unique);
-//! the readers' notes go to stderr unless quiet.
-//! \throw IoError for a file problem, TopologyError when the meshes are not compatible.
+//! mm::read_set with the command's reading options; the readers' notes go to stderr unless quiet.
 CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet = false);
 
 //! The options that say how a set is blended: mode, base, masks and one way of giving weights
@@ -54,8 +51,11 @@ std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& args);
 //! object, --base-weight-counts outside relative mode; IoError for a mask file.
 BlendOptions blend_options(const WeightArgs& args, const CompatibleSet& set);
 
-//! #N weights from the weight options; a point of a morphing space or a CSV record is reported
-//! with one line on stdout. With none given: the base object alone when `base_when_none`, else an
+//! The weight source the options give (files read, option combinations checked).
+WeightSource weight_source(const WeightArgs& args, const CompatibleSet& set);
+
+//! #N weights from the weight options (mm::resolve_weights); a point of a morphing space or a CSV
+//! record is reported with one line on stdout. With none given: the base object alone when `base_when_none`, else an
 //! error (mean mode needs none). \throw InvalidInput for bad values or options that do not apply.
 std::vector<double> resolve_weights(const WeightArgs& args, const CompatibleSet& set, const BlendOptions& blend,
                                     bool base_when_none);
@@ -81,10 +81,5 @@ inline constexpr double kDefaultFps = 30.0;
 
 //! \throw InvalidInput "<source>: an animation needs at least two keys to play, it has K".
 void require_playable(const Animation& animation, const std::string& source);
-
-//! %.6g
-std::string fmt(double x);
-//! "(x, y, ...)" with fmt.
-std::string point_text(const std::vector<double>& p);
 
 }  // namespace mm::cli

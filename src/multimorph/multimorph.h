@@ -22,6 +22,7 @@
 #include "multimorph/io/csv.h"
 #include "multimorph/io/landmarks.h"
 #include "multimorph/io/read_mesh.h"
+#include "multimorph/io/read_set.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/settings_file.h"
 #include "multimorph/io/write_mesh.h"
@@ -55,6 +56,7 @@
 #include "multimorph/blend/masks.h"
 #include "multimorph/blend/polygon_space.h"
 #include "multimorph/blend/polyhedron_space.h"
+#include "multimorph/blend/weight_source.h"
 #include "multimorph/blend/weights.h"
 // anim: keyframes, settings, the glTF weight track
 #include "multimorph/anim/keyframes.h"

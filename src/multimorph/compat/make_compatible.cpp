@@ -162,13 +162,7 @@ CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vect
   for (size_t i = 0; i < n; ++i) {
     CompatInputReport& r = report.inputs[i];
     r.name = names[i];
-    // An inward-facing input would get a mirror-image map, which no rotation undoes.
-    const MeshReport check = analyze(meshes[i]);
-    if (check.morphable() && (!check.consistently_oriented || check.volume < 0)) {
-      orient_outward(meshes[i]);
-      r.reoriented = true;
-    }
-    require_morphable(meshes[i], names[i]);
+    r.reoriented = prepare_morph_input(meshes[i], names[i]);
   }
   const std::vector<std::vector<int>> landmarks = landmark_vertices(meshes, names, options.landmarks, report);
   for (size_t i = 0; i < n; ++i) {

@@ -224,4 +224,12 @@ bool orient_outward(TriMesh& mesh) {
   return true;
 }
 
+bool prepare_morph_input(TriMesh& mesh, const std::string& name) {
+  const MeshReport check = analyze(mesh);
+  const bool flip = check.morphable() && (!check.consistently_oriented || check.volume < 0);
+  if (flip) orient_outward(mesh);
+  require_morphable(mesh, name);
+  return flip;
+}
+
 }  // namespace mm

@@ -46,6 +46,11 @@ struct MeshReport {
 //! \throw TopologyError "<name>: <first blocker>" unless analyze(mesh).morphable().
 void require_morphable(const TriMesh& mesh, const std::string& name);
 
+//! What every input to be morphed goes through (make_compatible, the tool's param): faces pointing
+//! inward or inconsistently are flipped outward — an inward-facing input would get a mirror-image
+//! sphere map, which no rotation undoes — then require_morphable. Returns whether faces were flipped.
+bool prepare_morph_input(TriMesh& mesh, const std::string& name);
+
 //! Flips faces so that every component is consistently oriented, and closed components have
 //! outward normals (positive volume). Returns false (mesh unchanged) when a component is
 //! non-orientable or non-manifold.

@@ -1,0 +1,109 @@
+#include "multimorph/blend/weight_source.h"
+
+#include <cstdio>
+#include <type_traits>
+
+#include "multimorph/core/errors.h"
+
+namespace mm {
+
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+namespace {
+
+template <class Point>
+std::string point_text(const Point& p) {
+  std::string s = "(";
+  for (int i = 0; i < p.size(); ++i) {
+    if (i) s += ", ";
+    s += format_number(p[i]);
+  }
+  return s + ")";
+}
+
+template <class Point>
+std::string clamped_text(const SpaceWeights<Point>& sw) {
+  if (!sw.clamped) return "";
+  std::string s = ": outside, clamped to ";
+  s += point_text(sw.point);
+  return s;
+}
+
+// A relative-mode list without the base's entry: the targets' values, in order.
+bool short_list(const BlendOptions& blend) { return blend.mode == BlendMode::relative && !blend.base_weight_counts; }
+
+// Values for the entries of a list: N (one per object) or, for short_list, N-1 (the targets).
+std::vector<double> per_object(const std::vector<double>& values, const CompatibleSet& set, const BlendOptions& blend) {
+  const int n = set.num_objects();
+  if (static_cast<int>(values.size()) == n) return values;
+  if (short_list(blend) && static_cast<int>(values.size()) == n - 1) {
+    std::vector<double> w(n, 0.0);
+    for (int i = 0, j = 0; i < n; ++i)
+      if (i != blend.base) w[i] = values[j++];
+    return w;
+  }
+  throw InvalidInput("columns: " + std::to_string(values.size()) + " entries for " + std::to_string(n) +
+                     " objects (give one per object" +
+                     (blend.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") +
+                     ")");
+}
+
+}  // namespace
+
+ResolvedWeights resolve_weights(const WeightSource& source, const CompatibleSet& set, const BlendOptions& blend) {
+  const int n = set.num_objects();
+  if (blend.base < 0 || blend.base >= n)
+    throw InvalidInput("base " + std::to_string(blend.base) + " is not an object of the set (0.." +
+                       std::to_string(n - 1) + ")");
+  return std::visit(
+      [&](const auto& s) -> ResolvedWeights {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, std::monostate>) {
+          std::vector<double> w(n, 0.0);
+          if (blend.mode != BlendMode::mean) w[blend.base] = 1.0;  // the base object alone
+          return {w, ""};
+        } else if constexpr (std::is_same_v<S, WeightList>) {
+          return {parse_weights(s.text, set.names, short_list(blend) ? blend.base : -1), ""};
+        } else if constexpr (std::is_same_v<S, PolygonPoint>) {
+          const auto sw = polygon_weights(n, s.point, s.options);
+          return {sw.weights, "point " + point_text(s.point) + " in the " +
+                                  (n == 2 ? "segment of 2 objects" : std::to_string(n) + "-gon") + ", " +
+                                  to_string(s.options.coordinates) + " coordinates" + clamped_text(sw)};
+        } else if constexpr (std::is_same_v<S, PolyhedronPoint>) {
+          const auto sw = polyhedron_weights(n, s.point, s.options);
+          return {sw.weights, "point " + point_text(s.point) + " in the " +
+                                  (n == 4 ? std::string("tetrahedron")
+                                          : "regular solid of " + std::to_string(n) + " vertices, " +
+                                                to_string(s.options.coordinates) + " coordinates") +
+                                  clamped_text(sw)};
+        } else {
+          const auto values = record_weights(s.table, s.record, s.columns, s.options);
+          return {per_object(values, set, blend), "record " + std::to_string(s.record) + " of " + s.table.source +
+                                                      ", " +
+                                                      (s.options.normalize ? "min/max normalized" : "raw values")};
+        }
+      },
+      source);
+}
+
+std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend, const std::vector<double>& weights,
+                             bool given) {
+  const int n = set.num_objects();
+  std::string line = "weights (" + to_string(blend.mode);
+  if (blend.mode == BlendMode::relative) line += ", base " + set.names.at(blend.base);
+  if (blend.base_weight_counts) line += ", base weight counts";
+  line += "):";
+  if (blend.mode == BlendMode::mean && !given) return line + " every object 1/" + std::to_string(n);
+  for (int i = 0; i < n && i < static_cast<int>(weights.size()); ++i) {
+    line += " " + set.names[i] + "=" + format_number(weights[i]);
+    if (blend.mode == BlendMode::relative && i == blend.base && !blend.base_weight_counts) line += " (base, ignored)";
+  }
+  if (blend.mode == BlendMode::mean) line += " (ignored in mean mode)";
+  return line;
+}
+
+}  // namespace mm
