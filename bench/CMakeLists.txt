@@ -7,6 +7,6 @@ foreach(source ${MM_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   # benchmark_main supplies main() unless the program defines its own.
-  target_link_libraries(${name} PRIVATE multimorph::multimorph mm_truth benchmark::benchmark benchmark::benchmark_main TBB::tbb)
+  target_link_libraries(${name} PRIVATE multimorph_internal mm_truth benchmark::benchmark benchmark::benchmark_main TBB::tbb)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()

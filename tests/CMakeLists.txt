@@ -1,6 +1,7 @@
 # Two GoogleTest executables: mm_tests, the library (one test file per library header), and
 # mm_cli_tests, the command-line tool run as a real binary (the test files that include
-# cli_runner.h). The sanitizer build (MM_SANITIZE) builds and runs the library's tests only: the
+# cli_runner.h). Both link multimorph_internal, the library's static twin, so that detail units
+# can be tested directly. The sanitizer build (MM_SANITIZE) builds and runs the library's tests only: the
 # tool is glue over the library, runs in the release build's tests, and its readers are fuzzed.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -25,7 +26,7 @@ list(REMOVE_ITEM MM_TEST_SOURCES ${MM_CLI_TEST_SOURCES})
 
 function(mm_test_executable name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE multimorph::multimorph mm_truth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE multimorph_internal mm_truth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     MM_CGAL_DATA_DIR="${MM_CGAL_DATA_DIR}"
     MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models"
@@ -47,6 +48,10 @@ add_test(NAME InstallAndFindPackage
                  -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
+
+# The shared library exports no mm::detail symbol (the tests above link the static multimorph_internal).
+add_test(NAME SharedLibraryExportsNoDetail
+         COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:multimorph> -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_exports.cmake)
 
 # The API examples (examples/), each run as a test in a scratch folder.
 foreach(example compatible_blend animate_export contact_sheet)

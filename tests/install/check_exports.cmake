@@ -1,0 +1,17 @@
+# The shared library's dynamic symbols are the public API: no symbol of mm::detail
+# (src/multimorph.map), and the pipeline's entry point is there. cmake -DLIBRARY=... -P this.
+execute_process(COMMAND nm -DC --defined-only ${LIBRARY} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "nm failed on ${LIBRARY}")
+endif()
+string(REGEX MATCHALL "\n[0-9a-f]+ [A-Za-z] mm::detail::[^\n]*" detail "\n${symbols}")
+list(LENGTH detail count)
+if(count GREATER 0)
+  list(GET detail 0 first)
+  string(STRIP "${first}" first)
+  message(FATAL_ERROR "${count} mm::detail symbols exported, the first: ${first}")
+endif()
+if(NOT symbols MATCHES " T mm::make_compatible\\(")
+  message(FATAL_ERROR "mm::make_compatible is not exported")
+endif()
+message(STATUS "no mm::detail symbol exported")
