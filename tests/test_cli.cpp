@@ -181,6 +181,18 @@ TEST(Cli, DemoRunsThePipelineAndWritesWhatItAnnounces) {
     EXPECT_NE(r.out.find(quality), std::string::npos) << quality;
   EXPECT_TRUE(fs::exists(dir / "shapes" / "torus.obj"));
   EXPECT_FALSE(fs::exists(dir / "maps" / "torus.obj"));
+
+  // The remesh study pictures what compat writes: the same shape on the same grid, byte for byte
+  // (--align world: each map on its own, as the study makes it for one shape).
+  const fs::path compat = dir / "study_by_compat";
+  const CliResult c =
+      run_cli("compat '" + (dir / "shapes" / "bowling_pin.obj").string() + "' '" +
+              (dir / "shapes" / "hose.obj").string() + "' -g ico:4 --align world -o '" + compat.string() + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  for (const char* name : {"bowling_pin", "hose"})
+    EXPECT_EQ(slurp(compat / (std::string(name) + ".obj")),
+              slurp(dir / "remesh_study" / (std::string(name) + "-ico4.obj")))
+        << name;
 }
 
 TEST(Cli, DemoWithoutFfmpegSkipsOnlyTheVideo) {

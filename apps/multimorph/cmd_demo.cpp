@@ -68,15 +68,19 @@ CompatResult study_remesh(const TriMesh& mesh, const std::string& name, const st
 }
 
 // One shape and its remeshes on a few grids (make_compatible on that one shape), each with its
-// distance to the shape.
+// distance to the shape; each remesh is also written to DIR/NAME-GRID.obj ("ico:4" -> "ico4").
 std::vector<LabelledTile> remesh_row(const std::string& name, const TriMesh& mesh,
-                                     const std::vector<std::string>& grids, std::vector<std::string>& lines) {
+                                     const std::vector<std::string>& grids, const fs::path& dir,
+                                     std::vector<std::string>& lines) {
   std::vector<LabelledTile> row;
   row.push_back({mesh, {name, "original", std::to_string(mesh.num_faces()) + " faces"}});
   for (const std::string& g : grids) {
     const CompatResult r = study_remesh(mesh, name, g);
     const CompatInputReport& q = r.report.inputs[0];
     const std::string label = g.substr(0, g.find(','));  // "adaptive:0.003,max=..." -> "adaptive:0.003"
+    std::string file = name + "-" + label + ".obj";
+    std::erase_if(file, [](char c) { return c == ':'; });
+    write_mesh(dir / file, r.set.mesh(0));
     lines.push_back(name + " on " + label + ": " + std::to_string(r.set.num_vertices()) + " vertices, Hausdorff " +
                     percent(q.hausdorff) + ", RMS " + percent(q.rms));
     row.push_back({r.set.mesh(0),
@@ -258,8 +262,11 @@ void add_demo_command(CLI::App& app, int& result) {
     std::vector<std::string> study_lines;
     std::vector<std::vector<LabelledTile>> rows;
     const std::vector<std::string> grids = {"uv:20x20", "ico:4", opt->grid};
+    const fs::path study_dir = root / "remesh_study";
+    fs::create_directories(study_dir);
     for (const std::string& name : {std::string("bowling_pin"), std::string("hose")})
-      rows.push_back(remesh_row(name, shapes.at(name), grids, study_lines));
+      rows.push_back(remesh_row(name, shapes.at(name), grids, study_dir, study_lines));
+    written.push_back({study_dir, "the study's remeshes, as compat makes them", static_cast<int>(2 * grids.size())});
     SheetOptions study_options;
     const Image study = labelled_sheet(rows, study_options);
     write_png(root / "remesh_study.png", study);
