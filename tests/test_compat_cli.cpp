@@ -1,17 +1,16 @@
 // End-to-end tests of `param`, `compat` and `distance`.
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
-
 #include "cli_runner.h"
-#include <Eigen/Geometry>
-
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/validate.h"
-#include "multimorph/io/write_mesh.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
+#include "multimorph/io/write_mesh.h"
 #include "multimorph/param/sphere_map.h"
 #include "scratch_dir.h"
 
@@ -25,7 +24,9 @@ class CompatCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = mm::test::scratch_root("compat_cli");
     fs::remove_all(dir_);
-    ASSERT_EQ(run_cli("shapes sphere cube cone capsule torus letter_g -r 10 -o '" + (dir_ / "in").string() + "'").exit_code, 0);
+    ASSERT_EQ(
+        run_cli("shapes sphere cube cone capsule torus letter_g -r 10 -o '" + (dir_ / "in").string() + "'").exit_code,
+        0);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static std::string in(const std::string& name) { return "'" + (dir_ / "in" / (name + ".obj")).string() + "'"; }
@@ -47,7 +48,9 @@ TEST_F(CompatCli, ParamWritesABijectiveMapWithReport) {
   // A higher angle weight trades equal areas for angles.
   const fs::path conformal_report = dir_ / "cone_map_10.json";
   ASSERT_EQ(run_cli("param " + in("cone") + " --angle-weight 10 -o '" + (dir_ / "cone_map_10.ply").string() +
-                    "' --report '" + conformal_report.string() + "'").exit_code, 0);
+                    "' --report '" + conformal_report.string() + "'")
+                .exit_code,
+            0);
   const auto k = nlohmann::json::parse(slurp(conformal_report));
   EXPECT_GT(k["mean_log_area_ratio"].get<double>(), j["mean_log_area_ratio"].get<double>());
   EXPECT_LT(k["mean_quasi_conformal"].get<double>(), j["mean_quasi_conformal"].get<double>());
@@ -65,9 +68,9 @@ TEST_F(CompatCli, ParamRefusesTheTorusAndOverwritingItsInput) {
 // refused by both alike (same one-line message, same exit code), before any server starts.
 TEST_F(CompatCli, ViewRefusesWhatCompatRefuses) {
   const std::string out = " -o '" + (dir_ / "refused").string() + "'";
-  for (const std::string& args : {in("cube") + " " + in("torus"), in("cube") + " " + in("sphere") + " --simplify 50",
-                                  in("cube") + " " + in("sphere") + " -g bogus:3",
-                                  in("cube") + " '" + (dir_ / "missing.obj").string() + "'"}) {
+  for (const std::string& args :
+       {in("cube") + " " + in("torus"), in("cube") + " " + in("sphere") + " --simplify 50",
+        in("cube") + " " + in("sphere") + " -g bogus:3", in("cube") + " '" + (dir_ / "missing.obj").string() + "'"}) {
     const CliResult compat = run_cli("compat " + args + out);
     const CliResult view = run_cli("view " + args);
     EXPECT_NE(compat.exit_code, 0) << args;
@@ -80,8 +83,8 @@ TEST_F(CompatCli, ViewRefusesWhatCompatRefuses) {
 
 TEST_F(CompatCli, OverlayReproducesEveryInputAndSimplifies) {
   const fs::path out = dir_ / "overlay";
-  const CliResult r = run_cli("compat " + in("cube") + " " + in("cone") + " " + in("capsule") + " --method overlay -o '" +
-                              out.string() + "'");
+  const CliResult r = run_cli("compat " + in("cube") + " " + in("cone") + " " + in("capsule") +
+                              " --method overlay -o '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_EQ(j["method"], "overlay");
@@ -108,7 +111,8 @@ TEST_F(CompatCli, OverlayReproducesEveryInputAndSimplifies) {
                               small.string() + "'");
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_LE(read_mesh(small / "cube.obj").num_vertices(), 301);
-  EXPECT_EQ(run_cli("compat " + in("cube") + " " + in("cone") + " --simplify 300 -o '" + small.string() + "'").exit_code, 2);
+  EXPECT_EQ(
+      run_cli("compat " + in("cube") + " " + in("cone") + " --simplify 300 -o '" + small.string() + "'").exit_code, 2);
 }
 
 TEST_F(CompatCli, CompatWritesOneConnectivityForAll) {
@@ -161,8 +165,8 @@ TEST_F(CompatCli, AngleWeightAndFoldRepairOptions) {
   const auto c = nlohmann::json::parse(slurp(smooth / "report.json"));
   EXPECT_EQ(c["inputs"][0]["creases"]["vertices"].get<int>(), 0);
   EXPECT_GT(c["inputs"][0]["hausdorff_percent"].get<double>(), b["inputs"][0]["hausdorff_percent"].get<double>());
-  const CliResult zero = run_cli("compat " + in("cone") + " " + in("capsule") + " --angle-weight 0 -o '" +
-                                 (dir_ / "zero").string() + "'");
+  const CliResult zero =
+      run_cli("compat " + in("cone") + " " + in("capsule") + " --angle-weight 0 -o '" + (dir_ / "zero").string() + "'");
   EXPECT_EQ(zero.exit_code, 2);  // a usage error: the message, then the command's help
   EXPECT_NE(zero.err.find("--angle-weight: Value 0 not in range 0.001"), std::string::npos) << zero.err;
 }
@@ -175,6 +179,11 @@ TEST_F(CompatCli, CompatErrors) {
   EXPECT_NE(torus.err.find("torus.obj: genus 1"), std::string::npos);
   EXPECT_EQ(run_cli("compat " + in("sphere") + " " + in("cube") + " --grid hex:3" + out).exit_code, 2);
   EXPECT_EQ(run_cli("compat " + in("sphere") + " /nonexistent.off" + out).exit_code, 3);
+  const CliResult large =
+      run_cli("compat " + in("sphere") + " " + in("cube") + " -m overlay --max-supermesh 100" + out);
+  EXPECT_EQ(large.exit_code, 2);
+  EXPECT_NE(large.err.find("more than the limit of 100 (--max-supermesh raises it"), std::string::npos) << large.err;
+  EXPECT_EQ(run_cli("compat " + in("sphere") + " " + in("cube") + " --max-supermesh 100" + out).exit_code, 2);
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "set.glb"));
 }
 
@@ -194,7 +203,8 @@ TEST_F(CompatCli, TheToolWritesWhatTheLibraryMakes) {
   for (Tri& t : inward.triangles) std::swap(t[1], t[2]);
   write_mesh(dir_ / "in" / "inward_cone.obj", inward);
   const fs::path out = dir_ / "same";
-  const CliResult r = run_cli("compat " + in("capsule") + " " + in("inward_cone") + " -g ico:3 -o '" + out.string() + "'");
+  const CliResult r =
+      run_cli("compat " + in("capsule") + " " + in("inward_cone") + " -g ico:3 -o '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("inward_cone.obj: faces re-oriented to point outward"), std::string::npos) << r.err;
   CompatOptions options;
@@ -207,7 +217,8 @@ TEST_F(CompatCli, TheToolWritesWhatTheLibraryMakes) {
   fs::create_directories(lib);
   for (int i = 0; i < 2; ++i) {
     write_mesh(lib / (made.set.names[i] + ".obj"), made.set.mesh(i));
-    EXPECT_EQ(slurp(lib / (made.set.names[i] + ".obj")), slurp(out / (made.set.names[i] + ".obj"))) << made.set.names[i];
+    EXPECT_EQ(slurp(lib / (made.set.names[i] + ".obj")), slurp(out / (made.set.names[i] + ".obj")))
+        << made.set.names[i];
   }
   write_set_glb(lib / "set.glb", made.set);
   EXPECT_EQ(slurp(lib / "set.glb"), slurp(out / "set.glb"));
@@ -234,9 +245,10 @@ TEST_F(CompatCli, RegisterAndMethodOptions) {
   EXPECT_LT(worst, 0.002 * bounding_box(a).diagonal()) << rigid.out << rigid.err;
   const auto j = nlohmann::json::parse(slurp(dir_ / "rigid" / "report.json"));
   EXPECT_NEAR(j["inputs"][1]["registration"]["orientation_deg"].get<double>(), 2.0 * 180 / 3.14159265358979, 5.0);
-  for (const std::string& bad : {"--method overlay -g ico:3", "--method overlay --crease-angle 10", "--schedule pairwise",
-                                 "--register sideways", "--align upright"}) {
-    const CliResult r = run_cli("compat " + in("cone") + " " + in("capsule") + " " + bad + " -o '" + (dir_ / "bad").string() + "'");
+  for (const std::string& bad : {"--method overlay -g ico:3", "--method overlay --crease-angle 10",
+                                 "--schedule pairwise", "--register sideways", "--align upright"}) {
+    const CliResult r =
+        run_cli("compat " + in("cone") + " " + in("capsule") + " " + bad + " -o '" + (dir_ / "bad").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << bad << ": " << r.err;
   }

@@ -1,12 +1,10 @@
-#include "multimorph/compat/make_compatible.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <cstdio>
 
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
@@ -198,6 +196,20 @@ TEST(MakeCompatible, BadInputs) {
 
 // An inward-facing input (every face flipped) would get a mirror-image map that no rotation undoes;
 // make_compatible flips it back and says so, so it corresponds as the outward one does.
+TEST(MakeCompatible, ASupermeshBeyondTheLimitIsRefusedBeforeTheMaps) {
+  CompatOptions options;
+  options.method = OverlayOptions{.max_vertices = 100};
+  const TriMesh a = test::cube(), b = make_shape("sphere", {.resolution = 8});
+  try {
+    (void)make_compatible({a, b}, {"a", "b"}, options);
+    FAIL() << "no error";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("at least about"), std::string::npos) << e.what();
+  }
+  options.method = OverlayOptions{.max_vertices = 1};
+  EXPECT_THROW((void)make_compatible({a, b}, {"a", "b"}, options), InvalidInput);  // not a limit at all
+}
+
 TEST(MakeCompatible, AnInwardFacingInputCorrespondsAsTheOutwardOne) {
   const TriMesh pin = make_shape("bowling_pin", {.resolution = 12}), cone = make_shape("cone", {.resolution = 12});
   TriMesh inward = cone;

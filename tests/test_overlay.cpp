@@ -1,5 +1,3 @@
-#include "multimorph/compat/overlay.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -7,6 +5,7 @@
 #include <map>
 
 #include "multimorph/compat/make_compatible.h"
+#include "multimorph/compat/overlay.h"
 #include "multimorph/compat/simplify.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/topology.h"
@@ -56,7 +55,7 @@ TEST(Overlay, TwoShapesAreReproducedExactly) {
   EXPECT_EQ(static_cast<int>(s.directions.size()), cube.num_vertices() + cylinder.num_vertices() + stats.crossings);
   EXPECT_GT(stats.crossings, 0);
   EXPECT_EQ(s.triangles.size(), 2 * s.directions.size() - 4);  // closed genus 0, all triangles
-  for (const Tri& t : s.triangles)  // the supermesh is a sphere map itself
+  for (const Tri& t : s.triangles)                             // the supermesh is a sphere map itself
     EXPECT_GT(s.directions[t[0]].dot(s.directions[t[1]].cross(s.directions[t[2]])), 0);
   expect_reproduces({s.shapes[0], s.triangles}, cube, "cube");
   expect_reproduces({s.shapes[1], s.triangles}, cylinder, "cylinder");
@@ -188,6 +187,33 @@ namespace {
 
 // Compatible simplification: reaches its target, keeps every shape valid and close, and the
 // sphere map bijective.
+// The size limit: refused from the maps' sizes alone when even the floor of the crossings exceeds
+// it, else from the exact crossing count, before the supermesh is built.
+TEST(Overlay, TheSupermeshSizeLimitIsCheckedBeforeItIsBuilt) {
+  const TriMesh cube = make_shape("cube", {.resolution = 6});
+  const TriMesh cylinder = make_shape("cylinder", {.resolution = 8});
+  const std::vector<MappedShapes> maps = {mapped(cube), mapped(cylinder)};
+  OverlayStats stats;
+  const int vertices = static_cast<int>(overlay(maps, OverlaySchedule::direct, &stats).directions.size());
+  const double floor = supermesh_vertices_floor({cube.num_vertices(), cylinder.num_vertices()});
+  ASSERT_LT(floor, vertices);  // a floor indeed
+  auto message = [&](double limit) {
+    try {
+      (void)overlay(maps, OverlaySchedule::direct, nullptr, limit);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(floor - 1).find("at least about"), std::string::npos) << message(floor - 1);
+  const std::string exact = message(vertices - 1);
+  EXPECT_EQ(exact.find("at least"), std::string::npos) << exact;
+  EXPECT_NE(exact.find("more than the limit of"), std::string::npos) << exact;
+  EXPECT_EQ(message(vertices), "no error");
+  EXPECT_THROW(require_supermesh_within({3000000, 3000000, 3000000}, kMaxSupermeshVertices), InvalidInput);
+  EXPECT_NO_THROW(require_supermesh_within({100000, 100000}, kMaxSupermeshVertices));
+}
+
 TEST(SimplifyCompatible, ReducesASupermeshKeepingEveryShapeValid) {
   const TriMesh capsule = make_shape("capsule", {.resolution = 12});
   const TriMesh pin = make_shape("bowling_pin", {.resolution = 12});
@@ -200,8 +226,7 @@ TEST(SimplifyCompatible, ReducesASupermeshKeepingEveryShapeValid) {
   EXPECT_LE(set.num_vertices(), before / 4 + 1);
   EXPECT_GT(report.worst_error, 0);
   ASSERT_EQ(s.directions.size(), static_cast<size_t>(set.num_vertices()));
-  for (const Tri& t : set.triangles)
-    EXPECT_GT(s.directions[t[0]].dot(s.directions[t[1]].cross(s.directions[t[2]])), 0);
+  for (const Tri& t : set.triangles) EXPECT_GT(s.directions[t[0]].dot(s.directions[t[1]].cross(s.directions[t[2]])), 0);
   const std::vector<const TriMesh*> inputs = {&capsule, &pin};
   for (int i = 0; i < 2; ++i) {
     const TriMesh out = set.mesh(i);

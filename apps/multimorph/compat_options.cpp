@@ -39,6 +39,10 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
              "--simplify", a.simplify,
              "overlay: simplify the supermesh to about this many vertices, bounding the error in all shapes at once")
           ->check(CLI::Range(4, std::numeric_limits<int>::max())),
+      cmd.add_option("--max-supermesh", a.max_supermesh,
+                     "overlay: the most vertices the supermesh may have (each carries every input's position)")
+          ->check(CLI::Range(3.0, 2e9))
+          ->capture_default_str(),
       cmd.add_option("-g,--grid", a.grid, "Sphere grid: uv:NxM, ico:L, octa:N or adaptive:EPS[,max=V]")
           ->capture_default_str(),
       cmd.add_option(
@@ -70,7 +74,7 @@ std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& a) {
   };
   auto named = [&](const char* name) { return cmd.get_option(name); };
   a.remesh_only = {named("--grid"), named("--crease-angle"), named("--no-fold-repair")};
-  a.overlay_only = {named("--schedule"), named("--simplify")};
+  a.overlay_only = {named("--schedule"), named("--simplify"), named("--max-supermesh")};
   return all;
 }
 
@@ -82,6 +86,7 @@ CompatOptions compat_options(const CompatArgs& a, const std::vector<std::string>
   if (overlay) {
     OverlayOptions b;
     b.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
+    b.max_vertices = a.max_supermesh;
     if (a.simplify > 0)
       b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
     options.method = b;

@@ -20,6 +20,7 @@ struct CompatArgs {
   std::string frame = "none";  //!< --register
   std::string landmarks;
   int simplify = 0;
+  double max_supermesh = kMaxSupermeshVertices;
   double angle_weight = 0;  //!< 0: default_angle_weight
   bool no_fold_repair = false;
   double crease_angle = RemeshOptions{}.crease_angle_deg;
@@ -30,7 +31,8 @@ struct CompatArgs {
 };
 
 //! Registers -m/--method, --schedule, --simplify, -g/--grid, --angle-weight, --crease-angle, --no-fold-repair, --align,
-//! --register, --landmarks, --normalize and --no-measure on `cmd`. Returns them (a command can tell whether any was given).
+//! --register, --landmarks, --normalize and --no-measure on `cmd`. Returns them (a command can tell whether any was
+//! given).
 std::vector<CLI::Option*> add_compat_options(CLI::App& cmd, CompatArgs& args);
 
 //! The library's options for `args` (the grid parsed, the landmarks file read for `names`).

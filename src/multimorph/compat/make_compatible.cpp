@@ -32,6 +32,7 @@ void check_options(const CompatOptions& o) {
     const auto& b = std::get<OverlayOptions>(o.method);
     if (b.simplify.target_vertices < 0 || !(b.simplify.max_error >= 0))
       throw InvalidInput("simplify: the vertex target and the error bound must not be negative");
+    if (!(b.max_vertices >= 3)) throw InvalidInput("the supermesh's vertex limit must be at least 3");
   }
   if (o.sphere_map.angle_weight && (!(*o.sphere_map.angle_weight > 0) || !std::isfinite(*o.sphere_map.angle_weight)))
     throw InvalidInput("the maps' angle weight must be a positive number, not " +
@@ -168,6 +169,11 @@ CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vect
   for (size_t i = 0; i < n; ++i) {
     report.inputs[i].input_vertices = meshes[i].num_vertices();
     report.inputs[i].input_faces = meshes[i].num_faces();
+  }
+  if (const auto* overlay = std::get_if<OverlayOptions>(&options.method)) {  // before minutes of maps
+    std::vector<int> sizes;
+    for (const TriMesh& m : meshes) sizes.push_back(m.num_vertices());
+    require_supermesh_within(sizes, overlay->max_vertices);
   }
   report.angle_weight = options.sphere_map.angle_weight.value_or(default_angle_weight(options.method));
 

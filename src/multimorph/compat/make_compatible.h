@@ -41,6 +41,10 @@ struct OverlayOptions {
   //! Compatible simplification after the exact clean-up (the default adds nothing to the clean-up,
   //! which removes only what changes no shape).
   SimplifyOptions simplify;
+  //! The supermesh's size limit (overlay.h): refused before the maps are made when the inputs'
+  //! sizes already say it would be exceeded (supermesh_vertices_floor), else once the crossings
+  //! are counted, before it is built.
+  double max_vertices = kMaxSupermeshVertices;
 };
 
 using CompatMethod = std::variant<RemeshOptions, OverlayOptions>;

@@ -31,12 +31,28 @@ namespace mm {
 //! A sphere map that carries one or more shapes with its connectivity (an input mesh, or an
 //! earlier supermesh carrying the shapes merged so far).
 struct MappedShapes {
-  std::vector<Tri> triangles;               //!< CCW seen from outside; det[a,b,c] > 0 on the sphere
-  std::vector<Vec3> directions;             //!< #V points on the unit sphere (the map)
-  std::vector<std::vector<Vec3>> shapes;    //!< each #V positions with these triangles
+  std::vector<Tri> triangles;             //!< CCW seen from outside; det[a,b,c] > 0 on the sphere
+  std::vector<Vec3> directions;           //!< #V points on the unit sphere (the map)
+  std::vector<std::vector<Vec3>> shapes;  //!< each #V positions with these triangles
 };
 
 enum class OverlaySchedule { direct, pairwise };
+
+//! The most vertices a supermesh may have unless the caller raises it: each vertex carries all N
+//! inputs' positions, and while it is built the arrangement holds about 100 bytes per crossing,
+//! so 20 million vertices of 4 inputs take about 4 GB.
+inline constexpr double kMaxSupermeshVertices = 2e7;
+
+//! Crossings of two maps of n_a and n_b vertices are about c·sqrt(n_a·n_b), c = 6–8 measured on
+//! built-in and CGAL shapes; c = 2 is a floor that no pair measured came near.
+inline constexpr double kCrossingsFloorFactor = 2.0;
+
+//! A lower estimate of the vertices of the supermesh of maps with these vertex counts: the maps'
+//! vertices and kCrossingsFloorFactor·sqrt(n_i·n_j) crossings per pair.
+[[nodiscard]] double supermesh_vertices_floor(const std::vector<int>& map_vertices);
+//! \throw InvalidInput "the supermesh would have at least about N vertices, more than the limit
+//! of M" when supermesh_vertices_floor(map_vertices) > max_vertices.
+void require_supermesh_within(const std::vector<int>& map_vertices, double max_vertices);
 
 //! One pass of the pairwise schedule (direct: one pass merging everything).
 struct OverlayPass {
@@ -65,9 +81,12 @@ class OverlayPairError : public SolverError {
 //! that map which contains it (exact on the map's own edges and vertices).
 //! \pre at least one map; every map bijective (every triangle positively oriented on the sphere).
 //! \throw SolverError if a map is not a valid spherical triangulation (OverlayPairError when the
-//! crossing of two maps finds it).
-[[nodiscard]] MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedule = OverlaySchedule::direct,
-                                   OverlayStats* stats = nullptr);
+//! crossing of two maps finds it); InvalidInput "the supermesh would have N vertices, more than the
+//! limit of M" as require_supermesh_within, or when the exact count exceeds `max_vertices` once the
+//! crossings are known (before the supermesh is built).
+[[nodiscard]] MappedShapes overlay(std::span<const MappedShapes> maps,
+                                   OverlaySchedule schedule = OverlaySchedule::direct, OverlayStats* stats = nullptr,
+                                   double max_vertices = kMaxSupermeshVertices);
 
 //! Two maps (a is map 0, b map 1).
 [[nodiscard]] MappedShapes overlay(const MappedShapes& a, const MappedShapes& b, OverlayStats* stats = nullptr);

@@ -36,7 +36,7 @@ CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const std::vect
     for (size_t i = 0; i < n; ++i) mapped[i] = {meshes[i].triangles, maps[i], {meshes[i].positions}};
     OverlayStats stats;
     try {
-      super = overlay(mapped, method.schedule, &stats);
+      super = overlay(mapped, method.schedule, &stats, method.max_vertices);
     } catch (const OverlayPairError& e) {  // say which inputs were being crossed
       throw SolverError(report.inputs[e.first].name + " with " + report.inputs[e.second].name + ": " + e.what());
     }
