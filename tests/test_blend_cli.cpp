@@ -5,12 +5,13 @@
 #include <fstream>
 
 #include "cli_runner.h"
+#include "multimorph/blend/blend.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
-#include "test_meshes.h"
 #include "scratch_dir.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -68,7 +69,8 @@ TEST(BlendCli, WeightOneReproducesATargetAndZeroTheBase) {
   CliResult r = run_cli("blend " + f.args(3) + "--weights 0,1,0 -o " + f.out("a.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read(f, "a.obj").positions, f.meshes[1].positions);
-  EXPECT_NE(r.out.find("weights (relative, base base): base=0 (base, ignored) up=1 wide=0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("weights (relative, base base): base=0 (base, ignored) up=1 wide=0"), std::string::npos)
+      << r.out;
   r = run_cli("blend " + f.args(3) + "--weights wide=0 -o " + f.out("b.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read(f, "b.obj").positions, f.meshes[0].positions);
@@ -126,12 +128,14 @@ TEST(BlendCli, CsvRecordAndMask) {
   const Files f = make_files("csv");
   const fs::path csv = f.dir / "data.csv";
   std::ofstream(csv) << "city,income,size\nA,10,5\nB,30,7\nC,20,9\n";
-  CliResult r = run_cli("blend " + f.args(3) + "--csv '" + csv.string() + "' --row 1 --columns income,size -o " + f.out("d.obj"));
+  CliResult r =
+      run_cli("blend " + f.args(3) + "--csv '" + csv.string() + "' --row 1 --columns income,size -o " + f.out("d.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("up=1 wide=0.5"), std::string::npos) << r.out;
   r = run_cli("blend " + f.args(3) + "--csv '" + csv.string() + "' --row 1 --columns income,city -o " + f.out("e.obj"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(run_cli("blend " + f.args(3) + "--csv '" + csv.string() + "' -o " + f.out("e.obj")).exit_code, 2);  // needs --row
+  EXPECT_EQ(run_cli("blend " + f.args(3) + "--csv '" + csv.string() + "' -o " + f.out("e.obj")).exit_code,
+            2);  // needs --row
 
   const fs::path mask = f.dir / "mask.txt";
   std::ofstream(mask) << "# only vertex 0\n0\n";
@@ -191,6 +195,32 @@ TEST(BlendCli, WritesCreaseAngleNormalsUnlessTold) {
   EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --crease 200 -o " + f.out("x.obj")).exit_code, 2);
   EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --crease 20 --no-normals -o " + f.out("x.obj")).exit_code, 2);
   EXPECT_FALSE(fs::exists(f.dir / "x.obj"));
+}
+
+// --method rigid is the library's RigidBlender, written as blend writes it; masks are refused.
+TEST(BlendCli, RigidMethodIsTheLibrarysRotationAwareBlend) {
+  const Files f = make_files("rigid", 4);
+  const CliResult r = run_cli("blend " + f.args(4) + "--weights 0,0.5,0.5,0.5 --method rigid -o " + f.out("r.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(relative, base base, rigid)"), std::string::npos) << r.out;
+  const CompatibleSet set = make_compatible_set(f.meshes, {"base", "up", "wide", "twist"});
+  const std::vector<double> w = {0, 0.5, 0.5, 0.5};
+  const TriMesh expected = blend(set, w, {.method = BlendMethod::rigid});
+  WriteOptions creased;
+  creased.crease_angle_deg = 30.0;  // blend's default normals
+  write_mesh(f.dir / "library.obj", expected, creased);
+  EXPECT_TRUE(slurp(f.dir / "library.obj") == slurp(f.dir / "r.obj"));
+  const CliResult linear = run_cli("blend " + f.args(4) + "--weights 0,0.5,0.5,0.5 -o " + f.out("linear.obj"));
+  ASSERT_EQ(linear.exit_code, 0) << linear.err;
+  EXPECT_FALSE(slurp(f.dir / "linear.obj") == slurp(f.dir / "r.obj"));
+
+  std::ofstream(f.dir / "mask.txt") << "0 1 2\n";
+  const CliResult masked =
+      run_cli("blend " + f.args(4) + "--weights 0,1,0,0 --method rigid --mask up=" + f.out("mask.txt") + " -o " +
+              f.out("m.obj"));
+  EXPECT_EQ(masked.exit_code, 2);
+  EXPECT_NE(masked.err.find("--mask applies to --method linear"), std::string::npos) << masked.err;
+  EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --method curved -o " + f.out("c.obj")).exit_code, 2);
 }
 
 TEST(BlendCli, ErrorsHaveTheirExitCodes) {

@@ -109,3 +109,29 @@ TEST(Blender, MasksAreBakedIn) {
 
 }  // namespace
 }  // namespace mm
+
+namespace mm {
+namespace {
+
+// method rigid: each set_weights is the rigid blend, rounded to float; masks are refused.
+TEST(Blender, RigidMethodIsTheRigidBlendInFloat) {
+  const CompatibleSet set = test::make_set(3, 16, 12);
+  const BlendOptions options{.mode = BlendMode::average, .method = BlendMethod::rigid};
+  Blender blender(set, {.blend = options});
+  const std::vector<double> w = {0.2, 0.5, 0.3};
+  blender.set_weights(w);
+  const std::vector<Vec3> exact = blend_positions(set, w, options);
+  const double diag = test::diag(set);
+  for (int v = 0; v < set.num_vertices(); ++v)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(blender.positions()[3 * v + k], exact[v][k], 1e-6 * diag);
+  const std::vector<Vec3> linear = blend_positions(set, w, {.mode = BlendMode::average});
+  double apart = 0;
+  for (int v = 0; v < set.num_vertices(); ++v) apart = std::max(apart, (linear[v] - exact[v]).norm());
+  EXPECT_GT(apart, 1e-3 * diag);  // the two methods differ on these shapes
+  BlendOptions masked = options;
+  masked.masks = {{}, std::vector<double>(set.num_vertices(), 1.0), {}};
+  EXPECT_THROW(Blender(set, {.blend = masked}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace mm

@@ -78,6 +78,11 @@ std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
                  "relative: base + sum w_i (T_i - base); average: sum w_i T_i / sum w_i; mean: weights ignored")
       ->check(CLI::IsMember({"relative", "average", "mean"}))
       ->capture_default_str();
+  cmd.add_option("--method", a.method,
+                 "linear: each vertex on a straight line (blend shapes); rigid: each triangle's rotation blended, "
+                 "then one Poisson solve (turns and bends keep their volume)")
+      ->check(CLI::IsMember({"linear", "rigid"}))
+      ->capture_default_str();
   cmd.add_option("--base", a.base, "Base object by name (relative mode; default: the first)");
   cmd.add_flag("--base-weight-counts", a.base_weight_counts,
                "Relative mode: the base's weight counts, weights normalized over all objects");
@@ -113,6 +118,8 @@ BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
   bo.mode = parse_blend_mode(a.mode);
   bo.base = a.base.empty() ? 0 : set.index_of(a.base);
   bo.base_weight_counts = a.base_weight_counts;
+  bo.method = parse_blend_method(a.method);
+  if (bo.method == BlendMethod::rigid && !a.masks.empty()) throw InvalidInput("--mask applies to --method linear");
   if (bo.base_weight_counts && bo.mode != BlendMode::relative)
     throw InvalidInput("--base-weight-counts applies to relative mode only");
   for (const auto& [name, file] : mask_files(a)) {

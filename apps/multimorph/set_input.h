@@ -27,6 +27,7 @@ CompatibleSet load_set(const std::vector<std::string>& inputs, bool quiet = fals
 //! add_weight_options, so they mean the same in both.
 struct WeightArgs {
   std::string mode = "relative";
+  std::string method = "linear";
   std::string base;
   bool base_weight_counts = false;
   std::string weights, polygon, tetra, polyhedron, coords;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "multimorph/blend/detail/blend_checks.h"
+#include "multimorph/blend/rigid_blend.h"
 #include "multimorph/core/errors.h"
 
 namespace mm {
@@ -32,6 +33,14 @@ BlendMode parse_blend_mode(std::string_view name) {
   for (auto m : {BlendMode::relative, BlendMode::average, BlendMode::mean})
     if (name == to_string(m)) return m;
   throw InvalidInput("unknown blend mode '" + std::string(name) + "' (relative, average, mean)");
+}
+
+std::string to_string(BlendMethod method) { return method == BlendMethod::rigid ? "rigid" : "linear"; }
+
+BlendMethod parse_blend_method(std::string_view name) {
+  for (auto m : {BlendMethod::linear, BlendMethod::rigid})
+    if (name == to_string(m)) return m;
+  throw InvalidInput("unknown blend method '" + std::string(name) + "' (linear, rigid)");
 }
 
 std::vector<double> relative_coefficients(std::span<const double> weights, const BlendOptions& options) {
@@ -64,6 +73,7 @@ std::vector<Vec3> blend_positions(const CompatibleSet& set, std::span<const doub
   if (n == 0) throw InvalidInput("blend: the set has no objects");
   if (static_cast<int>(weights.size()) != n)
     throw InvalidInput("blend: expected " + std::to_string(n) + " weights, got " + std::to_string(weights.size()));
+  if (options.method == BlendMethod::rigid) return RigidBlender(set, options.base).positions(weights, options);
   const std::vector<double> c = relative_coefficients(weights, options);
   const std::size_t nv = static_cast<std::size_t>(set.num_vertices());
   check_masks(options, n, static_cast<int>(nv));

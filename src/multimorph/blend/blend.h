@@ -25,6 +25,15 @@ enum class BlendMode {
 //! \throw InvalidInput for another name.
 [[nodiscard]] BlendMode parse_blend_mode(std::string_view name);
 
+//! How a vertex travels between the objects.
+enum class BlendMethod {
+  linear,  //!< the thesis's: along the straight line of the relative form (every blend-shape system)
+  rigid,   //!< rotation-aware (rigid_blend.h): each triangle's rotation blended, then a Poisson solve
+};
+[[nodiscard]] std::string to_string(BlendMethod method);  //!< "linear", "rigid"
+//! \throw InvalidInput for another name.
+[[nodiscard]] BlendMethod parse_blend_method(std::string_view name);
+
 struct BlendOptions {
   BlendMode mode = BlendMode::relative;
   int base = 0;  //!< index of the base object b (relative mode; the other modes need none, but
@@ -38,6 +47,8 @@ struct BlendOptions {
   //! Empty (no masks), or #N entries: entry i empty (no mask) or #V values in [0, 1] that scale
   //! target i per vertex (see vertex_mask()). The base's entry must be empty.
   std::vector<std::vector<double>> masks;
+  //! linear, or rigid (no masks; the coefficients are the same, applied to rotations and stretches).
+  BlendMethod method = BlendMethod::linear;
 };
 
 //! #N coefficients c of the relative form (c_b = 0) for `weights` (#N, finite).

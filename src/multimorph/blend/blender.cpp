@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "multimorph/blend/detail/blend_checks.h"
+#include "multimorph/blend/rigid_blend.h"
 #include "multimorph/core/errors.h"
 
 namespace mm {
@@ -110,6 +111,13 @@ Blender::Blender(const CompatibleSet& set, const BlenderOptions& options)
   for (std::size_t v = 0; v < nv; ++v)
     for (int k = 0; k < 3; ++k) base_[3 * v + k] = static_cast<float>(B[v][k]);
   targets_.resize(num_objects_);
+  current_.assign(num_objects_, 0.0);  // out_ is the base: every coefficient 0
+  if (bo.method == BlendMethod::rigid) {
+    if (!bo.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
+    rigid_ = std::make_shared<const RigidBlender>(set, bo.base);
+    out_ = base_;
+    return;
+  }
   std::vector<float> delta(3 * nv);
   for (int i = 0; i < num_objects_; ++i) {
     if (i == bo.base) continue;
@@ -150,7 +158,6 @@ Blender::Blender(const CompatibleSet& set, const BlenderOptions& options)
   out_ = base_;
   for (std::size_t e = 0; e < sparse_union_.size(); ++e)
     std::memcpy(&dense_at_union_[3 * e], &base_[3 * static_cast<std::size_t>(sparse_union_[e])], 3 * sizeof(float));
-  current_.assign(num_objects_, 0.0);  // out_ is the base: every coefficient 0
 }
 
 std::size_t Blender::storage_bytes() const {
@@ -181,6 +188,13 @@ void Blender::set_coefficients(std::span<const double> coefficients) {
     (targets_[i].sparse ? sparse_changed : dense_changed) = true;
   }
   current_ = std::move(next);
+  if (rigid_) {
+    if (!dense_changed && !sparse_changed) return;
+    const std::vector<Vec3> p = rigid_->positions_for_coefficients(current_);
+    for (std::size_t v = 0; v < p.size(); ++v)
+      for (int k = 0; k < 3; ++k) out_[3 * v + k] = static_cast<float>(p[v][k]);
+    return;
+  }
   if (dense_changed)
     full_pass();
   else if (sparse_changed)

@@ -3,6 +3,7 @@
 //! moves few vertices), blended into a float32 buffer in parallel cache-sized chunks; equal to
 //! blend() within float32 (the tests hold it to that).
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -10,8 +11,12 @@
 
 namespace mm {
 
+class RigidBlender;
+
 struct BlenderOptions {
-  BlendOptions blend;  //!< mode, base, masks (baked into the stored deltas)
+  //! mode, base, masks (baked into the stored deltas); method rigid: each set_* is a rigid blend
+  //! (rigid_blend.h) written into the float32 buffer, and nothing else is stored.
+  BlendOptions blend;
   //! A target that moves at most this fraction of the vertices is stored sparse (indices +
   //! values, like glTF sparse accessors); 0: always dense, 1: always sparse.
   double sparse_fraction = 0.25;
@@ -72,6 +77,7 @@ class Blender {
   std::vector<std::uint32_t> sparse_union_;
   std::vector<float> dense_at_union_;
   std::vector<std::uint32_t> union_chunk_start_;
+  std::shared_ptr<const RigidBlender> rigid_;  // method rigid only
 };
 
 }  // namespace mm

@@ -96,6 +96,7 @@ std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend
   std::string line = "weights (" + to_string(blend.mode);
   if (blend.mode == BlendMode::relative) line += ", base " + set.names.at(blend.base);
   if (blend.base_weight_counts) line += ", base weight counts";
+  if (blend.method == BlendMethod::rigid) line += ", rigid";
   line += "):";
   if (blend.mode == BlendMode::mean && !given) return line + " every object 1/" + std::to_string(n);
   for (int i = 0; i < n && i < static_cast<int>(weights.size()); ++i) {

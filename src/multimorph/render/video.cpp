@@ -16,10 +16,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
 #include "multimorph/blend/blend.h"
+#include "multimorph/blend/rigid_blend.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/io/atomic_file.h"
@@ -276,12 +278,20 @@ VideoReport write_animation_video(const std::filesystem::path& path, const Compa
   report.duration = n / o.fps;
   Stopwatch watch;
 
+  // Rigid blends share one prepared blender (its factorization) across frames.
+  const std::unique_ptr<const RigidBlender> rigid =
+      bo.method == BlendMethod::rigid ? std::make_unique<const RigidBlender>(set, bo.base) : nullptr;
+  auto positions_at = [&](double t) {
+    const std::vector<double> w = animation.evaluate(t);
+    return rigid ? rigid->positions(w, bo) : blend_positions(set, w, bo);
+  };
+
   // One camera for all frames: the box of every frame's blend (blending is cheap next to rendering).
   RenderOptions ro = o.render;
   if (!ro.frame) {
     std::vector<BoundingBox> boxes(n);
     tbb::parallel_for(0, n, [&](int f) {
-      const std::vector<Vec3> p = blend_positions(set, animation.evaluate(times[f]), bo);
+      const std::vector<Vec3> p = positions_at(times[f]);
       boxes[f] = bounding_box(TriMesh{p, {}});
     });
     BoundingBox box = boxes[0];
@@ -297,7 +307,7 @@ VideoReport write_animation_video(const std::filesystem::path& path, const Compa
   for (int first = 0; first < n; first += batch) {
     const int count = std::min(batch, n - first);
     tbb::parallel_for(0, count, [&](int i) {
-      const TriMesh mesh = blend(set, animation.evaluate(times[first + i]), bo);
+      const TriMesh mesh{positions_at(times[first + i]), set.triangles};
       frames[i] = MeshRenderer(mesh, nullptr, ro.crease_angle_deg).render(ro);
     });
     report.render_seconds += watch.lap();

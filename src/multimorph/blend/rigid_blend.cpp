@@ -1,0 +1,277 @@
+// Rotation-aware blending (REFERENCE §13): per-triangle rotations and stretches, blended in log
+// space, then one Poisson solve on the base's connectivity.
+#include "multimorph/blend/rigid_blend.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <queue>
+
+#include "multimorph/blend/detail/blend_checks.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/topology.h"
+#include "multimorph/param/laplacian.h"
+
+namespace mm {
+
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+
+// One object's deformation of one triangle relative to the base: log R (axis × angle) and the
+// symmetric stretch S, stored as S − I (zero for the base).
+struct TriangleDeformation {
+  Vec3 log_rotation = Vec3::Zero();
+  Mat3 stretch_minus_identity = Mat3::Zero();
+};
+
+// The frame [e1, e2, n̂] of a triangle: its two edges from corner 0 and its unit normal (so that
+// the deformation gradient does not stretch along the normal). Returns false when degenerate.
+bool triangle_frame(const Vec3& a, const Vec3& b, const Vec3& c, Mat3& frame) {
+  const Vec3 e1 = b - a, e2 = c - a, n = e1.cross(e2);
+  const double area2 = n.norm();
+  if (!(area2 > 1e-300) || !std::isfinite(area2)) return false;
+  frame.col(0) = e1;
+  frame.col(1) = e2;
+  frame.col(2) = n / area2;
+  return true;
+}
+
+// J = R S with R a proper rotation (det +1) and S symmetric (SVD; a reflected triangle gets the
+// closest rotation and a stretch with one negative eigenvalue).
+void polar(const Mat3& J, Mat3& R, Mat3& S) {
+  const Eigen::JacobiSVD<Mat3> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 U = svd.matrixU();
+  Vec3 sigma = svd.singularValues();
+  const Mat3& V = svd.matrixV();
+  if ((U * V.transpose()).determinant() < 0) {
+    U.col(2) = -U.col(2);
+    sigma(2) = -sigma(2);
+  }
+  R = U * V.transpose();
+  S = V * sigma.asDiagonal() * V.transpose();
+}
+
+Vec3 rotation_log(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();  // angle in [0, π]
+}
+
+// The representative of the same rotation as `log` (log + 2πk·axis, k = −1, 0, 1) closest to
+// `reference`: neighbouring triangles then agree, and a turn past 180° is not split in two.
+Vec3 closest_branch(const Vec3& log, const Vec3& reference) {
+  const double angle = log.norm();
+  if (angle < 1e-12) return log;
+  const Vec3 turn = (2 * std::numbers::pi / angle) * log;
+  Vec3 best = log;
+  for (const Vec3& candidate : {Vec3(log + turn), Vec3(log - turn)})
+    if ((candidate - reference).squaredNorm() < (best - reference).squaredNorm()) best = candidate;
+  return best;
+}
+
+}  // namespace
+
+struct RigidBlender::Impl {
+  int base = 0, objects = 0, vertices = 0, faces = 0;
+  std::vector<Tri> triangles;
+  std::vector<Vec3> base_positions;
+  std::vector<Vec3> centroids;                  // #N vertex means (the blend's translation)
+  std::vector<TriangleDeformation> deform;      // #F × #N, triangle-major
+  std::vector<std::array<double, 3>> cot_half;  // #F: ½ cot of the angle at each corner (weights the opposite edge)
+  std::vector<int> vertex_corner_offsets, vertex_corners;  // CSR: the corners 3f + k at each vertex
+  SparseCholesky solver;                                   // the cotangent Laplacian, vertex 0 pinned
+  mutable std::mutex solve_mutex;                          // CHOLMOD's solve writes its workspace: one at a time
+
+  // Right-hand side at vertex v: Σ over its triangles of ½ cot · T_f (p_v − p_j) for both other corners.
+  Vec3 divergence(int v, const std::vector<Mat3>& T) const {
+    Vec3 b = Vec3::Zero();
+    for (int k = vertex_corner_offsets[v]; k < vertex_corner_offsets[v + 1]; ++k) {
+      const int corner = vertex_corners[k], f = corner / 3, c = corner % 3;
+      const int j = triangles[f][(c + 1) % 3], l = triangles[f][(c + 2) % 3];
+      // Edge v–j is opposite corner c+2, edge v–l opposite corner c+1.
+      const Vec3 d = cot_half[f][(c + 2) % 3] * (base_positions[v] - base_positions[j]) +
+                     cot_half[f][(c + 1) % 3] * (base_positions[v] - base_positions[l]);
+      b += T[f] * d;
+    }
+    return b;
+  }
+};
+
+RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.objects = set.num_objects();
+  if (m.objects == 0 || set.num_vertices() < 3 || set.triangles.empty())
+    throw InvalidInput("rigid blend: the set is empty");
+  if (base < 0 || base >= m.objects)
+    throw InvalidInput("base object " + std::to_string(base) + " is out of range (" + std::to_string(m.objects) +
+                       " objects)");
+  m.base = base;
+  m.vertices = set.num_vertices();
+  m.faces = static_cast<int>(set.triangles.size());
+  m.triangles = set.triangles;
+  m.base_positions = set.shapes[base];
+  const TriMesh base_mesh{m.base_positions, m.triangles};
+  const MeshTopology topo = build_topology(base_mesh);
+  m.vertex_corner_offsets = topo.vertex_face_offsets;
+  m.vertex_corners = topo.vertex_faces;
+  for (const auto& shape : set.shapes) {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& p : shape) c += p;
+    m.centroids.push_back(c / m.vertices);
+  }
+
+  // Cotangent weights of the base, per corner, clamped as cotangent_weights clamps them.
+  m.cot_half.resize(m.faces);
+  tbb::parallel_for(0, m.faces, [&](int f) {
+    for (int c = 0; c < 3; ++c) {
+      const Vec3& p = m.base_positions[m.triangles[f][c]];
+      const Vec3 u = m.base_positions[m.triangles[f][(c + 1) % 3]] - p;
+      const Vec3 v = m.base_positions[m.triangles[f][(c + 2) % 3]] - p;
+      const double s = u.cross(v).norm();
+      const double cot = s > 0 ? u.dot(v) / s : 0.0;
+      m.cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
+    }
+  });
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(12 * m.faces);
+  for (int f = 0; f < m.faces; ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int i = m.triangles[f][(c + 1) % 3] - 1, j = m.triangles[f][(c + 2) % 3] - 1;  // vertex 0 pinned
+      const double w = m.cot_half[f][c];
+      if (i >= 0) entries.emplace_back(i, i, w);
+      if (j >= 0) entries.emplace_back(j, j, w);
+      if (i >= 0 && j >= 0) {
+        entries.emplace_back(i, j, -w);
+        entries.emplace_back(j, i, -w);
+      }
+    }
+  Eigen::SparseMatrix<double> L(m.vertices - 1, m.vertices - 1);
+  L.setFromTriplets(entries.begin(), entries.end());
+  m.solver.factorize(L);
+
+  // Every object's rotation and stretch per triangle.
+  m.deform.resize(static_cast<size_t>(m.faces) * m.objects);
+  tbb::parallel_for(0, m.faces, [&](int f) {
+    const Tri& t = m.triangles[f];
+    Mat3 frame0, frame;
+    if (!triangle_frame(m.base_positions[t[0]], m.base_positions[t[1]], m.base_positions[t[2]], frame0)) return;
+    const Mat3 inverse0 = frame0.inverse();
+    for (int i = 0; i < m.objects; ++i) {
+      if (i == base) continue;
+      const auto& P = set.shapes[i];
+      if (!triangle_frame(P[t[0]], P[t[1]], P[t[2]], frame)) {  // collapsed: its in-plane map, no rotation
+        Mat3 edges = Mat3::Zero();
+        edges.col(0) = P[t[1]] - P[t[0]];
+        edges.col(1) = P[t[2]] - P[t[0]];
+        m.deform[static_cast<size_t>(f) * m.objects + i].stretch_minus_identity = edges * inverse0 - Mat3::Identity();
+        continue;
+      }
+      Mat3 R, S;
+      polar(frame * inverse0, R, S);
+      TriangleDeformation& d = m.deform[static_cast<size_t>(f) * m.objects + i];
+      d.log_rotation = rotation_log(R);
+      d.stretch_minus_identity = S - Mat3::Identity();
+    }
+  });
+
+  // Consistent rotation angles: per object, from the least-turned triangle outward (breadth first
+  // over edge-adjacent triangles), each triangle takes the branch closest to its parent's.
+  tbb::parallel_for(0, m.objects, [&](int i) {
+    if (i == base) return;
+    auto log_of = [&](int f) -> Vec3& { return m.deform[static_cast<size_t>(f) * m.objects + i].log_rotation; };
+    std::vector<char> seen(m.faces, 0);
+    int least = 0;
+    for (int f = 1; f < m.faces; ++f)
+      if (log_of(f).squaredNorm() < log_of(least).squaredNorm()) least = f;
+    for (int k = -1; k < m.faces; ++k) {  // the least-turned triangle's piece first, then any other
+      const int start = k < 0 ? least : k;
+      if (seen[start]) continue;
+      std::queue<int> queue;
+      queue.push(start);
+      seen[start] = 1;
+      while (!queue.empty()) {
+        const int f = queue.front();
+        queue.pop();
+        for (int k = 0; k < 3; ++k) {
+          const int h = topo.twin[3 * f + k];
+          if (h < 0 || seen[h / 3]) continue;
+          seen[h / 3] = 1;
+          log_of(h / 3) = closest_branch(log_of(h / 3), log_of(f));
+          queue.push(h / 3);
+        }
+      }
+    }
+  });
+}
+
+RigidBlender::~RigidBlender() = default;
+RigidBlender::RigidBlender(RigidBlender&&) noexcept = default;
+RigidBlender& RigidBlender::operator=(RigidBlender&&) noexcept = default;
+
+int RigidBlender::base() const { return impl_->base; }
+int RigidBlender::num_objects() const { return impl_->objects; }
+int RigidBlender::num_vertices() const { return impl_->vertices; }
+
+std::vector<Vec3> RigidBlender::positions(std::span<const double> weights, const BlendOptions& options) const {
+  const Impl& m = *impl_;
+  if (static_cast<int>(weights.size()) != m.objects)
+    throw InvalidInput("expected " + std::to_string(m.objects) + " weights, got " + std::to_string(weights.size()));
+  if (options.base != m.base)
+    throw InvalidInput("this rigid blender was prepared for base " + std::to_string(m.base) + ", not " +
+                       std::to_string(options.base));
+  if (!options.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
+  return positions_for_coefficients(relative_coefficients(weights, options));
+}
+
+std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const double> coefficients) const {
+  const Impl& m = *impl_;
+  if (static_cast<int>(coefficients.size()) != m.objects)
+    throw InvalidInput("expected " + std::to_string(m.objects) + " coefficients, got " +
+                       std::to_string(coefficients.size()));
+  std::vector<double> c(coefficients.begin(), coefficients.end());
+  c[m.base] = 0.0;
+  for (int i = 0; i < m.objects; ++i)
+    if (!std::isfinite(c[i])) throw InvalidInput("coefficient " + std::to_string(i) + " is not finite");
+
+  // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)).
+  std::vector<Mat3> T(m.faces);
+  tbb::parallel_for(0, m.faces, [&](int f) {
+    Vec3 log = Vec3::Zero();
+    Mat3 S = Mat3::Identity();
+    const TriangleDeformation* d = &m.deform[static_cast<size_t>(f) * m.objects];
+    for (int i = 0; i < m.objects; ++i) {
+      if (c[i] == 0.0) continue;
+      log += c[i] * d[i].log_rotation;
+      S += c[i] * d[i].stretch_minus_identity;
+    }
+    const double angle = log.norm();
+    T[f] = (angle > 0 ? Eigen::AngleAxisd(angle, log / angle).toRotationMatrix() : Mat3::Identity()) * S;
+  });
+
+  Eigen::MatrixXd b(m.vertices - 1, 3);
+  tbb::parallel_for(1, m.vertices, [&](int v) { b.row(v - 1) = m.divergence(v, T).transpose(); });
+  Eigen::MatrixXd x;
+  {
+    const std::lock_guard lock(m.solve_mutex);
+    x = m.solver.solve(b);
+  }
+
+  // Vertex 0 was pinned at the origin: move the result so its centroid is the linear blend's.
+  Vec3 target = m.centroids[m.base], mean = Vec3::Zero();
+  for (int i = 0; i < m.objects; ++i) target += c[i] * (m.centroids[i] - m.centroids[m.base]);
+  std::vector<Vec3> out(m.vertices, Vec3::Zero());
+  for (int v = 1; v < m.vertices; ++v) out[v] = x.row(v - 1).transpose();
+  for (const Vec3& p : out) mean += p;
+  const Vec3 shift = target - mean / m.vertices;
+  for (Vec3& p : out) p += shift;
+  return out;
+}
+
+}  // namespace mm

@@ -1,0 +1,188 @@
+// Rotation-aware blending (blend/rigid_blend.h) against the shapes it should give: a tube and its
+// copies turned or bent, where the straight-line blend shrinks (REFERENCE §13's closed forms).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "multimorph/blend/rigid_blend.h"
+#include "multimorph/core/errors.h"
+#include "multimorph/core/validate.h"
+
+namespace mm {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kLength = 4.0, kRadius = 0.4;
+
+// A capped tube along x, centred at the origin: `rings` rings of `segments` vertices, one vertex
+// in the middle of each cap, faces outward.
+TriMesh tube(int rings = 41, int segments = 16) {
+  TriMesh m;
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2 * kPi * s / segments;
+      m.positions.push_back(
+          Vec3(-kLength / 2 + kLength * r / (rings - 1), kRadius * std::cos(a), kRadius * std::sin(a)));
+    }
+  const int first = static_cast<int>(m.positions.size());
+  m.positions.push_back(Vec3(-kLength / 2, 0, 0));
+  m.positions.push_back(Vec3(kLength / 2, 0, 0));
+  auto at = [&](int r, int s) { return r * segments + (s % segments); };
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      m.triangles.push_back({at(r, s), at(r + 1, s), at(r + 1, s + 1)});
+      m.triangles.push_back({at(r, s), at(r + 1, s + 1), at(r, s + 1)});
+    }
+  for (int s = 0; s < segments; ++s) {
+    m.triangles.push_back({first, at(0, s), at(0, s + 1)});
+    m.triangles.push_back({first + 1, at(rings - 1, s + 1), at(rings - 1, s)});
+  }
+  orient_outward(m);
+  return m;
+}
+
+TriMesh turned(TriMesh m, double degrees) {
+  const Eigen::AngleAxisd R(degrees * kPi / 180, Vec3::UnitZ());
+  for (Vec3& p : m.positions) p = R * p;
+  return m;
+}
+
+// The tube bent in the xy plane by `degrees` along its length (its centre line an arc).
+TriMesh bent(TriMesh m, double degrees) {
+  const double beta = degrees * kPi / 180;
+  if (beta == 0) return m;
+  const double rho = kLength / beta;
+  for (Vec3& p : m.positions) {
+    const double phi = (p.x() + kLength / 2) / rho;
+    p = Vec3(-kLength / 2 + (rho - p.y()) * std::sin(phi), rho - (rho - p.y()) * std::cos(phi), p.z());
+  }
+  return m;
+}
+
+CompatibleSet set_of(const std::vector<TriMesh>& meshes) {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < meshes.size(); ++i) names.push_back("obj" + std::to_string(i));
+  return make_compatible_set(meshes, names);
+}
+
+// RMS distance of corresponding vertices after the best rigid motion of `a` onto `b`.
+double rigid_rms(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  Eigen::Matrix3Xd A(3, a.size()), B(3, b.size());
+  for (size_t i = 0; i < a.size(); ++i) A.col(i) = a[i], B.col(i) = b[i];
+  const Eigen::Matrix4d T = Eigen::umeyama(A, B, false);
+  const Eigen::Matrix3Xd moved = (T.topLeftCorner<3, 3>() * A).colwise() + T.topRightCorner<3, 1>();
+  return std::sqrt((moved - B).colwise().squaredNorm().mean());
+}
+
+int flipped_triangles(const TriMesh& result, const TriMesh& expected) {
+  int flipped = 0;
+  for (const Tri& t : result.triangles) {
+    const auto& p = result.positions;
+    const auto& q = expected.positions;
+    const Vec3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    const Vec3 m = (q[t[1]] - q[t[0]]).cross(q[t[2]] - q[t[0]]);
+    flipped += n.dot(m) <= 0;
+  }
+  return flipped;
+}
+
+struct HalfWay {
+  double volume_ratio, rms_of_length;
+  int flipped;
+};
+
+// The rigid blend of `set` at `weights` against `expected`.
+HalfWay measure(const CompatibleSet& set, const std::vector<double>& weights, const TriMesh& expected,
+                BlendOptions options = {}) {
+  const RigidBlender blender(set, options.base);
+  const TriMesh result{blender.positions(weights, options), set.triangles};
+  return {signed_volume(result) / signed_volume(set.mesh(0)), rigid_rms(result.positions, expected.positions) / kLength,
+          flipped_triangles(result, expected)};
+}
+
+TEST(RigidBlend, OneHotWeightsReproduceEveryInput) {
+  const TriMesh t = tube();
+  const CompatibleSet set = set_of({t, turned(t, 150), bent(t, 120)});
+  const double diag = bounding_box(t).diagonal();
+  for (int base : {0, 2}) {
+    const RigidBlender blender(set, base);
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> w(3, 0.0);
+      w[k] = 1;
+      const std::vector<Vec3> p = blender.positions(w, {.base = base});
+      double worst = 0;
+      for (int v = 0; v < set.num_vertices(); ++v) worst = std::max(worst, (p[v] - set.shapes[k][v]).norm());
+      EXPECT_LT(worst, 1e-6 * diag) << "base " << base << " object " << k;
+    }
+  }
+}
+
+TEST(RigidBlend, TurnedCopiesMeetAtTheHalfTurn) {
+  const TriMesh t = tube();
+  for (double degrees : {90.0, 160.0, 170.0, 179.0}) {
+    const CompatibleSet set = set_of({t, turned(t, degrees)});
+    const HalfWay h = measure(set, {0, 0.5}, turned(t, degrees / 2));
+    EXPECT_GT(h.volume_ratio, 0.99) << degrees;
+    EXPECT_LT(h.rms_of_length, 0.01) << degrees;
+    EXPECT_EQ(h.flipped, 0) << degrees;
+    // The straight-line blend's yardstick: cos²(θ/2) of the volume (REFERENCE §13).
+    const double linear = signed_volume(blend(set, std::vector<double>{0, 0.5})) / signed_volume(t);
+    EXPECT_NEAR(linear, std::pow(std::cos(degrees * kPi / 360), 2), 0.02) << degrees;
+  }
+}
+
+TEST(RigidBlend, ThreeTurnsAtAThirdEachAreTheMiddleTurn) {
+  const TriMesh t = tube();
+  const CompatibleSet set = set_of({t, turned(t, 60), turned(t, 120)});
+  const HalfWay h = measure(set, {1, 1, 1}, turned(t, 60), {.mode = BlendMode::average});
+  EXPECT_GT(h.volume_ratio, 0.99);
+  EXPECT_LT(h.rms_of_length, 0.01);
+  EXPECT_EQ(h.flipped, 0);
+}
+
+TEST(RigidBlend, BentTubesMeetAtTheHalfBend) {
+  const TriMesh t = tube();
+  for (double degrees : {90.0, 180.0}) {
+    const CompatibleSet set = set_of({t, bent(t, degrees)});
+    const HalfWay h = measure(set, {0, 0.5}, bent(t, degrees / 2));
+    EXPECT_GT(h.volume_ratio, 0.97) << degrees;
+    EXPECT_LT(h.rms_of_length, 0.01) << degrees;
+    EXPECT_EQ(h.flipped, 0) << degrees;
+  }
+}
+
+// A turn past 180° along a twisted bar: each triangle's own rotation is at most 180°, but the
+// angles chosen to agree across neighbours keep the far end turning the long way, unflipped.
+TEST(RigidBlend, ATwistPastAHalfTurnStaysWhole) {
+  const TriMesh t = tube(61, 16);
+  TriMesh twisted = t;
+  const double total = 270 * kPi / 180;
+  for (Vec3& p : twisted.positions) p = Eigen::AngleAxisd(total * (p.x() / kLength + 0.5), Vec3::UnitX()) * p;
+  TriMesh half = t;
+  for (Vec3& p : half.positions) p = Eigen::AngleAxisd(total / 2 * (p.x() / kLength + 0.5), Vec3::UnitX()) * p;
+  const CompatibleSet set = set_of({t, twisted});
+  const HalfWay h = measure(set, {0, 0.5}, half);
+  EXPECT_GT(h.volume_ratio, 0.97);
+  EXPECT_LT(h.rms_of_length, 0.01);
+  EXPECT_EQ(h.flipped, 0);
+}
+
+TEST(RigidBlend, BadCallsAreRefused) {
+  const TriMesh t = tube(5, 6);
+  const CompatibleSet set = set_of({t, turned(t, 30)});
+  EXPECT_THROW(RigidBlender(set, 2), InvalidInput);
+  const RigidBlender blender(set);
+  EXPECT_THROW((void)blender.positions(std::vector<double>{1}), InvalidInput);
+  EXPECT_THROW((void)blender.positions(std::vector<double>{0, 1}, {.base = 1}), InvalidInput);
+  EXPECT_THROW(
+      (void)blender.positions(
+          std::vector<double>{1, 1},
+          {.mode = BlendMode::average, .base = 0, .masks = {{}, std::vector<double>(set.num_vertices(), 1.0)}}),
+      InvalidInput);
+  EXPECT_THROW((void)blender.positions(std::vector<double>{-1, 1}, {.mode = BlendMode::average}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace mm
