@@ -85,9 +85,9 @@ struct RigidBlender::Impl {
   std::vector<Vec3> centroids;                  // #N vertex means (the blend's translation)
   std::vector<TriangleDeformation> deform;      // #F × #N, triangle-major
   std::vector<std::array<double, 3>> cot_half;  // #F: ½ cot of the angle at each corner (weights the opposite edge)
-  std::vector<int> vertex_corner_offsets, vertex_corners;  // CSR: the corners 3f + k at each vertex
-  SparseCholesky solver;                                   // the cotangent Laplacian, vertex 0 pinned
-  mutable std::mutex solve_mutex;                          // CHOLMOD's solve writes its workspace: one at a time
+  std::vector<int> vertex_corner_offsets, vertex_corners;       // CSR: the corners 3f + k at each vertex
+  SparseCholesky solver{SparseCholesky::Ordering::least_fill};  // the cotangent Laplacian, vertex 0 pinned
+  mutable std::mutex solve_mutex;                               // CHOLMOD's solve writes its workspace: one at a time
 
   // Right-hand side at vertex v: Σ over its triangles of ½ cot · T_f (p_v − p_j) for both other corners.
   Vec3 divergence(int v, const std::vector<Mat3>& T) const {

@@ -1,9 +1,9 @@
 #include "multimorph/param/laplacian.h"
 
 #include <Eigen/CholmodSupport>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "multimorph/core/errors.h"
 
@@ -68,8 +68,13 @@ struct SparseCholesky::Impl {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
   bool analyzed = false;
 
-  Impl() {
-    solver.cholmod().print = 0;  // failures are reported by SolverError, not on stderr
+  explicit Impl(Ordering ordering) {
+    solver.cholmod().print = 0;              // failures are reported by SolverError, not on stderr
+    if (ordering == Ordering::least_fill) {  // a slower analysis, a sparser factor: faster solves
+      solver.cholmod().nmethods = 1;
+      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+      return;
+    }
     // AMD ordering only. CHOLMOD's default tries AMD, then METIS when the fill looks high; on
     // mesh Laplacians that costs more than it saves (conformal map of a 992k-face mesh, same
     // minute: 7.4-8.1 s with the default, 5.3-6.3 s with AMD alone).
@@ -90,7 +95,7 @@ struct SparseCholesky::Impl {
   }
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::SparseCholesky(Ordering ordering) : impl_(std::make_unique<Impl>(ordering)) {}
 SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
