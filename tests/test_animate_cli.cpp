@@ -81,6 +81,33 @@ TEST(AnimateCli, FramesMatchTheLibraryBlend) {
   for (int v = 0; v < frame.num_vertices(); ++v) EXPECT_NEAR((frame.positions[v] - want[v]).norm(), 0.0, 1e-12);
 }
 
+// --method rigid: every frame is the library's rigid blend; glTF (linear morph targets) is refused.
+TEST(AnimateCli, RigidFramesAreTheLibrarysRigidBlend) {
+  const Dir d = make_dir("rigid_frames");
+  write_text(d.dir / "keys.xml", kKeysXml);
+  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 10 --frames " +
+                              d.q("frames") + " --format ply --method rigid");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(", rigid"), std::string::npos) << r.out;
+  Animation a = read_settings(d.dir / "keys.xml");
+  a.set_method(BlendMethod::rigid);
+  const CompatibleSet set = read_set_glb(d.dir / "set.glb");
+  const TriMesh frame = read_mesh(d.dir / "frames" / "frame_0004.ply");
+  const auto want = blend_positions(set, a.evaluate(0.4), a.blend_options());
+  const auto linear = blend_positions(set, a.evaluate(0.4), {});
+  double apart = 0;
+  for (int v = 0; v < frame.num_vertices(); ++v) {
+    EXPECT_NEAR((frame.positions[v] - want[v]).norm(), 0.0, 1e-12);
+    apart = std::max(apart, (want[v] - linear[v]).norm());
+  }
+  EXPECT_GT(apart, 1e-4);
+  const CliResult glb =
+      run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --method rigid -o " + d.q("a.glb"));
+  EXPECT_EQ(glb.exit_code, 2);
+  EXPECT_NE(glb.err.find("glTF morph targets play a linear blend"), std::string::npos) << glb.err;
+  EXPECT_FALSE(fs::exists(d.dir / "a.glb"));
+}
+
 TEST(AnimateCli, ConvertsXmlToJson) {
   const Dir d = make_dir("convert");
   write_text(d.dir / "keys.xml", kKeysXml);

@@ -31,6 +31,7 @@ void expect_same(const Animation& a, const Animation& b) {
   EXPECT_EQ(a.object_count(), b.object_count());
   EXPECT_EQ(a.options().interpolation, b.options().interpolation);
   EXPECT_EQ(a.options().mode, b.options().mode);
+  EXPECT_EQ(a.options().method, b.options().method);
   EXPECT_EQ(a.options().base, b.options().base);
   EXPECT_EQ(a.options().coordinates, b.options().coordinates);
   EXPECT_EQ(a.options().names, b.options().names);
@@ -57,6 +58,23 @@ TEST(Settings, XmlAndJsonRoundTrip) {
   const Animation from_json = parse_settings(json, "a.json");
   expect_same(a, from_json);
   EXPECT_EQ(format_settings(from_json, SettingsFormat::xml), format_settings(a, SettingsFormat::xml));
+}
+
+// The blend method is written only when rigid (linear files stay as they were) and read back.
+TEST(Settings, RigidMethodRoundTripsAndLinearIsTheDefault) {
+  Animation a = sample();
+  EXPECT_EQ(format_settings(a, SettingsFormat::json).find("method"), std::string::npos);
+  a.set_method(BlendMethod::rigid);
+  for (SettingsFormat f : {SettingsFormat::xml, SettingsFormat::json}) {
+    const std::string text = format_settings(a, f);
+    EXPECT_NE(text.find("rigid"), std::string::npos) << text;
+    EXPECT_EQ(parse_settings(text, "mem").options().method, BlendMethod::rigid);
+    EXPECT_EQ(parse_settings(text, "mem").blend_options().method, BlendMethod::rigid);
+  }
+  EXPECT_THROW((void)parse_settings(R"(<multimorph-animation objects="2" method="curved">
+      <key time="0" weights="1,0"/><key time="1" weights="0,1"/></multimorph-animation>)",
+                                    "bad.xml"),
+               IoError);
 }
 
 TEST(Settings, FilesByExtension) {

@@ -22,7 +22,7 @@ namespace mm::cli {
 
 void add_animate_command(CLI::App& app, int& result) {
   struct Options {
-    std::string set, keys, mode, interpolation, base, output, frames, format = "obj", save, video, gif;
+    std::string set, keys, mode, method, interpolation, base, output, frames, format = "obj", save, video, gif;
     double fps = kDefaultFps;
     ImageArgs image;
   };
@@ -39,6 +39,9 @@ void add_animate_command(CLI::App& app, int& result) {
       ->capture_default_str();
   cmd->add_option("--mode", opt->mode, "Override the settings' mode: relative, average or mean")
       ->check(CLI::IsMember({"relative", "average", "mean"}));
+  cmd->add_option("--method", opt->method,
+                  "Override the settings' blend method: linear or rigid (rotation-aware; frames, video and GIF)")
+      ->check(CLI::IsMember({"linear", "rigid"}));
   cmd->add_option("--interpolation", opt->interpolation, "Override the settings' interpolation: linear, step or cubic")
       ->check(CLI::IsMember({"linear", "step", "cubic"}));
   cmd->add_option("--base", opt->base, "Override the settings' base object, by name (relative mode)");
@@ -79,6 +82,11 @@ void add_animate_command(CLI::App& app, int& result) {
     Animation anim = read_settings(opt->keys);
     check_applies_to(anim, set);
     if (!opt->mode.empty()) anim.set_mode(parse_blend_mode(opt->mode));
+    if (!opt->method.empty()) anim.set_method(parse_blend_method(opt->method));
+    if (anim.options().method == BlendMethod::rigid && !opt->output.empty())
+      throw InvalidInput(
+          "-o: glTF morph targets play a linear blend; a rigid animation is written as --frames, "
+          "--video or --gif");
     if (!opt->interpolation.empty()) anim.set_interpolation(parse_interpolation(opt->interpolation));
     if (!opt->base.empty()) anim.set_base(set.index_of(opt->base));
     require_playable(anim, opt->keys);
@@ -86,6 +94,7 @@ void add_animate_command(CLI::App& app, int& result) {
     std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),
                 anim.end_time(), to_string(anim.options().interpolation).c_str(), to_string(bo.mode).c_str());
     if (bo.mode == BlendMode::relative) std::printf(" (base %s)", set.names[bo.base].c_str());
+    if (bo.method == BlendMethod::rigid) std::printf(", rigid");
     std::printf(", %d objects\n", set.num_objects());
 
     if (!opt->save.empty()) {
@@ -110,10 +119,11 @@ void add_animate_command(CLI::App& app, int& result) {
       if (ec || !fs::is_directory(dir)) throw IoError(opt->frames + ": cannot create the directory");
       const int count = static_cast<int>(times.size());
       const int digits = std::max(4, static_cast<int>(std::to_string(count - 1).size()));
+      const PreparedBlend prepared(set, bo);
       for (int f = 0; f < count; ++f) {
         std::string name = std::to_string(f);
         name = "frame_" + std::string(digits - name.size(), '0') + name + "." + opt->format;
-        write_mesh(dir / name, blend(set, anim.evaluate(times[f]), bo));
+        write_mesh(dir / name, prepared.mesh(anim.evaluate(times[f])));
       }
       std::printf("wrote %d frames (%s) to %s at %g fps\n", count, opt->format.c_str(), opt->frames.c_str(), opt->fps);
     }

@@ -10,9 +10,12 @@ namespace mm {
 
 std::string to_string(Interpolation kind) {
   switch (kind) {
-    case Interpolation::linear: return "linear";
-    case Interpolation::step: return "step";
-    case Interpolation::cubic: return "cubic";
+    case Interpolation::linear:
+      return "linear";
+    case Interpolation::step:
+      return "step";
+    case Interpolation::cubic:
+      return "cubic";
   }
   return "linear";
 }
@@ -25,7 +28,8 @@ Interpolation parse_interpolation(std::string_view name) {
 }
 
 Animation::Animation(int object_count, AnimationOptions options) : object_count_(object_count) {
-  if (object_count < 1) throw InvalidInput("an animation needs at least one object, got " + std::to_string(object_count));
+  if (object_count < 1)
+    throw InvalidInput("an animation needs at least one object, got " + std::to_string(object_count));
   std::vector<std::string> names = std::move(options.names);
   const int base = options.base;
   options_ = std::move(options);
@@ -36,13 +40,15 @@ Animation::Animation(int object_count, AnimationOptions options) : object_count_
 
 void Animation::set_base(int base) {
   if (base < 0 || base >= object_count_)
-    throw InvalidInput("base object " + std::to_string(base) + " out of range (" + std::to_string(object_count_) + " objects)");
+    throw InvalidInput("base object " + std::to_string(base) + " out of range (" + std::to_string(object_count_) +
+                       " objects)");
   options_.base = base;
 }
 
 void Animation::set_names(std::vector<std::string> names) {
   if (!names.empty() && static_cast<int>(names.size()) != object_count_)
-    throw InvalidInput(std::to_string(names.size()) + " object names for " + std::to_string(object_count_) + " objects");
+    throw InvalidInput(std::to_string(names.size()) + " object names for " + std::to_string(object_count_) +
+                       " objects");
   options_.names = std::move(names);
 }
 
@@ -54,8 +60,8 @@ void Animation::insert(Keyframe key) {
                        " weights for " + std::to_string(object_count_) + " objects");
   for (double w : key.weights)
     if (!std::isfinite(w)) throw InvalidInput("key at t=" + std::to_string(key.time) + ": a weight is not finite");
-  const auto at = std::lower_bound(keys_.begin(), keys_.end(), key.time,
-                                   [](const Keyframe& k, double t) { return k.time < t; });
+  const auto at =
+      std::lower_bound(keys_.begin(), keys_.end(), key.time, [](const Keyframe& k, double t) { return k.time < t; });
   if (at != keys_.end() && at->time == key.time)
     throw InvalidInput("a key at t=" + std::to_string(key.time) + " exists already (key times must be unique)");
   keys_.insert(at, std::move(key));
@@ -100,7 +106,8 @@ std::vector<double> Animation::evaluate(double t) const {
   if (t <= keys_.front().time) return keys_.front().weights;
   if (t >= keys_.back().time) return keys_.back().weights;
   // The segment [t_k, t_{k+1}) holding t.
-  const auto next = std::upper_bound(keys_.begin(), keys_.end(), t, [](double x, const Keyframe& key) { return x < key.time; });
+  const auto next =
+      std::upper_bound(keys_.begin(), keys_.end(), t, [](double x, const Keyframe& key) { return x < key.time; });
   const std::size_t k = static_cast<std::size_t>(next - keys_.begin()) - 1;
   const Keyframe& a = keys_[k];
   const Keyframe& b = keys_[k + 1];

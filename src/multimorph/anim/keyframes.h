@@ -44,9 +44,10 @@ struct Keyframe {
 struct AnimationOptions {
   Interpolation interpolation = Interpolation::linear;
   BlendMode mode = BlendMode::relative;
-  int base = 0;                         //!< base object (relative mode)
+  int base = 0;                                                     //!< base object (relative mode)
   PolygonCoordinates coordinates = PolygonCoordinates::wachspress;  //!< for keys given as points
-  std::vector<std::string> names = {};  //!< empty, or #N object names (informational)
+  std::vector<std::string> names = {};                              //!< empty, or #N object names (informational)
+  BlendMethod method = BlendMethod::linear;                         //!< how each frame blends (rigid: rigid_blend.h)
 };
 
 //! Keys sorted by time, unique times. Evaluation needs at least two keys.
@@ -69,11 +70,12 @@ class Animation {
   //! #N relative-form coefficients at t (relative_coefficients of evaluate(t) by mode and base).
   //! \throw InvalidInput as evaluate, or where the mode divides by Σw = 0.
   [[nodiscard]] std::vector<double> coefficients(double t) const;
-  //! Blend options of this animation (mode, base).
+  //! Blend options of this animation (mode, base, method).
   [[nodiscard]] BlendOptions blend_options() const {
     BlendOptions o;
     o.mode = options_.mode;
     o.base = options_.base;
+    o.method = options_.method;
     return o;
   }
 
@@ -89,6 +91,7 @@ class Animation {
   //! Changes interpolation or mode (always valid). For base and names see the constructor.
   void set_interpolation(Interpolation kind) { options_.interpolation = kind; }
   void set_mode(BlendMode mode) { options_.mode = mode; }
+  void set_method(BlendMethod method) { options_.method = method; }
   //! \throw InvalidInput for a base out of range.
   void set_base(int base);
   //! \throw InvalidInput for names that are not empty and not #N.

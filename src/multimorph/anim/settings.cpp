@@ -117,6 +117,8 @@ Animation parse_xml(std::string_view text, std::string_view source) {
     p.options.interpolation = field(source, "interpolation", [&] { return parse_interpolation(a.value()); });
   if (const auto a = root.attribute("mode"))
     p.options.mode = field(source, "mode", [&] { return parse_blend_mode(a.value()); });
+  if (const auto a = root.attribute("method"))
+    p.options.method = field(source, "method", [&] { return parse_blend_method(a.value()); });
   if (const auto a = root.attribute("coordinates"))
     p.options.coordinates = field(source, "coordinates", [&] { return parse_polygon_coordinates(a.value()); });
   if (const auto a = root.attribute("base")) {
@@ -162,6 +164,8 @@ Animation parse_json(std::string_view text, std::string_view source) {
           field(source, "interpolation", [&] { return parse_interpolation(j.at("interpolation").get<std::string>()); });
     if (j.contains("mode"))
       p.options.mode = field(source, "mode", [&] { return parse_blend_mode(j.at("mode").get<std::string>()); });
+    if (j.contains("method"))
+      p.options.method = field(source, "method", [&] { return parse_blend_method(j.at("method").get<std::string>()); });
     if (j.contains("coordinates"))
       p.options.coordinates = field(source, "coordinates",
                                     [&] { return parse_polygon_coordinates(j.at("coordinates").get<std::string>()); });
@@ -196,6 +200,7 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
     j["objects"] = a.object_count();
     j["interpolation"] = to_string(o.interpolation);
     j["mode"] = to_string(o.mode);
+    if (o.method != BlendMethod::linear) j["method"] = to_string(o.method);  // absent: linear
     j["base"] = o.base;
     j["coordinates"] = to_string(o.coordinates);
     if (!o.names.empty()) j["names"] = o.names;
@@ -217,6 +222,7 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
   root.append_attribute("objects") = a.object_count();
   root.append_attribute("interpolation") = to_string(o.interpolation).c_str();
   root.append_attribute("mode") = to_string(o.mode).c_str();
+  if (o.method != BlendMethod::linear) root.append_attribute("method") = to_string(o.method).c_str();
   root.append_attribute("base") = o.base;
   root.append_attribute("coordinates") = to_string(o.coordinates).c_str();
   for (const std::string& name : o.names) root.append_child("object").append_attribute("name") = name.c_str();

@@ -101,4 +101,19 @@ TriMesh blend(const CompatibleSet& set, std::span<const double> weights, const B
   return {blend_positions(set, weights, options), set.triangles};
 }
 
+PreparedBlend::PreparedBlend(const CompatibleSet& set, const BlendOptions& options) : set_(set), options_(options) {
+  if (options.method == BlendMethod::rigid) {
+    if (!options.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
+    rigid_ = std::make_shared<const RigidBlender>(set, options.base);
+  } else {
+    check_masks(options, set.num_objects(), set.num_vertices());
+  }
+}
+
+std::vector<Vec3> PreparedBlend::positions(std::span<const double> weights) const {
+  return rigid_ ? rigid_->positions(weights, options_) : blend_positions(set_, weights, options_);
+}
+
+TriMesh PreparedBlend::mesh(std::span<const double> weights) const { return {positions(weights), set_.triangles}; }
+
 }  // namespace mm

@@ -6,6 +6,7 @@
 //! Every mode is an affine combination of the objects, so every mode is evaluated in the relative
 //! form M = B + Σ_{i≠b} c_i (T_i − B) with coefficients c from relative_coefficients(); masks
 //! scale a target's coefficient per vertex: M(v) = B(v) + Σ_{i≠b} c_i m_i(v) (T_i(v) − B(v)).
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -67,5 +68,22 @@ struct BlendOptions {
 //! blend_positions with the set's triangles.
 [[nodiscard]] TriMesh blend(const CompatibleSet& set, std::span<const double> weights,
                             const BlendOptions& options = {});
+
+class RigidBlender;
+
+//! blend() of one set for many weight vectors (animation frames), in double: the rigid method's
+//! preparation (rotations, factorization) is done once here. Keeps a reference to `set`.
+class PreparedBlend {
+ public:
+  //! \throw as blend for the options (a base out of range, masks that do not fit).
+  PreparedBlend(const CompatibleSet& set, const BlendOptions& options);
+  [[nodiscard]] std::vector<Vec3> positions(std::span<const double> weights) const;
+  [[nodiscard]] TriMesh mesh(std::span<const double> weights) const;
+
+ private:
+  const CompatibleSet& set_;
+  BlendOptions options_;
+  std::shared_ptr<const RigidBlender> rigid_;  // method rigid only
+};
 
 }  // namespace mm

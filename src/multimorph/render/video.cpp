@@ -21,7 +21,6 @@
 #include <thread>
 
 #include "multimorph/blend/blend.h"
-#include "multimorph/blend/rigid_blend.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/io/atomic_file.h"
@@ -278,13 +277,8 @@ VideoReport write_animation_video(const std::filesystem::path& path, const Compa
   report.duration = n / o.fps;
   Stopwatch watch;
 
-  // Rigid blends share one prepared blender (its factorization) across frames.
-  const std::unique_ptr<const RigidBlender> rigid =
-      bo.method == BlendMethod::rigid ? std::make_unique<const RigidBlender>(set, bo.base) : nullptr;
-  auto positions_at = [&](double t) {
-    const std::vector<double> w = animation.evaluate(t);
-    return rigid ? rigid->positions(w, bo) : blend_positions(set, w, bo);
-  };
+  const PreparedBlend prepared(set, bo);  // a rigid blend's factorization, once for all frames
+  auto positions_at = [&](double t) { return prepared.positions(animation.evaluate(t)); };
 
   // One camera for all frames: the box of every frame's blend (blending is cheap next to rendering).
   RenderOptions ro = o.render;
