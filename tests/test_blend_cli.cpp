@@ -226,6 +226,9 @@ TEST(BlendCli, RigidMethodIsTheLibrarysRotationAwareBlend) {
 TEST(BlendCli, ErrorsHaveTheirExitCodes) {
   const Files f = make_files("errors");
   EXPECT_EQ(run_cli("blend " + f.args(3) + "-o " + f.out("x.obj")).exit_code, 2);  // no weights
+  const CliResult zero = run_cli("blend " + f.args(3) + "--mode average --weights 0,0,0 -o " + f.out("x.obj"));
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_EQ(zero.out.find("weights ("), std::string::npos) << zero.out;  // the error alone, no weights line
   EXPECT_EQ(run_cli("blend " + f.args(3) + "--weights 1,2,3,4 -o " + f.out("x.obj")).exit_code, 2);
   EXPECT_EQ(run_cli("blend " + f.args(3) + "--weights cone=1 -o " + f.out("x.obj")).exit_code, 2);
   EXPECT_EQ(run_cli("blend " + f.args(3) + "--weights 1,0,0 --polygon 0,0 -o " + f.out("x.obj")).exit_code, 2);

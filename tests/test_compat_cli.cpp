@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
@@ -184,6 +185,18 @@ TEST_F(CompatCli, CompatErrors) {
   EXPECT_EQ(large.exit_code, 2);
   EXPECT_NE(large.err.find("more than the limit of 100 (--max-supermesh raises it"), std::string::npos) << large.err;
   EXPECT_EQ(run_cli("compat " + in("sphere") + " " + in("cube") + " --max-supermesh 100" + out).exit_code, 2);
+  // An output folder that cannot be one fails before any work, exit 3, naming the path.
+  std::ofstream(dir_ / "afile") << "x";
+  for (const std::string o : {"afile", "afile/sub"}) {
+    const CliResult r = run_cli("compat " + in("sphere") + " " + in("cube") + " -o '" + (dir_ / o).string() + "'");
+    EXPECT_EQ(r.exit_code, 3) << o;
+    EXPECT_NE(r.err.find("(output folder)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << o;  // nothing computed
+  }
+  const CliResult nodir =
+      run_cli("param " + in("sphere") + " -o '" + (dir_ / "no" / "such" / "map.obj").string() + "'");
+  EXPECT_EQ(nodir.exit_code, 3);
+  EXPECT_NE(nodir.err.find("does not exist (output)"), std::string::npos) << nodir.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "set.glb"));
 }
 

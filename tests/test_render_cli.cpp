@@ -39,8 +39,8 @@ void write_set(const Dir& d) {
 TEST(RenderCli, HelpListsTheOptions) {
   const CliResult h = run_cli("render --help");
   EXPECT_EQ(h.exit_code, 0);
-  for (const char* o : {"--size", "--view", "--wireframe", "--color", "--background", "--overlay", "--weights", "--polygon",
-                        "--tetra", "--polyhedron", "--csv", "--mask", "--sheet", "--grid", "--timings"})
+  for (const char* o : {"--size", "--view", "--wireframe", "--color", "--background", "--overlay", "--weights",
+                        "--polygon", "--tetra", "--polyhedron", "--csv", "--mask", "--sheet", "--grid", "--timings"})
     EXPECT_NE(h.out.find(o), std::string::npos) << o;
 }
 
@@ -57,12 +57,36 @@ TEST(RenderCli, RendersAMeshDeterministically) {
   r = run_cli("render " + d("g.obj") + " -o " + d("w.png") + " --size 160x120 --view 10,30 --wireframe");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(d.bytes("a.png"), d.bytes("w.png"));
-  r = run_cli("render " + d("g.obj") + " -o " + d("c.png") + " --size 160x120 --view 10,30 --color '#3060c0' --background 0,0,0");
+  r = run_cli("render " + d("g.obj") + " -o " + d("c.png") +
+              " --size 160x120 --view 10,30 --color '#3060c0' --background 0,0,0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(d.bytes("a.png"), d.bytes("c.png"));
   r = run_cli("render " + d("g.obj") + " -o " + d("o.png") + " --size 160x120 --overlay " + d("g.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("overlay"), std::string::npos);
+}
+
+// The extension names the format: .jpg/.jpeg are JPEG, .png PNG, anything else refused before work.
+TEST(RenderCli, WritesJpegForJpgAndRefusesOtherExtensions) {
+  const Dir d("jpeg");
+  write_mesh(d.dir / "g.obj", make_shape("letter_g", {.resolution = 8}));
+  CliResult r = run_cli("render " + d("g.obj") + " -o " + d("a.JPG") + " --size 160x120");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string jpeg = d.bytes("a.JPG");
+  ASSERT_GT(jpeg.size(), 4u);
+  EXPECT_EQ(jpeg.substr(0, 3), "\xFF\xD8\xFF");  // JPEG's start of image
+  EXPECT_EQ(jpeg.substr(jpeg.size() - 2), "\xFF\xD9");
+  write_set(d);
+  r = run_cli("render " + d("set.glb") + " --sheet polygon --grid 3 --size 64x64 -o " + d("sheet.jpeg"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(d.bytes("sheet.jpeg").substr(0, 3), "\xFF\xD8\xFF");
+  r = run_cli("render " + d("set.glb") + " --size 64x64 -o " + d("base.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("none given: round (the base) alone"), std::string::npos) << r.out;
+  r = run_cli("render " + d("g.obj") + " -o " + d("a.bmp"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a.bmp: an image is written as .png or .jpg/.jpeg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "a.bmp"));
 }
 
 TEST(RenderCli, RendersASetBlendAndSheets) {
@@ -104,7 +128,8 @@ TEST(RenderCli, TakesTheWeightOptionsOfBlend) {
   r = run_cli("render " + set + " -o " + d("solid.png") + size + " --polyhedron 0,0,0 --coords mean-value");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::ofstream(d.dir / "table.csv") << "a,b,c,d\n1,2,3,4\n0,0,5,0\n";
-  r = run_cli("render " + set + " -o " + d("csv.png") + size + " --csv " + d("table.csv") + " --row 1 --columns a,b,c,d --raw");
+  r = run_cli("render " + set + " -o " + d("csv.png") + size + " --csv " + d("table.csv") +
+              " --row 1 --columns a,b,c,d --raw");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("record 1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("y=5"), std::string::npos) << r.out;
@@ -122,7 +147,7 @@ TEST(RenderCli, TimingsNameTheStages) {
   write_mesh(d.dir / "s.obj", make_shape("sphere", {.resolution = 12}));
   const CliResult r = run_cli("render " + d("s.obj") + " -o " + d("s.png") + " --size 64x48 --timings");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* stage : {"stages: read", "corner normals", "ray-tracing structure", "rays and shading", "PNG encoding"})
+  for (const char* stage : {"stages: read", "corner normals", "ray-tracing structure", "rays and shading", "encoding"})
     EXPECT_NE(r.out.find(stage), std::string::npos) << stage << "\n" << r.out;
 }
 

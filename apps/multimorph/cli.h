@@ -56,6 +56,15 @@ std::vector<std::string> object_names(const std::vector<std::filesystem::path>& 
 //! \throw InvalidInput when `output` is the same file as one of `inputs` (never overwrite an input).
 void refuse_overwriting_inputs(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
 
+//! Before any work: `dir` can be the output folder — it is one, or the nearest existing folder above
+//! it is a writable folder where it can be made. Nothing is created.
+//! \throw IoError "<dir>: <why> (output folder)" otherwise (exit 3).
+void check_output_dir(const std::filesystem::path& dir);
+//! check_output_dir, then the folder made (with its parents). \throw IoError as check_output_dir.
+void make_output_dir(const std::filesystem::path& dir);
+//! The same for an output file: not a folder, in an existing writable folder.
+void check_output_file(const std::filesystem::path& file);
+
 //! True when stderr is a terminal (progress is shown only then).
 bool stderr_is_terminal();
 

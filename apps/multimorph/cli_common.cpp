@@ -1,5 +1,7 @@
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <map>
 
@@ -74,8 +76,7 @@ TriMesh load_mesh(const std::filesystem::path& path, bool quiet) {
 
 TriMesh load_morph_input(const std::filesystem::path& path) {
   TriMesh mesh = load_mesh(path);
-  if (prepare_morph_input(mesh, path.string()))
-    std::cerr << path.string() << ": faces re-oriented to point outward\n";
+  if (prepare_morph_input(mesh, path.string())) std::cerr << path.string() << ": faces re-oriented to point outward\n";
   return mesh;
 }
 
@@ -91,6 +92,41 @@ void refuse_overwriting_inputs(const std::filesystem::path& output, const std::v
   for (const auto& in : inputs)
     if (std::filesystem::equivalent(output, in, ec))
       throw InvalidInput(output.string() + ": output is also an input; refusing to overwrite it");
+}
+
+void check_output_dir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = dir.empty() ? fs::path(".") : dir;
+  const bool exists = fs::exists(p, ec);
+  if (exists && !fs::is_directory(p, ec)) throw IoError(dir.string() + ": exists and is not a folder (output folder)");
+  if (!exists) {  // the nearest existing ancestor must be a folder, where the rest can be made
+    fs::path above = fs::absolute(p, ec).parent_path();
+    while (!above.empty() && !fs::exists(above, ec) && above != above.parent_path()) above = above.parent_path();
+    if (!fs::is_directory(above, ec))
+      throw IoError(dir.string() + ": cannot be made, " + above.string() + " is not a folder (output folder)");
+    p = above;
+  }
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw IoError(dir.string() + ": " + std::strerror(errno) + " (output folder " + p.string() + ")");
+}
+
+void make_output_dir(const std::filesystem::path& dir) {
+  check_output_dir(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir.string() + ": cannot make the output folder (" + ec.message() + ")");
+}
+
+void check_output_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw IoError(file.string() + ": is a folder, not a file (output)");
+  std::filesystem::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(file.string() + ": its folder " + dir.string() + " does not exist (output)");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError(file.string() + ": " + std::strerror(errno) + " (output folder " + dir.string() + ")");
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }

@@ -59,7 +59,11 @@ void add_animate_command(CLI::App& app, int& result) {
       throw InvalidInput(
           "nothing to write: give -o anim.glb, --frames DIR, --video OUT.mp4, --gif OUT.gif or --save-settings FILE");
     for (const std::string& out : {opt->output, opt->save, opt->video, opt->gif})
-      if (!out.empty()) refuse_overwriting_inputs(out, {opt->set, opt->keys});
+      if (!out.empty()) {
+        refuse_overwriting_inputs(out, {opt->set, opt->keys});
+        check_output_file(out);
+      }
+    if (!opt->frames.empty()) check_output_dir(opt->frames);
     // Video options are checked, and ffmpeg looked for, before any file is read.
     const RenderOptions frame_options = render_options(opt->image, 640, 480);
     std::vector<std::pair<std::string, VideoFormat>> videos;
@@ -114,9 +118,7 @@ void add_animate_command(CLI::App& app, int& result) {
     if (!opt->frames.empty()) {
       const fs::path dir = opt->frames;
       const std::vector<double> times = frame_times(anim.start_time(), anim.end_time(), opt->fps);
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      if (ec || !fs::is_directory(dir)) throw IoError(opt->frames + ": cannot create the directory");
+      make_output_dir(dir);
       const int count = static_cast<int>(times.size());
       const int digits = std::max(4, static_cast<int>(std::to_string(count - 1).size()));
       const PreparedBlend prepared(set, bo);

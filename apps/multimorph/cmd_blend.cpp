@@ -4,11 +4,11 @@
 #include <cstdio>
 
 #include "cli.h"
-#include "set_input.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/core/compatible_set.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
+#include "set_input.h"
 
 namespace mm::cli {
 
@@ -23,8 +23,10 @@ void add_blend_command(CLI::App& app, int& result) {
     std::string output;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("blend", "Blend a compatible set by weights (relative, average or mean) and write the result");
-  cmd->add_option("inputs", opt->inputs, "A set file (.glb from 'compat') or compatible mesh files (one connectivity)")->required();
+  CLI::App* cmd =
+      app.add_subcommand("blend", "Blend a compatible set by weights (relative, average or mean) and write the result");
+  cmd->add_option("inputs", opt->inputs, "A set file (.glb from 'compat') or compatible mesh files (one connectivity)")
+      ->required();
   add_weight_options(*cmd, opt->weights);
   auto* crease = cmd->add_option("--crease", opt->crease,
                                  "Output normals: sharp across edges bent by more than DEG degrees, smooth elsewhere")
@@ -37,12 +39,14 @@ void add_blend_command(CLI::App& app, int& result) {
     std::vector<fs::path> inputs(opt->inputs.begin(), opt->inputs.end());
     for (const fs::path& f : opt->weights.files()) inputs.push_back(f);
     refuse_overwriting_inputs(opt->output, inputs);
+    check_output_file(opt->output);
 
     const CompatibleSet set = load_set(opt->inputs);
     const BlendOptions bo = blend_options(opt->weights, set);
     const std::vector<double> weights = resolve_weights(opt->weights, set, bo, false);
     print_weights(opt->weights, set, bo, weights);
-    const TriMesh mesh = write_blend(opt->output, set, weights, bo, opt->no_normals ? std::nullopt : std::optional(opt->crease));
+    const TriMesh mesh =
+        write_blend(opt->output, set, weights, bo, opt->no_normals ? std::nullopt : std::optional(opt->crease));
     std::printf("wrote %s (%d vertices, %d faces)\n", opt->output.c_str(), mesh.num_vertices(), mesh.num_faces());
     result = kOk;
   });

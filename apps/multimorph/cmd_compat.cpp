@@ -1,9 +1,8 @@
 // multimorph compat A B C ... -o DIR [--format EXT] [the options of compat_options.h]
 // multimorph distance A B [--samples N] [--json]
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "cli.h"
 #include "compat_options.h"
@@ -24,7 +23,8 @@ void add_compat_command(CLI::App& app, int& result) {
     CompatArgs compat;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("compat", "Make meshes compatible: one connectivity, vertex-to-vertex correspondence");
+  CLI::App* cmd =
+      app.add_subcommand("compat", "Make meshes compatible: one connectivity, vertex-to-vertex correspondence");
   cmd->add_option("inputs", opt->inputs, "Two or more closed genus-0 meshes")->required()->expected(2, -1);
   cmd->add_option("-o,--output", opt->dir, "Output directory: one mesh per input, set.glb, report.json")->required();
   add_compat_options(*cmd, opt->compat);
@@ -39,15 +39,17 @@ void add_compat_command(CLI::App& app, int& result) {
     refuse_overwriting_inputs(dir / "report.json", paths);
     if (std::find(writable_formats().begin(), writable_formats().end(), opt->format) == writable_formats().end())
       throw InvalidInput("--format " + opt->format + ": not a writable format");
+    check_output_dir(dir);
 
     const CompatRun run = run_compat(opt->compat, paths);
     const CompatibleSet& set = run.set;
-    std::filesystem::create_directories(dir);
+    make_output_dir(dir);
     for (int i = 0; i < set.num_objects(); ++i) write_mesh(dir / (names[i] + "." + opt->format), set.mesh(i));
     write_set_glb(dir / "set.glb", set);
     write_file_atomically(dir / "report.json", compat_report_json(run.report).dump(2) + "\n");
     print_compat_report(set, run.report, !opt->compat.no_measure);
-    std::printf("wrote %s/{%s...}.%s, set.glb, report.json\n", dir.string().c_str(), names[0].c_str(), opt->format.c_str());
+    std::printf("wrote %s/{%s...}.%s, set.glb, report.json\n", dir.string().c_str(), names[0].c_str(),
+                opt->format.c_str());
     result = kOk;
   });
 }
@@ -59,7 +61,8 @@ void add_distance_command(CLI::App& app, int& result) {
     int samples = 0;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("distance", "Hausdorff and RMS distance between two surfaces (Metro-style sampling)");
+  CLI::App* cmd =
+      app.add_subcommand("distance", "Hausdorff and RMS distance between two surfaces (Metro-style sampling)");
   cmd->add_option("a", opt->a, "First mesh")->required();
   cmd->add_option("b", opt->b, "Second mesh")->required();
   cmd->add_option("--samples", opt->samples, "Face samples per mesh (default: 10 per face, at least 100k)");
@@ -72,16 +75,24 @@ void add_distance_command(CLI::App& app, int& result) {
     const SurfaceDistance d = surface_distance(a, b, {.face_samples = opt->samples});
     const double diag = bounding_box(a).diagonal();
     if (opt->json) {
-      nlohmann::json j = {{"a", opt->a}, {"b", opt->b}, {"diagonal_a", diag},
-                          {"hausdorff", d.hausdorff()}, {"rms", d.rms()},
-                          {"a_to_b", {{"max", d.a_to_b.max}, {"mean", d.a_to_b.mean}, {"rms", d.a_to_b.rms}, {"samples", d.a_to_b.samples}}},
-                          {"b_to_a", {{"max", d.b_to_a.max}, {"mean", d.b_to_a.mean}, {"rms", d.b_to_a.rms}, {"samples", d.b_to_a.samples}}}};
+      nlohmann::json j = {
+          {"a", opt->a},
+          {"b", opt->b},
+          {"diagonal_a", diag},
+          {"hausdorff", d.hausdorff()},
+          {"rms", d.rms()},
+          {"a_to_b",
+           {{"max", d.a_to_b.max}, {"mean", d.a_to_b.mean}, {"rms", d.a_to_b.rms}, {"samples", d.a_to_b.samples}}},
+          {"b_to_a",
+           {{"max", d.b_to_a.max}, {"mean", d.b_to_a.mean}, {"rms", d.b_to_a.rms}, {"samples", d.b_to_a.samples}}}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
-      std::printf("Hausdorff %.6g (%.4f%% of A's diagonal), RMS %.6g (%.4f%%)\n", d.hausdorff(), 100 * d.hausdorff() / diag,
-                  d.rms(), 100 * d.rms() / diag);
-      std::printf("  A->B: max %.6g, mean %.6g, RMS %.6g (%d samples)\n", d.a_to_b.max, d.a_to_b.mean, d.a_to_b.rms, d.a_to_b.samples);
-      std::printf("  B->A: max %.6g, mean %.6g, RMS %.6g (%d samples)\n", d.b_to_a.max, d.b_to_a.mean, d.b_to_a.rms, d.b_to_a.samples);
+      std::printf("Hausdorff %.6g (%.4f%% of A's diagonal), RMS %.6g (%.4f%%)\n", d.hausdorff(),
+                  100 * d.hausdorff() / diag, d.rms(), 100 * d.rms() / diag);
+      std::printf("  A->B: max %.6g, mean %.6g, RMS %.6g (%d samples)\n", d.a_to_b.max, d.a_to_b.mean, d.a_to_b.rms,
+                  d.a_to_b.samples);
+      std::printf("  B->A: max %.6g, mean %.6g, RMS %.6g (%d samples)\n", d.b_to_a.max, d.b_to_a.mean, d.b_to_a.rms,
+                  d.b_to_a.samples);
     }
     result = kOk;
   });

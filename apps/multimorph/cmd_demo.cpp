@@ -111,7 +111,7 @@ void add_demo_command(CLI::App& app, int& result) {
     const fs::path root = opt->dir;
     const fs::path shapes_dir = root / "shapes", maps_dir = root / "maps", compat_dir = root / "compat",
                    blends_dir = root / "blends", anim_dir = root / "animation";
-    for (const auto& d : {shapes_dir, maps_dir, compat_dir, blends_dir, anim_dir}) fs::create_directories(d);
+    for (const auto& d : {shapes_dir, maps_dir, compat_dir, blends_dir, anim_dir}) make_output_dir(d);
     ProgressBar bar;
     std::vector<Written> written;
 
@@ -167,7 +167,7 @@ void add_demo_command(CLI::App& app, int& result) {
       s.set = std::move(made.set);
       s.report = std::move(made.report);
       const fs::path dir = compat_dir / s.name;
-      fs::create_directories(dir);
+      make_output_dir(dir);
       for (int i = 0; i < s.set.num_objects(); ++i) write_mesh(dir / (s.objects[i] + ".obj"), s.set.mesh(i));
       write_set_glb(dir / "set.glb", s.set);
       write_file_atomically(dir / "report.json", compat_report_json(s.report).dump(2) + "\n");
@@ -263,7 +263,7 @@ void add_demo_command(CLI::App& app, int& result) {
     std::vector<std::vector<LabelledTile>> rows;
     const std::vector<std::string> grids = {"uv:20x20", "ico:4", opt->grid};
     const fs::path study_dir = root / "remesh_study";
-    fs::create_directories(study_dir);
+    make_output_dir(study_dir);
     for (const std::string& name : {std::string("bowling_pin"), std::string("hose")})
       rows.push_back(remesh_row(name, shapes.at(name), grids, study_dir, study_lines));
     written.push_back({study_dir, "the study's remeshes, as compat makes them", static_cast<int>(2 * grids.size())});

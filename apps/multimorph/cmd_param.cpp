@@ -20,18 +20,24 @@ void add_param_command(CLI::App& app, int& result) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("param", "Spherical parametrization: write the map as a mesh on the unit sphere");
   cmd->add_option("input", opt->input, "A closed, manifold, genus-0 mesh")->required();
-  cmd->add_option("-o,--output", opt->output, "The map: same connectivity and vertex order, positions on the unit sphere")->required();
+  cmd->add_option("-o,--output", opt->output,
+                  "The map: same connectivity and vertex order, positions on the unit sphere")
+      ->required();
   cmd->add_option("-m,--method", opt->method, "auto, conformal, tutte or progressive")
-      ->check(CLI::IsMember({"auto", "conformal", "tutte", "progressive"}))->capture_default_str();
+      ->check(CLI::IsMember({"auto", "conformal", "tutte", "progressive"}))
+      ->capture_default_str();
   cmd->add_flag("--no-area-balance", opt->no_area_balance, "Skip the area-distortion reduction");
-  cmd->add_option("--angle-weight", opt->angle_weight,
-                  "Area balancing's angle weight: higher keeps angles, lower equalizes areas (compat uses 10 on adaptive grids)")
+  cmd->add_option(
+         "--angle-weight", opt->angle_weight,
+         "Area balancing's angle weight: higher keeps angles, lower equalizes areas (compat uses 10 on adaptive grids)")
       ->check(CLI::Range(1e-3, 1e3))
       ->capture_default_str();
   cmd->add_option("--report", opt->report, "Write the distortion report as JSON");
   cmd->callback([opt, &result] {
     refuse_overwriting_inputs(opt->output, {opt->input});
     if (!opt->report.empty()) refuse_overwriting_inputs(opt->report, {opt->input});
+    check_output_file(opt->output);
+    if (!opt->report.empty()) check_output_file(opt->report);
     const TriMesh mesh = load_morph_input(opt->input);
     SphereMapOptions options;
     options.method = opt->method == "conformal"     ? SphereMapMethod::Conformal

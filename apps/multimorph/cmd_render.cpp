@@ -27,13 +27,13 @@ Image render_and_write(const TriMesh& mesh, const TriMesh* overlay, const Render
   watch.lap();
   const Image image = renderer.render(ro);
   const double render_seconds = watch.lap();
-  const std::string png = encode_png(image);
+  const std::string bytes = encode_image(image, image_format_of(output));
   const double encode_seconds = watch.lap();
-  write_file_atomically(output, png);
+  write_file_atomically(output, bytes);
   if (timings) {
     std::printf("stages: %s %.3f s", first_stage, first_seconds);
     for (const auto& [stage, s] : renderer.stage_seconds()) std::printf(", %s %.3f s", stage.c_str(), s);
-    std::printf(", rays and shading %.3f s, PNG encoding %.3f s, writing %.3f s\n", render_seconds, encode_seconds,
+    std::printf(", rays and shading %.3f s, encoding %.3f s, writing %.3f s\n", render_seconds, encode_seconds,
                 watch.lap());
   }
   return image;
@@ -53,14 +53,18 @@ void add_render_command(CLI::App& app, int& result) {
     bool timings = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a mesh, a blend of a set, or a contact sheet of a set to PNG (headless)");
-  cmd->add_option("inputs", opt->inputs, "A mesh file, or a set (.glb from 'compat', or compatible mesh files)")->required();
-  cmd->add_option("-o,--output", opt->output, "Output PNG file")->required();
+  CLI::App* cmd =
+      app.add_subcommand("render", "Render a mesh, a blend of a set, or a contact sheet of a set to PNG (headless)");
+  cmd->add_option("inputs", opt->inputs, "A mesh file, or a set (.glb from 'compat', or compatible mesh files)")
+      ->required();
+  cmd->add_option("-o,--output", opt->output, "Output image: .png, or .jpg/.jpeg")->required();
   add_image_options(*cmd, opt->image, "Image size WxH (default 800x600; a sheet's tile, default 256x256)");
-  cmd->add_option("--overlay", opt->overlay, "A second mesh drawn in another colour (e.g. the original over its remesh)");
+  cmd->add_option("--overlay", opt->overlay,
+                  "A second mesh drawn in another colour (e.g. the original over its remesh)");
   cmd->add_option("--overlay-color", opt->overlay_color, "Overlay colour R,G,B or #rrggbb");
   const std::vector<CLI::Option*> weight_choices = add_weight_options(*cmd, opt->weights);
-  auto* s = cmd->add_option("--sheet", opt->sheet, "Contact sheet of a set: polygon (the n-gon space) or pairs (a row per pair)")
+  auto* s = cmd->add_option("--sheet", opt->sheet,
+                            "Contact sheet of a set: polygon (the n-gon space) or pairs (a row per pair)")
                 ->check(CLI::IsMember({"polygon", "pairs"}));
   cmd->add_option("--grid", opt->grid, "Sheet: polygon K x K cells, pairs K steps")->capture_default_str();
   cmd->add_flag("--no-labels", opt->no_labels, "Sheet: no weights printed on the tiles");
@@ -72,6 +76,8 @@ void add_render_command(CLI::App& app, int& result) {
     if (!opt->overlay.empty()) inputs.push_back(opt->overlay);
     for (const fs::path& f : opt->weights.files()) inputs.push_back(f);
     refuse_overwriting_inputs(opt->output, inputs);
+    check_output_file(opt->output);
+    (void)image_format_of(opt->output);  // .png or .jpg, before any work
     const bool sheet = !opt->sheet.empty();
     RenderOptions ro = sheet ? render_options(opt->image, 256, 256) : render_options(opt->image, 800, 600);
     if (!opt->overlay_color.empty()) ro.overlay_color = parse_color(opt->overlay_color);
@@ -87,8 +93,8 @@ void add_render_command(CLI::App& app, int& result) {
       TriMesh overlay;
       if (!opt->overlay.empty()) overlay = load_mesh(opt->overlay);
       const double read_seconds = watch.lap();
-      const Image image = render_and_write(mesh, opt->overlay.empty() ? nullptr : &overlay, ro, opt->output, opt->timings,
-                                           "read", read_seconds);
+      const Image image = render_and_write(mesh, opt->overlay.empty() ? nullptr : &overlay, ro, opt->output,
+                                           opt->timings, "read", read_seconds);
       std::printf("wrote %s (%dx%d, %d faces%s)\n", opt->output.c_str(), image.width, image.height, mesh.num_faces(),
                   opt->overlay.empty() ? "" : (", overlay " + std::to_string(overlay.num_faces()) + " faces").c_str());
       result = kOk;
@@ -100,14 +106,15 @@ void add_render_command(CLI::App& app, int& result) {
     if (sheet) {
       SheetOptions so{.tile = ro, .grid = opt->grid, .blend = bo, .labels = !opt->no_labels};
       if (!opt->weights.coords.empty()) {
-        if (opt->sheet != "polygon") throw InvalidInput("--coords applies to --polygon, --polyhedron and --sheet polygon");
+        if (opt->sheet != "polygon")
+          throw InvalidInput("--coords applies to --polygon, --polyhedron and --sheet polygon");
         so.coordinates = parse_polygon_coordinates(opt->weights.coords);
       }
       if (opt->weights.clamp) throw InvalidInput("--clamp does not apply to a sheet");
       const Image image = opt->sheet == "polygon" ? polygon_sheet(set, so) : pairs_sheet(set, so);
-      write_png(opt->output, image);
-      std::printf("wrote %s (%s sheet of %d objects, %dx%d)\n", opt->output.c_str(), opt->sheet.c_str(), set.num_objects(),
-                  image.width, image.height);
+      write_image(opt->output, image);
+      std::printf("wrote %s (%s sheet of %d objects, %dx%d)\n", opt->output.c_str(), opt->sheet.c_str(),
+                  set.num_objects(), image.width, image.height);
       result = kOk;
       return;
     }

@@ -20,12 +20,15 @@ void add_shapes_command(CLI::App& app, int& result) {
   std::string names_help = "Shapes to write (default: all). Known:";
   for (const std::string& n : shape_names()) names_help += " " + n;
   cmd->add_option("names", opt->names, names_help);
-  cmd->add_option("-r,--resolution", opt->resolution, "About the number of edges along the shape's largest side (cube: grid per face; hose: segments around the tube)")->capture_default_str();
+  cmd->add_option("-r,--resolution", opt->resolution,
+                  "About the number of edges along the shape's largest side (cube: grid per face; hose: segments "
+                  "around the tube)")
+      ->capture_default_str();
   cmd->add_option("-f,--format", opt->format, "Output format (file extension)")->capture_default_str();
   cmd->add_option("-o,--output", opt->dir, "Output directory (created if missing)")->required();
   cmd->callback([opt, &result] {
     const std::vector<std::string> names = opt->names.empty() ? shape_names() : opt->names;
-    std::filesystem::create_directories(opt->dir);
+    make_output_dir(opt->dir);
     for (const std::string& name : names) {
       const TriMesh mesh = make_shape(name, {.resolution = opt->resolution});
       const std::filesystem::path out = std::filesystem::path(opt->dir) / (name + "." + opt->format);

@@ -7,7 +7,8 @@ namespace mm::cli {
 
 void add_image_options(CLI::App& cmd, ImageArgs& a, const std::string& size_help) {
   cmd.add_option("--size", a.size, size_help);
-  cmd.add_option("--view", a.view, "Camera azimuth,elevation in degrees (y up; 0,0 looks along -z)")->capture_default_str();
+  cmd.add_option("--view", a.view, "Camera azimuth,elevation in degrees (y up; 0,0 looks along -z)")
+      ->capture_default_str();
   cmd.add_flag("--wireframe", a.wireframe, "Draw the triangle edges over the shading");
   cmd.add_option("--color", a.color, "Mesh colour R,G,B (0-255) or #rrggbb");
   cmd.add_option("--background", a.background, "Background colour R,G,B or #rrggbb (default white)");

@@ -173,6 +173,7 @@ std::vector<double> resolve_weights(const WeightArgs& a, const CompatibleSet& se
 
 void print_weights(const WeightArgs& a, const CompatibleSet& set, const BlendOptions& bo,
                    const std::vector<double>& weights) {
+  (void)relative_coefficients(weights, bo);  // an error (Σ w = 0 in average mode) before any line
   std::printf("%s\n", describe_weights(set, bo, weights, a.given()).c_str());
   for (const auto& [name, file] : mask_files(a)) std::printf("mask %s: %s\n", name.c_str(), file.c_str());
 }

@@ -99,6 +99,7 @@ std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend
   if (blend.method == BlendMethod::rigid) line += ", rigid";
   line += "):";
   if (blend.mode == BlendMode::mean && !given) return line + " every object 1/" + std::to_string(n);
+  if (!given) return line + " none given: " + set.names.at(blend.base) + " (the base) alone";
   for (int i = 0; i < n && i < static_cast<int>(weights.size()); ++i) {
     line += " " + set.names[i] + "=" + format_number(weights[i]);
     if (blend.mode == BlendMode::relative && i == blend.base && !blend.base_weight_counts) line += " (base, ignored)";

@@ -53,7 +53,8 @@ struct ResolvedWeights {
 
 //! "weights (MODE, base NAME): a=0.25 b=0.75", how the blend reads them (the base's weight
 //! ignored in relative mode, all ignored in mean mode). `given`: false when the weights were not
-//! given but defaulted (mean mode then says "every object 1/N").
+//! given but defaulted (mean mode then says "every object 1/N", the others "none given: B (the
+//! base) alone").
 [[nodiscard]] std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend,
                                            const std::vector<double>& weights, bool given);
 

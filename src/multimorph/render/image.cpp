@@ -13,6 +13,15 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/io/atomic_file.h"
 
+// stb's JPEG writer, compiled here with internal linkage (no symbol clashes with other copies).
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include <stb_image_write.h>
+#pragma GCC diagnostic pop
+
 namespace mm {
 
 Color parse_color(std::string_view text) {
@@ -98,14 +107,47 @@ bool encode_png_into(const Image& image, std::string* bytes) {
 }  // namespace
 
 std::string encode_png(const Image& image) {
-  if (image.width <= 0 || image.height <= 0 || image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
     throw InvalidInput("encode_png: the image is empty or its pixel buffer has the wrong size");
   std::string bytes;
   if (!encode_png_into(image, &bytes)) throw IoError("PNG encoding failed (libpng)");
   return bytes;
 }
 
-void write_png(const std::filesystem::path& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
+void write_png(const std::filesystem::path& path, const Image& image) {
+  write_file_atomically(path, encode_png(image));
+}
+
+std::string encode_jpeg(const Image& image, int quality) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
+    throw InvalidInput("encode_jpeg: the image is empty or its pixel buffer has the wrong size");
+  if (quality < 1 || quality > 100) throw InvalidInput("encode_jpeg: quality must be 1 to 100");
+  std::string bytes;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+  };
+  if (!stbi_write_jpg_to_func(append, &bytes, image.width, image.height, 3, image.pixels.data(), quality))
+    throw IoError("JPEG encoding failed (stb_image_write)");
+  return bytes;
+}
+
+ImageFormat image_format_of(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".png") return ImageFormat::png;
+  if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::jpeg;
+  throw InvalidInput(path.string() + ": an image is written as .png or .jpg/.jpeg, not '" + ext + "'");
+}
+
+std::string encode_image(const Image& image, ImageFormat format) {
+  return format == ImageFormat::jpeg ? encode_jpeg(image) : encode_png(image);
+}
+
+void write_image(const std::filesystem::path& path, const Image& image) {
+  write_file_atomically(path, encode_image(image, image_format_of(path)));
+}
 
 void fill_rect(Image& image, int x, int y, int w, int h, Color c) {
   const int x0 = std::max(x, 0), x1 = std::min(x + w, image.width);
@@ -120,7 +162,8 @@ void blit(Image& dst, const Image& src, int x, int y) {
   if (x0 >= x1) return;
   for (int yy = y0; yy < y1; ++yy)
     std::memcpy(&dst.pixels[3 * (static_cast<size_t>(yy) * dst.width + x0)],
-                &src.pixels[3 * (static_cast<size_t>(yy - y) * src.width + (x0 - x))], 3 * static_cast<size_t>(x1 - x0));
+                &src.pixels[3 * (static_cast<size_t>(yy - y) * src.width + (x0 - x))],
+                3 * static_cast<size_t>(x1 - x0));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -47,6 +47,20 @@ struct Image {
 //! Writes the image as PNG atomically. \throw IoError "<path>: <why>".
 void write_png(const std::filesystem::path& path, const Image& image);
 
+//! The image as baseline JPEG bytes, quality 1–100 (stb_image_write). \throw InvalidInput for an
+//! empty image or a quality out of range.
+[[nodiscard]] std::string encode_jpeg(const Image& image, int quality = 92);
+
+enum class ImageFormat { png, jpeg };
+//! By the path's extension: .png, or .jpg / .jpeg (any case).
+//! \throw InvalidInput "<path>: ..." for another extension (nothing is written in a format the
+//! name does not say).
+[[nodiscard]] ImageFormat image_format_of(const std::filesystem::path& path);
+//! The image's bytes in `format`.
+[[nodiscard]] std::string encode_image(const Image& image, ImageFormat format);
+//! Writes the image atomically in the format its extension names (image_format_of).
+void write_image(const std::filesystem::path& path, const Image& image);
+
 //! Fills the rectangle [x, x + w) × [y, y + h), clipped to the image.
 void fill_rect(Image& image, int x, int y, int w, int h, Color c);
 
