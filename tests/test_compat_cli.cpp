@@ -193,6 +193,24 @@ TEST_F(CompatCli, CompatErrors) {
     EXPECT_NE(r.err.find("(output folder)"), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "") << o;  // nothing computed
   }
+  // A triangle soup: refused with the advice to weld, accepted with --weld.
+  {
+    const TriMesh cube = read_mesh(dir_ / "in" / "cube.obj");
+    TriMesh soup;
+    for (const Tri& t : cube.triangles) {
+      const int n = soup.num_vertices();
+      for (int v : t) soup.positions.push_back(cube.positions[v]);
+      soup.triangles.push_back({n, n + 1, n + 2});
+    }
+    write_mesh(dir_ / "in" / "soup.obj", soup);
+    const CliResult refused = run_cli("compat " + in("soup") + " " + in("sphere") + out);
+    EXPECT_EQ(refused.exit_code, 4);
+    EXPECT_NE(refused.err.find("soup.obj: open:"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("--weld 0"), std::string::npos) << refused.err;
+    const CliResult welded = run_cli("compat " + in("soup") + " " + in("sphere") + " --weld 0 -g ico:2 -o '" +
+                                     (dir_ / "soup").string() + "'");
+    EXPECT_EQ(welded.exit_code, 0) << welded.err;
+  }
   const CliResult nodir =
       run_cli("param " + in("sphere") + " -o '" + (dir_ / "no" / "such" / "map.obj").string() + "'");
   EXPECT_EQ(nodir.exit_code, 3);

@@ -112,6 +112,25 @@ TEST(ReadMesh, AssimpTestModelsGiveMeshes) {
   }
 }
 
+// ReadOptions::weld_tolerance welds a triangle soup after reading, from a file and from memory.
+TEST(ReadMesh, WeldToleranceWeldsASoupAfterReading) {
+  const TempDir dir;
+  const std::string soup =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nv 0 1 0\nv 0 0 1\n"
+      "v 0 0 0\nv 0 0 1\nv 1 0 0\nv 1 0 0\nv 0 0 1\nv 0 1 0\n"
+      "f 1 3 2\nf 4 6 5\nf 7 9 8\nf 10 12 11\n";
+  write_bytes(dir / "soup.obj", soup);
+  EXPECT_EQ(mm::read_mesh(dir / "soup.obj").num_vertices(), 12);
+  mm::ReadInfo info;
+  const mm::TriMesh welded = mm::read_mesh(dir / "soup.obj", &info, {.weld_tolerance = 0});
+  EXPECT_EQ(welded.num_vertices(), 4);
+  EXPECT_EQ(info.welded_vertices, 8);
+  EXPECT_TRUE(mm::analyze(welded).closed());
+  const mm::TriMesh from_memory = mm::read_mesh_from_memory(std::as_bytes(std::span(soup.data(), soup.size())), "obj",
+                                                            "soup", nullptr, {.weld_tolerance = 0});
+  EXPECT_EQ(from_memory.num_vertices(), 4);
+}
+
 TEST(ReadMesh, CubesAreClosedGenusZero) {
   for (const char* name : {"OFF/Cube.off", "PLY/cube.ply", "PLY/cube_binary.ply", "OBJ/box.obj", "3DS/RotatingCube.3DS",
                            "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {

@@ -1,11 +1,10 @@
-#include "multimorph/core/validate.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/validate.h"
 #include "test_meshes.h"
 
 namespace mm {
@@ -147,6 +146,34 @@ TEST(Validate, PrepareMorphInputFlipsInwardFacesAndRefusesTheUnsuitable) {
     FAIL() << "a torus was accepted";
   } catch (const TopologyError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("torus: ", 0), 0u) << e.what();
+  }
+}
+
+// A triangle soup: one vertex per corner.
+TriMesh soup_of(const TriMesh& m) {
+  TriMesh soup;
+  for (const Tri& t : m.triangles) {
+    const int n = soup.num_vertices();
+    for (int v : t) soup.positions.push_back(m.positions[v]);
+    soup.triangles.push_back({n, n + 1, n + 2});
+  }
+  return soup;
+}
+
+TEST(Validate, ATriangleSoupIsRefusedWithTheAdviceToWeld) {
+  try {
+    require_morphable(soup_of(test::cube()), "soup.obj");
+    FAIL() << "a soup was accepted";
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("welding its coincident vertices makes it usable: --weld 0"),
+              std::string::npos)
+        << e.what();
+  }
+  try {  // a torus stays a torus when welded: no advice
+    require_morphable(soup_of(test::grid_torus()), "torus.obj");
+    FAIL() << "a torus was accepted";
+  } catch (const TopologyError& e) {
+    EXPECT_EQ(std::string(e.what()).find("--weld"), std::string::npos) << e.what();
   }
 }
 

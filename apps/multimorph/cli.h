@@ -37,8 +37,8 @@ int report_exception();
 //! The same without printing: the exit code, and the one-line message in `message`.
 int classify_exception(std::string& message);
 
-//! Adds --importer-memory GB and --importer-time S (the budget of an import through Assimp,
-//! mm::ReadOptions) to a command that reads meshes; load_mesh and read_options() use them.
+//! Adds --importer-memory GB and --importer-time S (the budget of an import through Assimp) and
+//! --weld EPS (mm::ReadOptions) to a command that reads meshes; load_mesh and read_options() use them.
 void add_import_options(CLI::App& cmd);
 //! The reading options the running command was given.
 const ReadOptions& read_options();

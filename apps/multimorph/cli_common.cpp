@@ -62,6 +62,12 @@ void add_import_options(CLI::App& cmd) {
          "Seconds an import through Assimp may take (default: 5 per MB of the file, at least 30)")
       ->type_name("S")
       ->check(CLI::Range(0.001, 1e6));
+  cmd.add_option_function<double>(
+         "--weld", [](double eps) { g_read_options.weld_tolerance = eps; },
+         "Weld vertices closer than EPS x the bounding-box diagonal after reading (0: coincident ones; for "
+         "triangle soups)")
+      ->type_name("EPS")
+      ->check(CLI::Range(0.0, 1.0));
 }
 
 const ReadOptions& read_options() { return g_read_options; }

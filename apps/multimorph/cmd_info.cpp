@@ -87,7 +87,6 @@ void add_info_command(CLI::App& app, int& result) {
     std::vector<std::string> files;
     bool json = false;
     bool check = false;
-    double weld = -1.0;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd =
@@ -95,8 +94,6 @@ void add_info_command(CLI::App& app, int& result) {
   cmd->add_option("files", opt->files, "Mesh files (any readable format)")->required();
   cmd->add_flag("--json", opt->json, "Print a JSON array instead of text");
   cmd->add_flag("--check", opt->check, "Exit with code 4 unless every mesh is usable for morphing");
-  cmd->add_option("--weld", opt->weld, "Weld vertices closer than EPS x bounding-box diagonal first")
-      ->check(CLI::Range(0.0, 1.0));
   cmd->callback([opt, &result] {
     nlohmann::json all = nlohmann::json::array();
     int code = kOk;
@@ -104,7 +101,6 @@ void add_info_command(CLI::App& app, int& result) {
       try {
         ReadInfo read;
         TriMesh mesh = read_mesh(file, &read, read_options());
-        if (opt->weld >= 0.0) read.welded_vertices += weld_vertices(mesh, opt->weld).merged_vertices;
         const MeshReport report = analyze(mesh);
         if (opt->json)
           all.push_back(to_json(file, read, report));

@@ -7,13 +7,12 @@
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/topology.h"
+#include "multimorph/core/weld.h"
 
 namespace mm {
 namespace {
 
-std::string plural(int n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
+std::string plural(int n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
 
 // Corner of face f whose vertex is v (-1 if none).
 int corner_of(const TriMesh& mesh, int f, int v) {
@@ -173,8 +172,10 @@ std::vector<std::string> MeshReport::blockers() const {
   }
   if (nonfinite_vertices > 0)
     why.push_back(plural(nonfinite_vertices, "vertex has", "vertices have") + " NaN or infinite coordinates");
-  if (nonmanifold_edges > 0) why.push_back(plural(nonmanifold_edges, "non-manifold edge", "non-manifold edges") + " (3 or more faces)");
-  if (nonmanifold_vertices > 0) why.push_back(plural(nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices"));
+  if (nonmanifold_edges > 0)
+    why.push_back(plural(nonmanifold_edges, "non-manifold edge", "non-manifold edges") + " (3 or more faces)");
+  if (nonmanifold_vertices > 0)
+    why.push_back(plural(nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices"));
   if (boundary_edges > 0)
     why.push_back("open: " + plural(boundary_loops, "boundary loop", "boundary loops") + " (" +
                   plural(boundary_edges, "boundary edge", "boundary edges") + ")");
@@ -187,7 +188,8 @@ std::vector<std::string> MeshReport::blockers() const {
 std::vector<std::string> MeshReport::warnings() const {
   std::vector<std::string> notes;
   if (unused_vertices > 0) notes.push_back(plural(unused_vertices, "unused vertex", "unused vertices"));
-  if (degenerate_faces > 0) notes.push_back(plural(degenerate_faces, "degenerate (zero-area) face", "degenerate (zero-area) faces"));
+  if (degenerate_faces > 0)
+    notes.push_back(plural(degenerate_faces, "degenerate (zero-area) face", "degenerate (zero-area) faces"));
   if (duplicate_faces > 0) notes.push_back(plural(duplicate_faces, "duplicate face", "duplicate faces"));
   if (orientable && !consistently_oriented) notes.push_back("inconsistently oriented faces (fixable)");
   if (closed() && manifold() && orientable && consistently_oriented && volume < 0)
@@ -195,9 +197,29 @@ std::vector<std::string> MeshReport::warnings() const {
   return notes;
 }
 
+namespace {
+
+// A triangle soup (one vertex per corner, common from exporters) is usable once welded: the
+// advice, when welding coincident (or 1e-6-close) vertices would make `mesh` morphable.
+std::string weld_advice(const TriMesh& mesh, const MeshReport& report) {
+  if (report.closed() && report.manifold() && report.components == 1) return "";
+  for (const double eps : {0.0, 1e-6}) {
+    TriMesh welded = mesh;
+    weld_vertices(welded, eps);
+    orient_outward(welded);
+    if (analyze(welded).morphable())
+      return eps == 0 ? "; welding its coincident vertices makes it usable: --weld 0"
+                      : "; welding vertices 1e-6 of the diagonal apart makes it usable: --weld 1e-6";
+  }
+  return "";
+}
+
+}  // namespace
+
 void require_morphable(const TriMesh& mesh, const std::string& name) {
-  const auto why = analyze(mesh).blockers();
-  if (!why.empty()) throw TopologyError(name + ": " + why.front());
+  const MeshReport report = analyze(mesh);
+  const auto why = report.blockers();
+  if (!why.empty()) throw TopologyError(name + ": " + why.front() + weld_advice(mesh, report));
 }
 
 bool orient_outward(TriMesh& mesh) {

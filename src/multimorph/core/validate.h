@@ -43,7 +43,8 @@ struct MeshReport {
 
 [[nodiscard]] MeshReport analyze(const TriMesh& mesh);
 
-//! \throw TopologyError "<name>: <first blocker>" unless analyze(mesh).morphable().
+//! \throw TopologyError "<name>: <first blocker>" unless analyze(mesh).morphable(); for a mesh
+//! that welding would make usable (a triangle soup), the message says so and names --weld.
 void require_morphable(const TriMesh& mesh, const std::string& name);
 
 //! What every input to be morphed goes through (make_compatible, the tool's param): faces pointing

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/weld.h"
 #include "multimorph/io/detail/readers.h"
 #include "multimorph/io/detail/text.h"
 
@@ -136,7 +137,20 @@ double default_importer_seconds(std::uint64_t input_bytes) {
   return std::max(30.0, 5.0 * static_cast<double>(input_bytes) / 1e6);
 }
 
-TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info, const ReadOptions& options) {
+namespace {
+
+// ReadOptions::weld_tolerance applied to a mesh as read.
+TriMesh welded(TriMesh mesh, ReadInfo* info, const ReadOptions& options) {
+  if (options.weld_tolerance < 0) return mesh;
+  const WeldResult w = weld_vertices(mesh, options.weld_tolerance);
+  if (info) {
+    info->welded_vertices += w.merged_vertices;
+    if (w.merged_vertices > 0) info->notes.push_back("welded " + std::to_string(w.merged_vertices) + " vertices");
+  }
+  return mesh;
+}
+
+TriMesh read_unwelded(const std::filesystem::path& path, ReadInfo* info, const ReadOptions& options) {
   const std::string name = path.string();
   const std::string ext = extension_of(path);
   Native format = native_by_name(ext);
@@ -155,6 +169,14 @@ TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info, const ReadO
   return guarded(name, info, [&](ReadInfo& i) { return read_native(format, bytes.view(), i); });
 }
 
+}  // namespace
+
+TriMesh read_mesh(const std::filesystem::path& path, ReadInfo* info, const ReadOptions& options) {
+  ReadInfo local;
+  ReadInfo& i = info ? *info : local;
+  return welded(read_unwelded(path, &i, options), &i, options);
+}
+
 TriMesh read_mesh_from_memory(std::span<const std::byte> bytes, std::string_view format,
                               std::string_view name_for_errors, ReadInfo* info, const ReadOptions& options) {
   std::string fmt = lower(format);
@@ -164,12 +186,16 @@ TriMesh read_mesh_from_memory(std::span<const std::byte> bytes, std::string_view
   Native native = native_by_name(fmt);
   if (native == Native::None && fmt.empty()) native = native_by_content(text);
   if (native != Native::None) {
-    return guarded(name_for_errors, info, [&](ReadInfo& i) { return read_native(native, text, i); });
+    return welded(guarded(name_for_errors, info, [&](ReadInfo& i) { return read_native(native, text, i); }), info,
+                  options);
   }
   const detail::ImporterBudget budget = detail::importer_budget(options, bytes.size());
-  return guarded(name_for_errors, info, [&](ReadInfo& i) {
-    return detail::import_in_child([&](ReadInfo& c) { return detail::read_assimp_memory(bytes, fmt, c); }, budget, i);
-  });
+  return welded(guarded(name_for_errors, info,
+                        [&](ReadInfo& i) {
+                          return detail::import_in_child(
+                              [&](ReadInfo& c) { return detail::read_assimp_memory(bytes, fmt, c); }, budget, i);
+                        }),
+                info, options);
 }
 
 std::vector<std::string> readable_formats() {

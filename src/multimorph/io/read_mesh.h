@@ -32,6 +32,10 @@ struct ReadOptions {
   std::uint64_t importer_memory_bytes = 0;
   //! Wall-clock seconds the import may take. Default: default_importer_seconds(input bytes).
   double importer_seconds = 0;
+  //! ≥ 0: after reading, weld vertices closer than this × the bounding-box diagonal
+  //! (weld_vertices; 0: exactly coincident ones), counted in ReadInfo::welded_vertices — for
+  //! triangle soups from exporters. Negative: only the welding a format does by itself (STL, ASE).
+  double weld_tolerance = -1;
 };
 
 //! min(max(1 GB, 2000 x input), 8 GB) (GB = 10^9 bytes), sized for a 24 GB machine: the 270
