@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -512,34 +511,6 @@ MappedShapes Arrangement::build() const {
 
 }  // namespace
 
-double supermesh_vertices_floor(const std::vector<int>& map_vertices) {
-  double vertices = 0;
-  for (size_t i = 0; i < map_vertices.size(); ++i) {
-    vertices += map_vertices[i];
-    for (size_t j = i + 1; j < map_vertices.size(); ++j)
-      vertices += kCrossingsFloorFactor * std::sqrt(static_cast<double>(map_vertices[i]) * map_vertices[j]);
-  }
-  return vertices;
-}
-
-namespace {
-
-[[noreturn]] void too_large(double vertices, double limit, bool estimate) {
-  char text[200];
-  std::snprintf(text, sizeof text,
-                "the supermesh would have %s%.3g vertices, more than the limit of %.3g (--max-supermesh raises it; "
-                "coarser inputs make it smaller)",
-                estimate ? "at least about " : "", vertices, limit);
-  throw InvalidInput(text);
-}
-
-}  // namespace
-
-void require_supermesh_within(const std::vector<int>& map_vertices, double max_vertices) {
-  if (const double floor = supermesh_vertices_floor(map_vertices); floor > max_vertices)
-    too_large(floor, max_vertices, true);
-}
-
 MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedule, OverlayStats* stats,
                      double max_vertices) {
   if (maps.empty()) throw InvalidInput("overlay: no maps");
@@ -562,7 +533,7 @@ MappedShapes overlay(std::span<const MappedShapes> maps, OverlaySchedule schedul
         for (size_t b = a + 1; b < g.size(); ++b)
           vertices += arrangement.pair_crossings(std::min(g[a], g[b]), std::max(g[a], g[b]));
       }
-      if (vertices > max_vertices) too_large(vertices, max_vertices, false);  // before the edge lists grow
+      require_supermesh_vertices(vertices, max_vertices);  // before the edge lists grow
       p.vertices.push_back(static_cast<int>(vertices));
     }
     arrangement.add_to_lists(pairs, schedule == OverlaySchedule::pairwise);

@@ -53,6 +53,9 @@ inline constexpr double kCrossingsFloorFactor = 2.0;
 //! \throw InvalidInput "the supermesh would have at least about N vertices, more than the limit
 //! of M" when supermesh_vertices_floor(map_vertices) > max_vertices.
 void require_supermesh_within(const std::vector<int>& map_vertices, double max_vertices);
+//! \throw InvalidInput "the supermesh would have [at least about] N vertices, more than the limit
+//! of M" when vertices > max_vertices (`estimate`: N is a floor).
+void require_supermesh_vertices(double vertices, double max_vertices, bool estimate = false);
 
 //! One pass of the pairwise schedule (direct: one pass merging everything).
 struct OverlayPass {
