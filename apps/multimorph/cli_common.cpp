@@ -131,8 +131,7 @@ void check_output_file(const std::filesystem::path& file) {
   if (dir.empty()) dir = ".";
   if (!std::filesystem::is_directory(dir, ec))
     throw IoError(file.string() + ": its folder " + dir.string() + " does not exist (output)");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw IoError(file.string() + ": " + std::strerror(errno) + " (output folder " + dir.string() + ")");
+  check_output_dir(dir);  // writable
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }

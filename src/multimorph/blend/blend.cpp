@@ -102,12 +102,8 @@ TriMesh blend(const CompatibleSet& set, std::span<const double> weights, const B
 }
 
 PreparedBlend::PreparedBlend(const CompatibleSet& set, const BlendOptions& options) : set_(set), options_(options) {
-  if (options.method == BlendMethod::rigid) {
-    if (!options.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
-    rigid_ = std::make_shared<const RigidBlender>(set, options.base);
-  } else {
-    check_masks(options, set.num_objects(), set.num_vertices());
-  }
+  check_masks(options, set.num_objects(), set.num_vertices());
+  if (options.method == BlendMethod::rigid) rigid_ = std::make_shared<const RigidBlender>(set, options.base);
 }
 
 std::vector<Vec3> PreparedBlend::positions(std::span<const double> weights) const {

@@ -113,7 +113,6 @@ Blender::Blender(const CompatibleSet& set, const BlenderOptions& options)
   targets_.resize(num_objects_);
   current_.assign(num_objects_, 0.0);  // out_ is the base: every coefficient 0
   if (bo.method == BlendMethod::rigid) {
-    if (!bo.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
     rigid_ = std::make_shared<const RigidBlender>(set, bo.base);
     out_ = base_;
     return;

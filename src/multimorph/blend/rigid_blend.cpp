@@ -127,7 +127,8 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
     m.centroids.push_back(c / m.vertices);
   }
 
-  // Cotangent weights of the base, per corner, clamped as cotangent_weights clamps them.
+  // Cotangent weights of the base per corner, split by triangle for the right-hand side (unlike
+  // cotangent_weights, a degenerate corner weighs 0: a collapsed base triangle adds no stiffness).
   m.cot_half.resize(m.faces);
   tbb::parallel_for(0, m.faces, [&](int f) {
     for (int c = 0; c < 3; ++c) {
@@ -139,21 +140,12 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
       m.cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
     }
   });
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(12 * m.faces);
+  // Their sums per edge make the Laplacian; vertex 0 is pinned (its row and column dropped).
+  std::vector<double> edge_weights(topo.edges.size(), 0.0);
   for (int f = 0; f < m.faces; ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int i = m.triangles[f][(c + 1) % 3] - 1, j = m.triangles[f][(c + 2) % 3] - 1;  // vertex 0 pinned
-      const double w = m.cot_half[f][c];
-      if (i >= 0) entries.emplace_back(i, i, w);
-      if (j >= 0) entries.emplace_back(j, j, w);
-      if (i >= 0 && j >= 0) {
-        entries.emplace_back(i, j, -w);
-        entries.emplace_back(j, i, -w);
-      }
-    }
-  Eigen::SparseMatrix<double> L(m.vertices - 1, m.vertices - 1);
-  L.setFromTriplets(entries.begin(), entries.end());
+    for (int c = 0; c < 3; ++c) edge_weights[topo.halfedge_edge[3 * f + (c + 1) % 3]] += m.cot_half[f][c];
+  const Eigen::SparseMatrix<double> full = laplacian_matrix(m.vertices, topo.edges, edge_weights);
+  const Eigen::SparseMatrix<double> L = full.bottomRightCorner(m.vertices - 1, m.vertices - 1);
   m.solver.factorize(L);
 
   // Every object's rotation and stretch per triangle.
@@ -226,7 +218,8 @@ std::vector<Vec3> RigidBlender::positions(std::span<const double> weights, const
   if (options.base != m.base)
     throw InvalidInput("this rigid blender was prepared for base " + std::to_string(m.base) + ", not " +
                        std::to_string(options.base));
-  if (!options.masks.empty()) throw InvalidInput("masks apply to the linear blend only");
+  if (!options.masks.empty())
+    throw InvalidInput("masks apply to the linear blend only");  // whatever options.method says
   return positions_for_coefficients(relative_coefficients(weights, options));
 }
 

@@ -1,28 +1,19 @@
 #include "multimorph/blend/weight_source.h"
 
-#include <cstdio>
 #include <type_traits>
 
+#include "multimorph/blend/detail/space_common.h"
 #include "multimorph/core/errors.h"
 
 namespace mm {
 
-std::string format_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 namespace {
+
+constexpr int kDigits = 6;  // of every number a description prints
 
 template <class Point>
 std::string point_text(const Point& p) {
-  std::string s = "(";
-  for (int i = 0; i < p.size(); ++i) {
-    if (i) s += ", ";
-    s += format_number(p[i]);
-  }
-  return s + ")";
+  return detail::point_text(p, kDigits);
 }
 
 template <class Point>
@@ -40,12 +31,7 @@ bool short_list(const BlendOptions& blend) { return blend.mode == BlendMode::rel
 std::vector<double> per_object(const std::vector<double>& values, const CompatibleSet& set, const BlendOptions& blend) {
   const int n = set.num_objects();
   if (static_cast<int>(values.size()) == n) return values;
-  if (short_list(blend) && static_cast<int>(values.size()) == n - 1) {
-    std::vector<double> w(n, 0.0);
-    for (int i = 0, j = 0; i < n; ++i)
-      if (i != blend.base) w[i] = values[j++];
-    return w;
-  }
+  if (short_list(blend) && static_cast<int>(values.size()) == n - 1) return weights_without_base(values, n, blend.base);
   throw InvalidInput("columns: " + std::to_string(values.size()) + " entries for " + std::to_string(n) +
                      " objects (give one per object" +
                      (blend.mode == BlendMode::relative ? std::string(", or one per object other than the base") : "") +
@@ -101,7 +87,7 @@ std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend
   if (blend.mode == BlendMode::mean && !given) return line + " every object 1/" + std::to_string(n);
   if (!given) return line + " none given: " + set.names.at(blend.base) + " (the base) alone";
   for (int i = 0; i < n && i < static_cast<int>(weights.size()); ++i) {
-    line += " " + set.names[i] + "=" + format_number(weights[i]);
+    line += " " + set.names[i] + "=" + detail::fmt(weights[i], kDigits);
     if (blend.mode == BlendMode::relative && i == blend.base && !blend.base_weight_counts) line += " (base, ignored)";
   }
   if (blend.mode == BlendMode::mean) line += " (ignored in mean mode)";

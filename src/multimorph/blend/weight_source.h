@@ -58,7 +58,4 @@ struct ResolvedWeights {
 [[nodiscard]] std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend,
                                            const std::vector<double>& weights, bool given);
 
-//! %.6g, the precision of every number the descriptions print.
-[[nodiscard]] std::string format_number(double x);
-
 }  // namespace mm

@@ -83,16 +83,20 @@ std::vector<double> parse_weights(std::string_view text, const std::vector<std::
   }
   const int k = static_cast<int>(values.size());
   if (k == n) return values;
-  if (short_list_base >= 0 && short_list_base < n && k == n - 1) {
-    for (int i = 0, j = 0; i < n; ++i)
-      if (i != short_list_base) w[i] = values[j++];
-    return w;
-  }
+  if (short_list_base >= 0 && short_list_base < n && k == n - 1)
+    return weights_without_base(values, n, short_list_base);
   std::string expected = std::to_string(n);
   if (short_list_base >= 0 && n > 1)
     expected += " (or " + std::to_string(n - 1) + " for the objects other than the base)";
   throw InvalidInput("expected " + expected + " weights, one per object (" + join(names) + "), got " +
                      std::to_string(k));
+}
+
+std::vector<double> weights_without_base(std::span<const double> values, int n, int base) {
+  std::vector<double> w(n, 0.0);
+  for (int i = 0, j = 0; i < n; ++i)
+    if (i != base) w[i] = values[j++];
+  return w;
 }
 
 std::vector<double> record_weights(const DataTable& table, int record, const std::vector<std::string>& columns,

@@ -2,6 +2,7 @@
 //! Weight definition (REFERENCE §4): independent weights and weights from one record of a data
 //! table (REFERENCE §10); the morphing spaces' coordinates (a regular n-gon, a tetrahedron, a
 //! regular polyhedron) are in polygon_space.h and polyhedron_space.h, included here.
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,10 @@ namespace mm {
 //! both forms.
 [[nodiscard]] std::vector<double> parse_weights(std::string_view text, const std::vector<std::string>& names,
                                                 int short_list_base = -1);
+
+//! #N weights from the N−1 `values` of the objects other than `base`, in order (the base gets 0):
+//! relative mode's short lists. \pre values.size() + 1 == n, 0 <= base < n.
+[[nodiscard]] std::vector<double> weights_without_base(std::span<const double> values, int n, int base);
 
 // ---------------------------------------------------------------------------------------------
 // Data-driven weights (REFERENCE §10: one glyph per data record)

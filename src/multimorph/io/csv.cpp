@@ -1,7 +1,6 @@
 // CSV tables (RFC 4180).
 #include "multimorph/io/csv.h"
 
-
 #include "multimorph/core/errors.h"
 #include "multimorph/io/detail/readers.h"
 #include "multimorph/io/detail/text.h"

@@ -104,12 +104,17 @@ bool encode_png_into(const Image& image, std::string* bytes) {
   return true;
 }
 
+// \throw InvalidInput "<encoder>: ..." for an empty image or a pixel buffer of the wrong size.
+void check_encodable(const Image& image, const char* encoder) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
+    throw InvalidInput(std::string(encoder) + ": the image is empty or its pixel buffer has the wrong size");
+}
+
 }  // namespace
 
 std::string encode_png(const Image& image) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
-    throw InvalidInput("encode_png: the image is empty or its pixel buffer has the wrong size");
+  check_encodable(image, "encode_png");
   std::string bytes;
   if (!encode_png_into(image, &bytes)) throw IoError("PNG encoding failed (libpng)");
   return bytes;
@@ -120,9 +125,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
 }
 
 std::string encode_jpeg(const Image& image, int quality) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != 3 * static_cast<size_t>(image.width) * image.height)
-    throw InvalidInput("encode_jpeg: the image is empty or its pixel buffer has the wrong size");
+  check_encodable(image, "encode_jpeg");
   if (quality < 1 || quality > 100) throw InvalidInput("encode_jpeg: quality must be 1 to 100");
   std::string bytes;
   auto append = [](void* context, void* data, int size) {

@@ -18,9 +18,11 @@ inline void check_weights(std::span<const double> weights, const BlendOptions& o
                        std::to_string(weights.size()) + " objects)");
 }
 
-//! \throw InvalidInput for masks of the wrong count or size, on the base, or outside [0, 1].
+//! \throw InvalidInput for masks of the wrong count or size, on the base, or outside [0, 1], or any
+//! mask with the rigid method (masks scale straight-line deltas).
 inline void check_masks(const BlendOptions& options, int n, int nv) {
   if (options.masks.empty()) return;
+  if (options.method == BlendMethod::rigid) throw InvalidInput("masks apply to the linear blend only");
   if (static_cast<int>(options.masks.size()) != n)
     throw InvalidInput("masks: expected one entry per object (" + std::to_string(n) + "), got " +
                        std::to_string(options.masks.size()));

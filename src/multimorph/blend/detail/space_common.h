@@ -18,28 +18,22 @@ inline double snap(double x) { return std::abs(x) < 1e-15 ? 0.0 : x; }
 
 inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-//! A number for messages (10 significant digits).
-inline std::string fmt(double x) {
+//! A number for messages (10 significant digits; the weight descriptions use 6).
+inline std::string fmt(double x, int digits = 10) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(digits);
   s << x;
   return s.str();
 }
-// Appended piece by piece ("(" + std::string&& trips GCC 12's false -Wrestrict, bug 105329).
-inline std::string point_text(const Vec2& p) {
+//! "(x, y)" or "(x, y, z)" with fmt. Appended piece by piece ("(" + std::string&& trips GCC 12's
+//! false -Wrestrict, bug 105329).
+template <class Point>
+std::string point_text(const Point& p, int digits = 10) {
   std::string s = "(";
-  s += fmt(p.x());
-  s += ", ";
-  s += fmt(p.y());
-  return s += ")";
-}
-inline std::string point_text(const Vec3& p) {
-  std::string s = "(";
-  s += fmt(p.x());
-  s += ", ";
-  s += fmt(p.y());
-  s += ", ";
-  s += fmt(p.z());
+  for (int i = 0; i < p.size(); ++i) {
+    if (i) s += ", ";
+    s += fmt(p[i], digits);
+  }
   return s += ")";
 }
 
