@@ -1,9 +1,8 @@
-#include "multimorph/compat/align.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include "multimorph/compat/align.h"
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/sphere_predicates.h"
 
@@ -74,25 +73,26 @@ TEST(Align, ThreeLandmarksAreHitExactlyAndTheMapStaysBijective) {
   // Targets: the landmarks' directions moved by a modest non-rigid change.
   std::vector<Vec3> targets;
   for (int v : lm) targets.push_back((g.directions[v] + Vec3(0.15, -0.1, 0.05)).normalized());
-  const LandmarkFit fit = fit_landmarks(g.triangles, g.directions, lm, targets);
+  const LandmarkFit fit = fit_landmarks(g.mesh(), g.directions, lm, targets);
   EXPECT_TRUE(fit.exact) << fit.max_error;
   EXPECT_EQ(flips(g.triangles, fit.directions), 0);
   for (const Vec3& d : fit.directions) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
 
-  const LandmarkFit two = fit_landmarks(g.triangles, g.directions, {1, 7}, {targets[0], targets[1]});
+  const LandmarkFit two = fit_landmarks(g.mesh(), g.directions, {1, 7}, {targets[0], targets[1]});
   EXPECT_TRUE(two.exact) << two.max_error;
   EXPECT_EQ(flips(g.triangles, two.directions), 0);
 }
 
-TEST(Align, ManyLandmarksFitByRotation) {
+TEST(Align, ManyLandmarksTurnedTogetherAreMetByTheRotation) {
   const SphereGrid g = ico_grid(3);
   const Mat3 r = Eigen::AngleAxisd(0.9, Vec3(0.2, 1, -0.4).normalized()).toRotationMatrix();
   std::vector<int> lm = {0, 3, 11, 40, 77};
   std::vector<Vec3> targets;
   for (int v : lm) targets.push_back(r * g.directions[v]);
-  const LandmarkFit fit = fit_landmarks(g.triangles, g.directions, lm, targets);
-  EXPECT_LT(fit.max_error, 1e-9);
-  EXPECT_THROW((void)fit_landmarks(g.triangles, g.directions, {999999}, {Vec3(1, 0, 0)}), std::exception);
+  const LandmarkFit fit = fit_landmarks(g.mesh(), g.directions, lm, targets);
+  EXPECT_TRUE(fit.exact);
+  EXPECT_LT(fit.max_distortion, 1 + 1e-6);  // the rotation did it all: the warp had nothing left to do
+  EXPECT_THROW((void)fit_landmarks(g.mesh(), g.directions, {999999}, {Vec3(1, 0, 0)}), std::exception);
 }
 
 }  // namespace

@@ -178,6 +178,87 @@ TEST(MakeCompatible, LandmarksAreMatched) {
   EXPECT_LT(report.inputs[1].landmark_error_deg, 1e-6);
 }
 
+// `count` vertices of `mesh` spread over it (farthest-point order from vertex 0), and for `other`
+// the vertex nearest to each: corresponding landmarks on two triangulations of one surface.
+std::vector<Landmark> spread_landmarks(const TriMesh& mesh, int count) {
+  std::vector<int> chosen = {0};
+  std::vector<double> distance(mesh.num_vertices(), 1e300);
+  while (static_cast<int>(chosen.size()) < count) {
+    int far = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      distance[v] = std::min(distance[v], (mesh.positions[v] - mesh.positions[chosen.back()]).norm());
+      if (distance[v] > distance[far]) far = v;
+    }
+    chosen.push_back(far);
+  }
+  return {chosen.begin(), chosen.end()};
+}
+std::vector<Landmark> matching_landmarks(const TriMesh& from, const std::vector<Landmark>& landmarks,
+                                         const TriMesh& to) {
+  std::vector<Landmark> out;
+  for (const Landmark& l : landmarks) {
+    const Vec3& p = from.positions[std::get<int>(l)];
+    int best = 0;
+    for (int v = 0; v < to.num_vertices(); ++v)
+      if ((to.positions[v] - p).norm() < (to.positions[best] - p).norm()) best = v;
+    out.push_back(best);
+  }
+  return out;
+}
+
+// Any number of landmarks, with both methods: each is an output vertex that lies exactly on the
+// landmark in every output, and the report says so.
+TEST(MakeCompatible, AnyNumberOfLandmarksIsMetExactly) {
+  const TriMesh a = make_shape("bowling_pin", {.resolution = 16});
+  const TriMesh b = make_shape("bowling_pin", {.resolution = 23});
+  for (const bool overlay : {false, true})
+    for (const int count : {1, 3, 8, 20}) {
+      SCOPED_TRACE(std::string(overlay ? "overlay, " : "remesh, ") + std::to_string(count) + " landmarks");
+      CompatOptions options = overlay ? CompatOptions{.method = OverlayOptions{}} : remesh_on("ico:3");
+      options.measure = false;
+      const std::vector<Landmark> la = spread_landmarks(a, count);
+      options.landmarks = {la, matching_landmarks(a, la, b)};
+      const CompatResult made = make_compatible({a, b}, {"a", "b"}, options);
+      ASSERT_EQ(made.report.landmark_outputs.size(), static_cast<size_t>(count));
+      const TriMesh* inputs[] = {&a, &b};
+      for (int i = 0; i < 2; ++i) {
+        const double diagonal = bounding_box(*inputs[i]).diagonal();
+        for (int k = 0; k < count; ++k) {
+          const Vec3 landmark = inputs[i]->positions[std::get<int>(options.landmarks[i][k])];
+          EXPECT_LE((made.set.shapes[i][made.report.landmark_outputs[k]] - landmark).norm(), 1e-9 * diagonal)
+              << "input " << i << ", landmark " << k;
+        }
+        EXPECT_LE(made.report.inputs[i].landmark_error, 1e-9);
+        EXPECT_EQ(made.report.inputs[i].landmark_error_deg, 0.0);
+      }
+      if (count <= 8) EXPECT_TRUE(made.report.landmark_warnings.empty()) << made.report.landmark_warnings[0];
+      if (!overlay) EXPECT_EQ(made.set.num_vertices(), 642);  // far-apart landmarks move grid corners
+    }
+}
+
+// Landmarks that contradict the shapes: the two ends of a pin given the other way round, while four
+// more landmarks hold its middle. No rotation meets them, and the warp that would must take both
+// ends half round the sphere through the others; where it stalls, the set is still made (bijective
+// maps) and the report says how far each landmark is from its output vertex.
+TEST(MakeCompatible, LandmarksThatCannotBeMetAreReported) {
+  const TriMesh a = make_shape("bowling_pin", {.resolution = 16});
+  const TriMesh b = make_shape("bowling_pin", {.resolution = 23});
+  CompatOptions options = remesh_on("ico:3");
+  options.measure = false;
+  const std::vector<Landmark> la = spread_landmarks(a, 6);
+  std::vector<Landmark> lb = matching_landmarks(a, la, b);
+  std::swap(lb[0], lb[1]);  // its two ends
+  options.landmarks = {la, lb};
+  const CompatResult made = make_compatible({a, b}, {"a", "b"}, options);
+  const double worst = std::max(made.report.inputs[0].landmark_error, made.report.inputs[1].landmark_error);
+  ASSERT_GT(worst, 1e-9) << "met after all: make this test's landmarks harder";
+  bool said = false;
+  for (const std::string& w : made.report.landmark_warnings)
+    said = said || w.find("of its diagonal from") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(made.set.num_vertices(), 642);
+}
+
 TEST(MakeCompatible, BadInputs) {
   const TriMesh cube = make_shape("cube", {.resolution = 4});
   EXPECT_THROW((void)make_compatible({}, {}), InvalidInput);

@@ -77,5 +77,41 @@ TEST(SphereGrid, ParseSpecs) {
   EXPECT_THROW(make_grid(a), InvalidInput);
 }
 
+// Landmark directions become grid vertices: far-apart points move the nearest corner (the grid
+// keeps its size); a point that finds every corner of its triangle taken splits the triangle; a
+// point on an edge splits the edge. The grid stays a valid spherical triangulation.
+TEST(SphereGrid, PlacedPointsBecomeVertices) {
+  SphereGrid g = ico_grid(3);
+  const size_t n = g.directions.size();
+  std::vector<Vec3> points = {Vec3(0.3, 0.4, 0.87).normalized(), Vec3(-0.5, 0.2, -0.8).normalized(),
+                              Vec3(0.9, -0.1, 0.2).normalized()};
+  std::vector<int> v = place_grid_vertices(g, points);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(g.directions.size(), n);
+  for (size_t k = 0; k < points.size(); ++k) EXPECT_EQ(g.directions[v[k]], points[k]);
+  expect_valid_grid(g);
+
+  // Four points in one small triangle: three take its corners, the fourth splits it.
+  const Tri t = g.triangles[100];
+  const Vec3 c = (g.directions[t[0]] + g.directions[t[1]] + g.directions[t[2]]).normalized();
+  std::vector<Vec3> crowd;
+  for (int k = 0; k < 3; ++k) crowd.push_back((3 * c + g.directions[t[k]]).normalized());
+  crowd.push_back(c);
+  v = place_grid_vertices(g, crowd);
+  for (size_t k = 0; k < crowd.size(); ++k) EXPECT_EQ(g.directions[v[k]], crowd[k]);
+  EXPECT_GT(g.directions.size(), n);
+  expect_valid_grid(g);
+
+  // A point exactly on an edge (a great-circle arc through two axis points) splits that edge.
+  SphereGrid octa = octa_grid(2);
+  const size_t before = octa.directions.size();
+  const Vec3 on_arc = Vec3(1, 1, 0).normalized();  // on the arc between (1,0,0) and (0,1,0) if that is an edge
+  v = place_grid_vertices(octa, {on_arc, Vec3(0.2, -0.3, 0.93).normalized()});
+  EXPECT_EQ(octa.directions[v[0]], on_arc);
+  EXPECT_GE(octa.directions.size(), before);
+  expect_valid_grid(octa);
+  EXPECT_THROW((void)place_grid_vertices(octa, {on_arc, on_arc}), InvalidInput);
+}
+
 }  // namespace
 }  // namespace mm

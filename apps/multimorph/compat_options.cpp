@@ -88,7 +88,7 @@ CompatOptions compat_options(const CompatArgs& a, const std::vector<std::string>
     b.schedule = a.schedule == "pairwise" ? OverlaySchedule::pairwise : OverlaySchedule::direct;
     b.max_vertices = a.max_supermesh;
     if (a.simplify > 0)
-      b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity()};
+      b.simplify = {.target_vertices = a.simplify, .max_error = std::numeric_limits<double>::infinity(), .keep = {}};
     options.method = b;
   } else {
     options.method = RemeshOptions{
@@ -127,6 +127,7 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
   for (const std::string& w : made.report.frame_warnings)
     std::cerr << "multimorph: note: " << w << "; blends between them pass through collapsed shapes "
               << "(--register rigid writes every output in the first one's frame)\n";
+  for (const std::string& w : made.report.landmark_warnings) std::cerr << "multimorph: note: " << w << "\n";
   run.set = std::move(made.set);
   run.report = std::move(made.report);
   return run;

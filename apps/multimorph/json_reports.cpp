@@ -60,6 +60,8 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"to_first", similarity_json(in.to_first)},
                       {"sphere_map", sphere_map_report_json(in.sphere_map)},
                       {"landmark_error_deg", in.landmark_error_deg},
+                      {"landmark_error_percent", 100 * in.landmark_error},
+                      {"landmark_distortion", in.landmark_distortion},
                       {"hausdorff_percent", 100 * in.hausdorff},
                       {"rms_percent", 100 * in.rms},
                       {"max_normal_deviation_deg", in.max_normal_deviation_deg},
@@ -94,6 +96,8 @@ nlohmann::json compat_report_json(const CompatReport& r) {
           {"grid_fold_rounds", r.grid_fold_rounds},
           {"grid_worst_error_percent", 100 * r.grid_worst_error},
           {"frame_warnings", r.frame_warnings},
+          {"landmark_warnings", r.landmark_warnings},
+          {"landmark_outputs", r.landmark_outputs},
           {"inputs", inputs},
           {"seconds", stage_seconds_json(r.stage_seconds)}};
 }

@@ -2,10 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <cmath>
 #include <complex>
 
-#include <cmath>
-
+#include "multimorph/compat/landmark_warp.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/sphere_predicates.h"
 
@@ -136,8 +136,9 @@ std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& d
   return out;
 }
 
-LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<Vec3>& directions,
-                          const std::vector<int>& landmarks, const std::vector<Vec3>& targets) {
+LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions, const std::vector<int>& landmarks,
+                          const std::vector<Vec3>& targets, const SphereMapOptions& relaxation) {
+  const std::vector<Tri>& triangles = mesh.triangles;
   if (landmarks.size() != targets.size() || landmarks.empty())
     throw InvalidInput("landmarks: need the same number (>= 1) of landmarks and targets");
   std::vector<Vec3> from;
@@ -158,7 +159,8 @@ LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<V
   // projection pole is far from every landmark and target.
   if (landmarks.size() == 2 || landmarks.size() == 3) {
     std::vector<Vec3> pts;
-    for (size_t i = 0; i < landmarks.size(); ++i) pts.push_back(fit.directions[landmarks[i]]), pts.push_back(targets[i].normalized());
+    for (size_t i = 0; i < landmarks.size(); ++i)
+      pts.push_back(fit.directions[landmarks[i]]), pts.push_back(targets[i].normalized());
     Vec3 pole(0, 0, 1);
     double best = -1;
     for (int i = 0; i < 200; ++i) {  // Fibonacci sphere candidates
@@ -183,7 +185,8 @@ LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<V
     auto transformed = [&](double t) {
       const Mobius mt = mobius_power(m, t);
       std::vector<Vec3> d(fit.directions.size());
-      for (size_t v = 0; v < d.size(); ++v) d[v] = frame.transpose() * to_sphere(mobius_apply(mt, to_plane(frame * fit.directions[v])));
+      for (size_t v = 0; v < d.size(); ++v)
+        d[v] = frame.transpose() * to_sphere(mobius_apply(mt, to_plane(frame * fit.directions[v])));
       return d;
     };
     std::vector<Vec3> full = transformed(1.0);
@@ -198,9 +201,12 @@ LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<V
       if (lo > 0) fit.directions = transformed(lo);
     }
   }
-  for (size_t i = 0; i < landmarks.size(); ++i)
-    fit.max_error = std::max(fit.max_error, std::acos(std::clamp(fit.directions[landmarks[i]].dot(targets[i].normalized()), -1.0, 1.0)));
-  fit.exact = fit.max_error < 1e-9;
+  // 3. The rest of the way, exactly, by a warp.
+  LandmarkWarp warp = warp_to_landmarks(mesh, std::move(fit.directions), landmarks, targets, relaxation);
+  fit.directions = std::move(warp.directions);
+  fit.max_error = warp.max_error;
+  fit.exact = warp.exact;
+  fit.max_distortion = warp.max_distortion;
   return fit;
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
+#include "multimorph/param/sphere_map.h"
 
 namespace mm {
 
@@ -20,11 +21,13 @@ struct ShapeFrame {
 [[nodiscard]] ShapeFrame principal_frame(const TriMesh& mesh);
 
 //! The rotation R minimizing Σ w_i |R from_i - to_i|² (weighted Kabsch, det R = +1).
-[[nodiscard]] Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const std::vector<double>& weights);
+[[nodiscard]] Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                                const std::vector<double>& weights);
 
 //! The frame a map is aligned in.
 enum class AlignFrame {
-  World,      //!< the shape's own axes about its centroid: inputs modelled in one frame (all upright) correspond as they stand
+  World,  //!< the shape's own axes about its centroid: inputs modelled in one frame (all upright) correspond as they
+          //!< stand
   Principal,  //!< the shape's principal frame: inputs in arbitrary orientations; a rotated copy gets the same map
 };
 
@@ -37,16 +40,19 @@ enum class AlignFrame {
 struct LandmarkFit {
   std::vector<Vec3> directions;  //!< the aligned map
   double max_error = 0.0;        //!< largest angle (radians) between a landmark and its target
-  bool exact = false;            //!< landmarks hit exactly (up to three, when bijectivity allowed it)
+  bool exact = false;            //!< every landmark's direction equals its target bit for bit
+  double max_distortion = 1.0;   //!< the warp's largest distortion of a map triangle (LandmarkWarp)
 };
 
-//! `--landmarks`: moves the map so that the directions of `landmarks` (vertex indices) land on
-//! `targets` (unit vectors, e.g. the reference input's landmark directions). One to three
-//! landmarks: a rotation, then a Möbius transformation that matches them exactly; more: a
-//! least-squares rotation. The Möbius step is taken only as far as it keeps every triangle
-//! positive (checked exactly), so the result is always bijective.
-//! \throw InvalidInput on a bad index or count mismatch.
-[[nodiscard]] LandmarkFit fit_landmarks(const std::vector<Tri>& triangles, const std::vector<Vec3>& directions,
-                                        const std::vector<int>& landmarks, const std::vector<Vec3>& targets);
+//! `--landmarks`: moves the map so that the directions of `landmarks` (vertex indices of `mesh`)
+//! land exactly on `targets` (unit vectors, e.g. the reference input's landmark directions): a
+//! rotation (one landmark: the shortest; more: least squares), for two or three landmarks a Möbius
+//! transformation that matches them (taken only as far as it keeps every triangle positive), then
+//! warp_to_landmarks for what is left (`relaxation`: the energy of its relaxations). The result is
+//! always bijective; exact unless the warp stalled.
+//! \throw InvalidInput on a bad index, a count mismatch or a repeated landmark.
+[[nodiscard]] LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions,
+                                        const std::vector<int>& landmarks, const std::vector<Vec3>& targets,
+                                        const SphereMapOptions& relaxation = {});
 
 }  // namespace mm

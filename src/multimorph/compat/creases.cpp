@@ -34,7 +34,8 @@ struct Crossing {
 class CreaseSnapper {
  public:
   CreaseSnapper(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
-                double crease_angle_deg, std::vector<Vec3>& directions, std::vector<Vec3>& positions)
+                double crease_angle_deg, std::vector<Vec3>& directions, std::vector<Vec3>& positions,
+                const std::vector<char>& pinned)
       : input_(*surface.mesh),
         U_(*surface.directions),
         locator_(locator),
@@ -44,7 +45,8 @@ class CreaseSnapper {
         grid_(build_topology(TriMesh{directions, triangles})),
         faces_at_(detail::faces_at_vertices(triangles, static_cast<int>(directions.size()))),
         snapped_(directions.size(), 0),
-        on_edge_(directions.size(), -1) {
+        on_edge_(directions.size(), -1),
+        pinned_(pinned) {
     find_creases(crease_angle_deg);
   }
 
@@ -158,8 +160,9 @@ class CreaseSnapper {
   }
 
   // Moves grid vertex v to direction d (and its surface point) unless a grid triangle at v would
-  // flip or a remesh face degenerate (three corners on one straight crease).
+  // flip or a remesh face degenerate (three corners on one straight crease), or v is pinned.
   bool move(int v, const Vec3& d) {
+    if (!pinned_.empty() && pinned_[v]) return false;
     const Vec3 d0 = directions_[v], p0 = positions_[v];
     directions_[v] = d;
     positions_[v] = detail::surface_point(input_, locator_, d);
@@ -285,6 +288,7 @@ class CreaseSnapper {
   std::vector<std::vector<int>> creases_;  // sharp edges per crease
   std::vector<char> snapped_;
   std::vector<int> on_edge_;  // the sharp edge a vertex was put on
+  const std::vector<char>& pinned_;
   // The crease being followed: its moves, where the moved vertices were, and whose faces they decide.
   std::vector<int> moved_, touched_;
   std::vector<Vec3> moved_from_, moved_from_position_;
@@ -294,9 +298,9 @@ class CreaseSnapper {
 
 std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator,
                                   const std::vector<Tri>& triangles, double crease_angle_deg, double tolerance,
-                                  std::vector<Vec3>& directions, std::vector<Vec3>& positions,
-                                  CreaseSnapReport* report) {
-  CreaseSnapper snapper(surface, locator, triangles, crease_angle_deg, directions, positions);
+                                  std::vector<Vec3>& directions, std::vector<Vec3>& positions, CreaseSnapReport* report,
+                                  const std::vector<char>& pinned) {
+  CreaseSnapper snapper(surface, locator, triangles, crease_angle_deg, directions, positions, pinned);
   CreaseSnapReport r;
   r.sharp_edges = snapper.sharp_edges();
   r.creases = static_cast<int>(snapper.creases().size());

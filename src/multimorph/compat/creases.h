@@ -28,10 +28,12 @@ struct CreaseSnapReport {
 //! crease's moves are undone when they take its faces further from the surface on average, or at
 //! worst beyond `tolerance` (ring_deviation, distances). Returns, per vertex, whether it was put on
 //! a crease. Where two vertices on a crease are opposite corners of a grid quad whose third and
-//! fourth corners cannot move onto it, the crease keeps a short bevel there.
+//! fourth corners cannot move onto it, the crease keeps a short bevel there. `pinned` vertices (the
+//! landmarks' grid vertices; empty: none) never move.
 [[nodiscard]] std::vector<char> snap_to_creases(const MappedSurface& surface, const SphereLocator& locator,
                                                 const std::vector<Tri>& triangles, double crease_angle_deg,
                                                 double tolerance, std::vector<Vec3>& directions,
-                                                std::vector<Vec3>& positions, CreaseSnapReport* report = nullptr);
+                                                std::vector<Vec3>& positions, CreaseSnapReport* report = nullptr,
+                                                const std::vector<char>& pinned = {});
 
 }  // namespace mm

@@ -27,7 +27,7 @@ struct RingScore {
 
 FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, double tolerance, std::vector<Vec3>& directions,
-                              std::vector<Vec3>& positions) {
+                              std::vector<Vec3>& positions, const std::vector<char>& pinned) {
   constexpr int kRounds = 10;
   const TriMesh& input = *surface.mesh;
   const std::vector<Vec3> input_normals = face_normals(input);
@@ -90,7 +90,7 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
     for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
       if (agreement[f] < kFoldCosine)
         for (int x : triangles[f])
-          if (stamp[x] != round) stamp[x] = round, todo.push_back(x);
+          if (stamp[x] != round && (pinned.empty() || !pinned[x])) stamp[x] = round, todo.push_back(x);
     bool improved = false;
     for (int v : todo) {
       RingScore current;

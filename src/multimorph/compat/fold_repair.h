@@ -19,9 +19,10 @@ struct FoldRepairReport {
 //! than the map's own scale (thin, anisotropic parts), a grid triangle that straddles the edge folds
 //! however small it is; moving a corner across the edge or along it removes that. The correspondence
 //! moves by less than one grid ring, and only there. A move may not take a ring further from the
-//! surface (at face centres and edge midpoints) than `tolerance` or than it was.
+//! surface (at face centres and edge midpoints) than `tolerance` or than it was. `pinned` vertices
+//! (the landmarks' grid vertices; empty: none) never move.
 FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, double tolerance, std::vector<Vec3>& directions,
-                              std::vector<Vec3>& positions);
+                              std::vector<Vec3>& positions, const std::vector<char>& pinned = {});
 
 }  // namespace mm

@@ -11,7 +11,8 @@ namespace mm::detail {
 
 std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
                                           const std::vector<std::vector<int>>& landmarks, const CompatOptions& options,
-                                          double angle_weight, CompatReport& report) {
+                                          double angle_weight, CompatReport& report,
+                                          std::vector<Vec3>& landmark_directions) {
   Stopwatch total;
   const size_t n = meshes.size();
   std::vector<std::vector<Vec3>> maps(n);
@@ -48,15 +49,23 @@ std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
     report.stage_seconds.push_back({"registration", watch.lap()});
   }
   if (!landmarks.empty()) {
-    std::vector<Vec3> targets;
-    for (int v : landmarks[0]) targets.push_back(maps[0][v]);
-    for (size_t i = 1; i < n; ++i) {
+    // The landmarks' targets: their directions in the map every other is registered to (the first
+    // input's when no registration ran), bit for bit, so that they coincide in every map.
+    size_t reference = 0;
+    for (size_t i = 0; i < n; ++i)
+      if (report.inputs[i].registration.reference) reference = i;
+    std::vector<Vec3>& targets = landmark_directions;
+    targets.clear();
+    for (int v : landmarks[reference]) targets.push_back(maps[reference][v]);
+    tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+      if (i == reference) return;
       Stopwatch watch;
-      LandmarkFit fit = fit_landmarks(meshes[i].triangles, maps[i], landmarks[i], targets);
+      LandmarkFit fit = fit_landmarks(meshes[i], maps[i], landmarks[i], targets, map_options);
       maps[i] = std::move(fit.directions);
       report.inputs[i].landmark_error_deg = fit.max_error * 180.0 / std::numbers::pi;
+      report.inputs[i].landmark_distortion = fit.max_distortion;
       report.inputs[i].stage_seconds.push_back({"landmarks", watch.lap()});
-    }
+    });
   }
   report.stage_seconds.push_back({"sphere maps", total.lap()});
   return maps;

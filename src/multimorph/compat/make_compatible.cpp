@@ -113,6 +113,33 @@ std::vector<std::vector<int>> landmark_vertices(std::vector<TriMesh>& meshes, co
   return out;
 }
 
+// Each output's landmark error (its landmark vertices against the landmarks on its input), and the
+// warnings for extreme or inexact warps.
+void check_landmarks(const CompatibleSet& set, const std::vector<TriMesh>& meshes,
+                     const std::vector<std::vector<int>>& landmarks, CompatReport& report) {
+  for (size_t i = 0; i < landmarks.size(); ++i) {
+    CompatInputReport& r = report.inputs[i];
+    const double diagonal = bounding_box(meshes[i]).diagonal();
+    for (size_t k = 0; k < landmarks[i].size(); ++k) {
+      const double d = (set.shapes[i][report.landmark_outputs[k]] - meshes[i].positions[landmarks[i][k]]).norm();
+      r.landmark_error = std::max(r.landmark_error, diagonal > 0 ? d / diagonal : d);
+    }
+    char text[256];
+    if (r.landmark_distortion > kLandmarkDistortionWarning) {
+      std::snprintf(text, sizeof text,
+                    "%s: meeting its landmarks distorts its map up to %.0fx (a triangle's shape); are they the "
+                    "points that correspond?",
+                    r.name.c_str(), r.landmark_distortion);
+      report.landmark_warnings.push_back(text);
+    }
+    if (r.landmark_error > 1e-9) {
+      std::snprintf(text, sizeof text, "%s: a landmark is %.3g %% of its diagonal from its output vertex",
+                    r.name.c_str(), 100 * r.landmark_error);
+      report.landmark_warnings.push_back(text);
+    }
+  }
+}
+
 void normalize_in_place(std::vector<Vec3>& positions) {
   const BoundingBox box = bounding_box(TriMesh{positions, {}});
   const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
@@ -177,13 +204,16 @@ CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vect
   }
   report.angle_weight = options.sphere_map.angle_weight.value_or(default_angle_weight(options.method));
 
+  std::vector<Vec3> landmark_directions;
   const std::vector<std::vector<Vec3>> maps =
-      detail::input_maps(meshes, landmarks, options, report.angle_weight, report);
+      detail::input_maps(meshes, landmarks, options, report.angle_weight, report, landmark_directions);
   if (const auto* remesh = std::get_if<RemeshOptions>(&options.method))
-    result.set = detail::remesh_method(meshes, maps, *remesh, options, report);
+    result.set = detail::remesh_method(meshes, maps, *remesh, options, landmark_directions, report);
   else
-    result.set = detail::overlay_method(meshes, maps, std::get<OverlayOptions>(options.method), options, report);
+    result.set = detail::overlay_method(meshes, maps, std::get<OverlayOptions>(options.method), options,
+                                        landmark_directions, report);
   result.set.names = names;
+  check_landmarks(result.set, meshes, landmarks, report);
   fit_frames(result.set, options.frame, report);
   if (options.normalize)
     for (std::vector<Vec3>& shape : result.set.shapes) normalize_in_place(shape);

@@ -73,7 +73,8 @@ enum class OutputFrame {
 struct CompatOptions {
   CompatMethod method = RemeshOptions{};
   AlignMode align = AlignMode::Auto;
-  //! One list per input (all the same length), or none. Up to three are met exactly.
+  //! One list per input (all the same length), or none. Each landmark becomes an output vertex that lies
+  //! exactly on that landmark in every output (landmark_error says how near when a warp stalled).
   std::vector<std::vector<Landmark>> landmarks;
   OutputFrame frame = OutputFrame::Own;
   bool normalize = false;  //!< centre each output at the origin, bounding-box diagonal 1
@@ -91,7 +92,11 @@ struct CompatInputReport {
   int landmark_vertices = 0;  //!< vertices added where landmark points fell inside faces or on edges
   SphereMapReport sphere_map;
   InputRegistration registration;  //!< registration on the sphere (AlignMode::Auto)
-  double landmark_error_deg = 0;   //!< largest landmark miss after alignment (0 without landmarks)
+  double landmark_error_deg = 0;   //!< largest landmark miss of its map (radians as degrees; 0: every one met)
+  double landmark_distortion = 1;  //!< the landmark warp's largest distortion of a map triangle (LandmarkWarp)
+  //! Largest distance between a landmark's output vertex and the landmark on the input, as a fraction
+  //! of the input's bounding-box diagonal (0: exact).
+  double landmark_error = 0;
   //! The output's rigid or similarity fit onto the first output through the correspondence: what
   //! OutputFrame::Rigid/Similarity applies, and what a warning is given for when it is large.
   Similarity to_first;
@@ -124,9 +129,16 @@ struct CompatReport {
   //! first, while the outputs keep their own frames (OutputFrame::Own): blends of them pass through
   //! collapsed shapes, which OutputFrame::Rigid or Similarity avoids.
   std::vector<std::string> frame_warnings;
+  //! Landmarks that needed an extreme warp of an input's map (distortion above kLandmarkDistortionWarning:
+  //! are they the corresponding points?) or could not be met exactly.
+  std::vector<std::string> landmark_warnings;
+  std::vector<int> landmark_outputs;  //!< the output vertex of each landmark
   std::vector<CompatInputReport> inputs;
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
+
+//! A landmark warp that distorts a map triangle's shape more than this many times is reported.
+inline constexpr double kLandmarkDistortionWarning = 10;
 
 struct CompatResult {
   CompatibleSet set;

@@ -8,10 +8,25 @@
 namespace mm::detail {
 namespace {
 
-// Compatible simplification of a supermesh with its map. The default options are the exact
-// clean-up: collapses that change no shape (regions flat in every shape, coincident vertices and
-// zero-area cells where the maps were degenerate).
-SimplifyReport simplify_supermesh(MappedShapes& m, const SimplifyOptions& options = {}) {
+// The supermesh vertex at each landmark direction: every map has its landmark vertex there, so the
+// supermesh has a vertex exactly there (the nearest one, should it not).
+std::vector<int> vertices_at(const std::vector<Vec3>& directions, const std::vector<Vec3>& landmarks) {
+  std::vector<int> out;
+  for (const Vec3& l : landmarks) {
+    int nearest = 0;
+    for (int v = 1; v < static_cast<int>(directions.size()); ++v)
+      if ((directions[v] - l).squaredNorm() < (directions[nearest] - l).squaredNorm()) nearest = v;
+    out.push_back(nearest);
+  }
+  return out;
+}
+
+// Compatible simplification of a supermesh with its map, the landmarks' vertices kept. The default
+// options are the exact clean-up: collapses that change no shape (regions flat in every shape,
+// coincident vertices and zero-area cells where the maps were degenerate).
+SimplifyReport simplify_supermesh(MappedShapes& m, SimplifyOptions options, const std::vector<Vec3>& landmarks) {
+  options.keep.assign(m.directions.size(), 0);
+  for (int v : vertices_at(m.directions, landmarks)) options.keep[v] = 1;
   CompatibleSet set{{}, std::move(m.triangles), std::move(m.shapes)};
   SimplifyReport r;
   simplify_compatible(set, m.directions, options, &r);
@@ -23,7 +38,8 @@ SimplifyReport simplify_supermesh(MappedShapes& m, const SimplifyOptions& option
 }  // namespace
 
 CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const std::vector<std::vector<Vec3>>& maps,
-                             const OverlayOptions& method, const CompatOptions& options, CompatReport& report) {
+                             const OverlayOptions& method, const CompatOptions& options,
+                             const std::vector<Vec3>& landmark_directions, CompatReport& report) {
   report.method = "overlay";
   report.grid = "overlay";
   Stopwatch total;
@@ -45,13 +61,14 @@ CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const std::vect
   }
   report.stage_seconds.push_back({"overlay", total.lap()});
   report_progress(options.progress, "clean-up", 0.0);
-  report.cleanup = simplify_supermesh(super);
+  report.cleanup = simplify_supermesh(super, {}, landmark_directions);
   report.stage_seconds.push_back({"clean-up", total.lap()});
   if (method.simplify.target_vertices > 0 || method.simplify.max_error != SimplifyOptions{}.max_error) {
     report_progress(options.progress, "simplify", 0.0);
-    report.simplify = simplify_supermesh(super, method.simplify);
+    report.simplify = simplify_supermesh(super, method.simplify, landmark_directions);
     report.stage_seconds.push_back({"simplify", total.lap()});
   }
+  report.landmark_outputs = vertices_at(super.directions, landmark_directions);
   report.vertices = static_cast<int>(super.directions.size());
   report.faces = static_cast<int>(super.triangles.size());
 

@@ -102,12 +102,12 @@ SphereLocator::SphereLocator(const std::vector<Tri>& triangles, const std::vecto
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(
-      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), directions.size()));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), directions.size()));
   for (size_t i = 0; i < directions.size(); ++i)
     for (int c = 0; c < 3; ++c) v[3 * i + c] = static_cast<float>(directions[i][c]);
-  auto* idx = static_cast<unsigned*>(
-      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(unsigned), triangles.size()));
   for (size_t f = 0; f < triangles.size(); ++f)
     for (int c = 0; c < 3; ++c) idx[3 * f + c] = static_cast<unsigned>(triangles[f][c]);
   rtcCommitGeometry(geom);

@@ -7,19 +7,20 @@
 namespace mm::detail {
 
 InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
-                         const RemeshOptions& method, double tolerance, CompatInputReport& r) {
+                         const RemeshOptions& method, double tolerance, const std::vector<char>& pinned,
+                         CompatInputReport& r) {
   Stopwatch watch;
   InputRemesh out{sample_surface(surface, locator, grid.directions), grid.directions};
   r.stage_seconds.push_back({"remesh", watch.lap()});
   const double distance = tolerance * bounding_box(*surface.mesh).diagonal();
   if (method.crease_angle_deg > 0) {
     (void)snap_to_creases(surface, locator, grid.triangles, method.crease_angle_deg, distance, out.directions,
-                          out.positions, &r.creases);
+                          out.positions, &r.creases, pinned);
     r.stage_seconds.push_back({"creases", watch.lap()});
   }
   if (method.repair_folds) {
     const FoldRepairReport repair =
-        repair_folds(surface, locator, grid.triangles, distance, out.directions, out.positions);
+        repair_folds(surface, locator, grid.triangles, distance, out.directions, out.positions, pinned);
     r.folded_before_repair = repair.folded_before;
     r.repair_moves = repair.moved;
     r.stage_seconds.push_back({"fold repair", watch.lap()});
@@ -28,7 +29,8 @@ InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& loca
 }
 
 CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vector<std::vector<Vec3>>& maps,
-                            const RemeshOptions& method, const CompatOptions& options, CompatReport& report) {
+                            const RemeshOptions& method, const CompatOptions& options,
+                            const std::vector<Vec3>& landmark_directions, CompatReport& report) {
   const GridSpec& spec = method.grid;
   report.grid = spec.name;
   Stopwatch total;
@@ -47,6 +49,12 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vecto
   } else {
     grid = make_grid(spec);
   }
+  std::vector<char> pinned;
+  if (!landmark_directions.empty()) {
+    report.landmark_outputs = place_grid_vertices(grid, landmark_directions);
+    pinned.assign(grid.directions.size(), 0);
+    for (int v : report.landmark_outputs) pinned[v] = 1;
+  }
   report.vertices = static_cast<int>(grid.directions.size());
   report.faces = static_cast<int>(grid.triangles.size());
   report.stage_seconds.push_back({"grid", total.lap()});
@@ -63,7 +71,7 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vecto
     const ProgressCallback input_progress = progress.prefixed(r.name);
     report_progress(input_progress, ": remesh", 0.0);
     const SphereLocator locator(meshes[i].triangles, maps[i]);
-    InputRemesh out = remesh_input(surfaces[i], locator, grid, method, tolerance, r);
+    InputRemesh out = remesh_input(surfaces[i], locator, grid, method, tolerance, pinned, r);
     (void)watch.lap();  // remesh_input timed its own stages
     TriMesh remeshed{std::move(out.positions), grid.triangles};
     if (options.measure) {

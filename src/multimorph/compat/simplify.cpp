@@ -1,7 +1,6 @@
 #include "multimorph/compat/simplify.h"
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <queue>
@@ -63,10 +62,12 @@ class Collapser {
   }
 
   void run(const SimplifyOptions& options, SimplifyReport& report) {
+    keep_ = &options.keep;
     int alive = set_.num_vertices();
     report.vertices_before = alive;
     const bool explicit_check = options.max_error < kQuadricResolution;
-    const double limit = explicit_check ? kQuadricResolution * kQuadricResolution : options.max_error * options.max_error;
+    const double limit =
+        explicit_check ? kQuadricResolution * kQuadricResolution : options.max_error * options.max_error;
     for (int f = 0; f < static_cast<int>(set_.triangles.size()); ++f)
       for (int k = 0; k < 3; ++k) push(set_.triangles[f][k], set_.triangles[f][(k + 1) % 3]);
     while (!heap_.empty() && alive > std::max(4, options.target_vertices)) {
@@ -137,6 +138,7 @@ class Collapser {
 
   // Half-edge collapse u -> v (u disappears), if it keeps the map and every shape valid.
   bool collapse(int u, int v) {
+    if (!keep_->empty() && (*keep_)[u]) return false;
     neighbours(u, nu_);
     neighbours(v, nv_);
     common_.clear();
@@ -193,7 +195,8 @@ class Collapser {
       if (vertex_alive_[v]) index[v] = n++;
     std::vector<Tri> tris;
     for (size_t f = 0; f < set_.triangles.size(); ++f)
-      if (face_alive_[f]) tris.push_back({index[set_.triangles[f][0]], index[set_.triangles[f][1]], index[set_.triangles[f][2]]});
+      if (face_alive_[f])
+        tris.push_back({index[set_.triangles[f][0]], index[set_.triangles[f][1]], index[set_.triangles[f][2]]});
     auto keep = [&](std::vector<Vec3>& values) {
       std::vector<Vec3> out(n);
       for (size_t v = 0; v < values.size(); ++v)
@@ -214,6 +217,7 @@ class Collapser {
   std::vector<Quadric> quadrics_;
   std::priority_queue<Candidate> heap_;
   std::vector<int> nu_, nv_, common_;
+  const std::vector<char>* keep_ = nullptr;
 };
 
 }  // namespace
@@ -222,6 +226,8 @@ void simplify_compatible(CompatibleSet& set, std::vector<Vec3>& directions, cons
                          SimplifyReport* report) {
   if (static_cast<int>(directions.size()) != set.num_vertices())
     throw InvalidInput("simplify: one sphere direction per vertex is needed");
+  if (!options.keep.empty() && static_cast<int>(options.keep.size()) != set.num_vertices())
+    throw InvalidInput("simplify: the vertices to keep need one flag per vertex");
   SimplifyReport r;
   Collapser(set, directions).run(options, r);
   if (report) *report = r;

@@ -17,6 +17,9 @@ struct SimplifyOptions {
   //! default only removes what changes no shape: coincident vertices and zero-area cells of
   //! degenerate overlays, vertices inside flat regions of every shape.
   double max_error = 1e-12;
+  //! #V, or empty: vertices that are never collapsed away (others may be collapsed into them), such as
+  //! the landmarks' vertices.
+  std::vector<char> keep;
 };
 
 struct SimplifyReport {

@@ -1,5 +1,7 @@
 #include "multimorph/compat/sphere_grid.h"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +10,7 @@
 #include <unordered_map>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/sphere_predicates.h"
 
 namespace mm {
 namespace {
@@ -197,6 +200,98 @@ SphereGrid make_grid(const GridSpec& spec) {
       break;
   }
   throw InvalidInput("grid '" + spec.name + "' is adaptive: it is built from the inputs (adaptive_grid)");
+}
+
+std::vector<int> place_grid_vertices(SphereGrid& grid, const std::vector<Vec3>& points) {
+  std::vector<Vec3>& d = grid.directions;
+  std::vector<Tri>& tris = grid.triangles;
+  std::vector<std::vector<int>> faces_at(d.size());
+  for (int f = 0; f < static_cast<int>(tris.size()); ++f)
+    for (int x : tris[f]) faces_at[x].push_back(f);
+  std::vector<char> taken(d.size(), 0);
+  const auto positive_at = [&](int v) {
+    for (int f : faces_at[v])
+      if (orientation_on_sphere(d[tris[f][0]], d[tris[f][1]], d[tris[f][2]]) <= 0) return false;
+    return true;
+  };
+  const auto add_face = [&](const Tri& t) {
+    for (int x : t) faces_at[x].push_back(static_cast<int>(tris.size()));
+    tris.push_back(t);
+  };
+  const auto replace_face = [&](int f, const Tri& t) {  // t keeps two of f's corners and adds the new vertex
+    for (int x : tris[f]) {
+      auto& at = faces_at[x];
+      if (std::find(t.begin(), t.end(), x) == t.end()) at.erase(std::find(at.begin(), at.end(), f));
+    }
+    tris[f] = t;
+    faces_at[t[0]].push_back(f), faces_at[t[1]].push_back(f), faces_at[t[2]].push_back(f);
+    for (int x : t) {  // each corner once
+      auto& at = faces_at[x];
+      std::sort(at.begin(), at.end());
+      at.erase(std::unique(at.begin(), at.end()), at.end());
+    }
+  };
+
+  std::vector<int> out;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Vec3& p = points[k];
+    for (size_t j = 0; j < k; ++j)
+      if (points[j] == p)
+        throw InvalidInput("grid vertices: points " + std::to_string(j + 1) + " and " + std::to_string(k + 1) +
+                           " coincide");
+    int face = -1;  // the triangle that holds p (on its boundary counts)
+    for (int f = 0; f < static_cast<int>(tris.size()) && face < 0; ++f) {
+      const Tri& t = tris[f];
+      if (d[t[0]].dot(p) < 0) continue;  // far away: a grid triangle is much smaller than a hemisphere
+      if (orientation_on_sphere(d[t[0]], d[t[1]], p) >= 0 && orientation_on_sphere(d[t[1]], d[t[2]], p) >= 0 &&
+          orientation_on_sphere(d[t[2]], d[t[0]], p) >= 0)
+        face = f;
+    }
+    if (face < 0) throw InvalidInput("grid vertices: no grid triangle holds a point (not a valid grid)");
+    Tri t = tris[face];
+    std::array<int, 3> order = {0, 1, 2};
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return (d[t[a]] - p).norm() < (d[t[b]] - p).norm(); });
+    int placed = -1;
+    for (int slot : order) {
+      const int v = t[slot];
+      if (taken[v]) continue;
+      const Vec3 before = d[v];
+      d[v] = p;
+      if (positive_at(v)) {
+        placed = v;
+        break;
+      }
+      d[v] = before;
+    }
+    if (placed < 0) {  // split: a new vertex at p
+      placed = static_cast<int>(d.size());
+      d.push_back(p);
+      faces_at.emplace_back();
+      taken.push_back(0);
+      int on_edge = -1;  // the corner opposite the edge p lies on
+      for (int c = 0; c < 3; ++c)
+        if (orientation_on_sphere(d[t[(c + 1) % 3]], d[t[(c + 2) % 3]], p) == 0) on_edge = c;
+      if (on_edge < 0) {
+        replace_face(face, {t[0], t[1], placed});
+        add_face({t[1], t[2], placed});
+        add_face({t[2], t[0], placed});
+      } else {
+        const int e0 = t[(on_edge + 1) % 3], e1 = t[(on_edge + 2) % 3];
+        int across = -1, opposite = -1;
+        for (int f : faces_at[e0])
+          for (int c = 0; c < 3; ++c)
+            if (f != face && tris[f][c] == e1 && tris[f][(c + 1) % 3] == e0)
+              across = f, opposite = tris[f][(c + 2) % 3];
+        replace_face(face, {t[on_edge], e0, placed});
+        add_face({t[on_edge], placed, e1});
+        replace_face(across, {e1, placed, opposite});
+        add_face({placed, e0, opposite});
+      }
+    }
+    taken[placed] = 1;
+    out.push_back(placed);
+  }
+  return out;
 }
 
 }  // namespace mm

@@ -52,6 +52,13 @@ struct GridSpec {
 //! that each triangle lies in one octahedron face. \pre N even, N >= 2.
 [[nodiscard]] SphereGrid octa_grid(int n);
 
+//! Makes each of `points` (distinct unit vectors: the landmarks' common directions) a vertex of
+//! `grid`, so that every remesh on it has a vertex exactly there: the nearest corner of the triangle
+//! that holds the point is moved onto it when that keeps its triangles positive (exact test) and no
+//! earlier point took it; otherwise the triangle is split at the point (or, on an edge, the edge and
+//! its two triangles). Returns the vertex of each point. \throw InvalidInput for repeated points.
+[[nodiscard]] std::vector<int> place_grid_vertices(SphereGrid& grid, const std::vector<Vec3>& points);
+
 //! The grid of a non-adaptive spec. \throw InvalidInput for an adaptive spec (adaptive_grid.h builds those).
 [[nodiscard]] SphereGrid make_grid(const GridSpec& spec);
 

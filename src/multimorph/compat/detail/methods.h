@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "multimorph/compat/make_compatible.h"
-#include "multimorph/compat/point_location.h"
 #include "multimorph/compat/adaptive_grid.h"
 #include "multimorph/compat/fold_repair.h"
+#include "multimorph/compat/make_compatible.h"
+#include "multimorph/compat/point_location.h"
 #include "multimorph/compat/remesh.h"
 
 namespace mm::detail {
@@ -32,38 +32,44 @@ class SerializedProgress {
 
 //! Stage 1 (input_maps.cpp): every input's sphere map with angle weight `angle_weight`, aligned as
 //! options.align says (in parallel), registered on the sphere (AlignMode::Auto), then fitted to the
-//! landmarks (vertex indices, one list per input or none). Fills report.inputs' sizes, map reports,
-//! registration, landmark errors and times.
+//! landmarks (vertex indices, one list per input or none), whose common directions go to
+//! `landmark_directions`. Fills report.inputs' sizes, map reports, registration, landmark errors
+//! and times.
 [[nodiscard]] std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
                                                         const std::vector<std::vector<int>>& landmarks,
                                                         const CompatOptions& options, double angle_weight,
-                                                        CompatReport& report);
+                                                        CompatReport& report, std::vector<Vec3>& landmark_directions);
 
-//! Method A (remesh_method.cpp): the common grid (adaptive or uniform), then every input remeshed on
-//! it (remesh_input) and measured.
+//! Method A (remesh_method.cpp): the common grid (adaptive or uniform) with a vertex at each of
+//! `landmark_directions` (place_grid_vertices; report.landmark_outputs), then every input remeshed
+//! on it (remesh_input, those vertices pinned) and measured.
 [[nodiscard]] CompatibleSet remesh_method(const std::vector<TriMesh>& meshes,
                                           const std::vector<std::vector<Vec3>>& maps, const RemeshOptions& method,
-                                          const CompatOptions& options, CompatReport& report);
+                                          const CompatOptions& options, const std::vector<Vec3>& landmark_directions,
+                                          CompatReport& report);
 
 //! Step 3 of method A for one input, `surface` (with `locator` on its map): the surface points at the
 //! grid's directions, then, as `method` says, vertices put on the input's creases (snap_to_creases)
 //! and folds repaired (repair_folds), each moving this input's copy of the directions. Those moves may
 //! take faces as far from the surface as `tolerance` (the adaptive grid's epsilon, a fraction of the
-//! input's diagonal; 0 for a uniform grid), or keep them as close as they were. Fills r's crease and
-//! fold figures and stage times.
+//! input's diagonal; 0 for a uniform grid), or keep them as close as they were; `pinned` vertices
+//! (the landmarks; empty: none) never move. Fills r's crease and fold figures and stage times.
 struct InputRemesh {
   std::vector<Vec3> positions;   //!< the remesh's vertices
   std::vector<Vec3> directions;  //!< where on the input's map each one is
 };
 [[nodiscard]] InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator,
                                        const SphereGrid& grid, const RemeshOptions& method, double tolerance,
-                                       CompatInputReport& r);
+                                       const std::vector<char>& pinned, CompatInputReport& r);
 
 //! Method B (overlay_method.cpp): the supermesh of all maps (overlay.h), cleaned up exactly
-//! (collapses that change no shape), simplified if asked, measured.
+//! (collapses that change no shape), simplified if asked, measured. The landmarks, at one direction
+//! in every map, are supermesh vertices: report.landmark_outputs names the one at each of
+//! `landmark_directions`.
 [[nodiscard]] CompatibleSet overlay_method(const std::vector<TriMesh>& meshes,
                                            const std::vector<std::vector<Vec3>>& maps, const OverlayOptions& method,
-                                           const CompatOptions& options, CompatReport& report);
+                                           const CompatOptions& options, const std::vector<Vec3>& landmark_directions,
+                                           CompatReport& report);
 
 //! The quality report of one output (output_quality.cpp): Metro-style Hausdorff and RMS distance to
 //! its input, and the angle between each output face and the input surface under its centre, with
