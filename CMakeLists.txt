@@ -12,6 +12,10 @@ option(MM_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(MM_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(MM_BUILD_EXAMPLES "Build the API examples in examples/" ON)
 option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# A sanitized extension cannot be loaded into a plain python: off under MM_SANITIZE.
+include(CMakeDependentOption)
+cmake_dependent_option(MM_BUILD_PYTHON "Build the multimorph Python module in python/ (pybind11, NumPy)" ON
+                       "NOT MM_SANITIZE" OFF)
 
 if(MM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -33,6 +37,9 @@ endif()
 if(MM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MM_BUILD_PYTHON)  # after enable_testing: it registers the Python* tests
+  add_subdirectory(python)
 endif()
 if(MM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -21,6 +21,8 @@ packages=(
   libcgal-demo assimp-testmodels
   # real clients of our files (tests/clients) and video encoding
   blender python3-numpy ffmpeg  # Blender's glTF importer needs numpy (not a Depends)
+  # the Python module (python/) and its tests
+  pybind11-dev python3-dev python3-pytest
   # multimorph view: its HTTP server, and the browser of its end-to-end tests (tests/viewer)
   libcpp-httplib-dev chromium
 )
