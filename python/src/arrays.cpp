@@ -24,8 +24,8 @@ py::array as_array(py::handle obj, const char* dtype) {
   return py::module_::import("numpy").attr("asarray")(obj, dtype);
 }
 
-void require_rows3(const py::array& a, const std::string& name, const char* what, long rows) {
-  const std::string expected = rows < 0 ? "(n, 3)" : "(" + std::to_string(rows) + ", 3)";
+void require_rows3(const py::array& a, const std::string& name, const char* what, const char* rows_name, long rows) {
+  const std::string expected = "(" + (rows < 0 ? std::string(rows_name) : std::to_string(rows)) + ", 3)";
   if (a.ndim() != 2 || a.shape(1) != 3 || (rows >= 0 && a.shape(0) != rows))
     throw py::value_error(name + ": expected " + what + " of shape " + expected + ", got shape " + shape_text(a));
 }
@@ -49,7 +49,7 @@ std::vector<Vec3> positions_from(py::handle obj, const std::string& name, long r
   const py::array a = as_array(obj, "float64");
   if (!is<double>(a))
     throw py::type_error(name + ": expected a float64 array of shape (n, 3), got dtype " + dtype_text(a));
-  require_rows3(a, name, "a float64 array", rows);
+  require_rows3(a, name, "a float64 array", "n", rows);
   std::vector<Vec3> out(a.shape(0));
   if (a.flags() & py::array::c_style) {
     if (!out.empty()) std::memcpy(static_cast<void*>(out.data()), a.data(), out.size() * sizeof(Vec3));
@@ -64,7 +64,7 @@ std::vector<Tri> triangles_from(py::handle obj, const std::string& name) {
   const py::array a = as_array(obj, "int64");
   if (!is<std::int32_t>(a) && !is<std::int64_t>(a) && !is<std::uint32_t>(a) && !is<std::uint64_t>(a))
     throw py::type_error(name + ": expected an int32 or int64 array of shape (m, 3), got dtype " + dtype_text(a));
-  require_rows3(a, name, "an integer array", -1);
+  require_rows3(a, name, "an integer array", "m", -1);
   std::vector<Tri> out(a.shape(0));
   if (is<std::int32_t>(a)) {
     if (a.flags() & py::array::c_style) {

@@ -1,0 +1,67 @@
+"""Animation settings and the animated glTF, against `multimorph animate` on the same files."""
+
+import numpy as np
+import pytest
+
+import multimorph as mm
+from conftest import NAMES, run_cli
+
+
+def animation(**options):
+    a = mm.Animation(3, names=NAMES, **options)
+    a.add_key(0.0, [1, 0, 0])
+    a.add_key(1.0, [0, 1, 0])
+    a.add_point_key(2.5, (0.1, -0.2))
+    return a
+
+
+def test_keys_and_evaluation():
+    a = animation()
+    assert a.objects == 3 and a.start_time == 0 and a.end_time == 2.5
+    assert [k[0] for k in a.keys] == [0.0, 1.0, 2.5] and a.keys[2][2] == (0.1, -0.2)
+    assert np.allclose(a.evaluate(0.25), [0.75, 0.25, 0])  # linear between keys
+    assert np.allclose(a.evaluate(9.0), mm.polygon_weights(3, (0.1, -0.2)))  # clamped after the last key
+    a.interpolation = "step"
+    assert np.allclose(a.evaluate(0.9), [1, 0, 0])
+    with pytest.raises(mm.InvalidInput):
+        a.add_key(1.0, [0, 0, 1])  # a key at that time exists
+    with pytest.raises(ValueError, match=r"weights: expected a vector of shape \(3,\)"):
+        a.add_key(3.0, [0, 1])
+    with pytest.raises(mm.InvalidInput):
+        a.interpolation = "bouncy"
+
+
+@pytest.mark.parametrize("fmt", ["json", "xml"])
+def test_settings_round_trip(fmt, tmp_path):
+    a = animation(interpolation="cubic", mode="average", base=1)
+    text = mm.format_settings(a, fmt)
+    b = mm.parse_settings(text)
+    assert mm.format_settings(b, fmt) == text
+    assert (b.interpolation, b.mode, b.base, b.names) == ("cubic", "average", 1, NAMES)
+    mm.write_settings(tmp_path / f"keys.{fmt}", a)
+    assert mm.format_settings(mm.read_settings(tmp_path / f"keys.{fmt}"), fmt) == text
+    with pytest.raises(mm.IoError):
+        mm.parse_settings("{not json", "inline")
+
+
+@pytest.mark.parametrize("options", [{}, {"interpolation": "cubic"}, {"mode": "average"}])
+def test_write_animation_equals_the_cli_byte_for_byte(options, cli_compat, tmp_path):
+    keys = tmp_path / "keys.json"
+    mm.write_settings(keys, animation(**options))
+    run_cli("animate", cli_compat / "set.glb", "--keys", keys, "--fps", "24", "-o", tmp_path / "cli.glb")
+    s = mm.read_set(cli_compat / "set.glb")
+    mm.write_animation(tmp_path / "py.glb", s, mm.read_settings(keys), fps=24)
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    # What was written reads back as the set.
+    assert np.array_equal(mm.read_set(tmp_path / "py.glb").positions, s.positions)
+
+
+def test_write_animation_refusals(py_set, tmp_path):
+    with pytest.raises(mm.InvalidInput, match="settings for 4 objects, the set has 3"):
+        a = mm.Animation(4)
+        a.add_key(0, [1, 0, 0, 0])
+        a.add_key(1, [0, 1, 0, 0])
+        mm.write_animation(tmp_path / "x.glb", py_set, a)
+    with pytest.raises(mm.InvalidInput, match="rigid"):
+        mm.write_animation(tmp_path / "x.glb", py_set, animation(method="rigid"))
+    assert not (tmp_path / "x.glb").exists()
