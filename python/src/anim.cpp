@@ -68,22 +68,29 @@ void bind_anim(py::module_& m) {
           },
           "The keys by time: (time, weights, point or None).")
       .def_property_readonly("objects", &Animation::object_count, "N.")
-      .def_property_readonly("start_time", &Animation::start_time)
-      .def_property_readonly("end_time", &Animation::end_time)
+      .def_property_readonly("start_time", &Animation::start_time, "The first key's time (InvalidInput without keys).")
+      .def_property_readonly("end_time", &Animation::end_time, "The last key's time (InvalidInput without keys).")
       .def_property(
           "interpolation", [](const Animation& a) { return to_string(a.options().interpolation); },
-          [](Animation& a, const std::string& v) { a.set_interpolation(parse_interpolation(v)); })
+          [](Animation& a, const std::string& v) { a.set_interpolation(parse_interpolation(v)); },
+          "\"linear\", \"step\" or \"cubic\".")
       .def_property(
           "mode", [](const Animation& a) { return to_string(a.options().mode); },
-          [](Animation& a, const std::string& v) { a.set_mode(parse_blend_mode(v)); })
+          [](Animation& a, const std::string& v) { a.set_mode(parse_blend_mode(v)); },
+          "\"relative\", \"average\" or \"mean\".")
       .def_property(
           "method", [](const Animation& a) { return to_string(a.options().method); },
-          [](Animation& a, const std::string& v) { a.set_method(parse_blend_method(v)); })
+          [](Animation& a, const std::string& v) { a.set_method(parse_blend_method(v)); },
+          "\"linear\" or \"rigid\" (a rigid animation cannot be written as glTF morph targets).")
       .def_property(
-          "base", [](const Animation& a) { return a.options().base; }, &Animation::set_base)
+          "base", [](const Animation& a) { return a.options().base; }, &Animation::set_base,
+          "The base object's index (relative mode).")
       .def_property(
-          "names", [](const Animation& a) { return a.options().names; }, &Animation::set_names)
-      .def_property_readonly("coordinates", [](const Animation& a) { return to_string(a.options().coordinates); });
+          "names", [](const Animation& a) { return a.options().names; }, &Animation::set_names,
+          "Empty, or the N object names (informational).")
+      .def_property_readonly(
+          "coordinates", [](const Animation& a) { return to_string(a.options().coordinates); },
+          "The polygon coordinates of keys given as points.");
 
   m.def("read_settings", &read_settings, py::arg("path"),
         "Reads animation settings (.xml or .json, README 'Animation settings'). Raises IoError for a bad file.");

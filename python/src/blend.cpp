@@ -129,8 +129,8 @@ void bind_blend(py::module_& m) {
           "by every set_weights; copy it to keep a frame.")
       .def(
           "mesh", [](const Blender& b) { return to_tuple(b.mesh()); }, "The current blend as (V float64, F).")
-      .def_property_readonly("num_objects", &Blender::num_objects)
-      .def_property_readonly("num_vertices", &Blender::num_vertices)
+      .def_property_readonly("num_objects", &Blender::num_objects, "N.")
+      .def_property_readonly("num_vertices", &Blender::num_vertices, "V.")
       .def("is_sparse", &Blender::is_sparse, py::arg("object"), "Whether object i is stored sparse.")
       .def("moved_vertices", &Blender::moved_vertices, py::arg("object"), "How many vertices object i moves.")
       .def_property_readonly("storage_bytes", &Blender::storage_bytes, "Bytes of precomputed data.");
