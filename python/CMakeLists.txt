@@ -28,10 +28,13 @@ foreach(file __init__.py __init__.pyi py.typed)
   configure_file(multimorph/${file} ${MM_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
 
-# Installed where the interpreter looks under the prefix: lib/pythonX.Y/dist-packages for Debian's
-# (its /usr/local scheme), site-packages for others; "." under scikit-build-core (the wheel's root).
+# Installed where the interpreter looks under the prefix: for Debian's, lib/python3/dist-packages
+# under /usr and lib/pythonX.Y/dist-packages elsewhere (its /usr/local scheme); site-packages for
+# others; "." under scikit-build-core (the wheel's root).
 if(SKBUILD)
   set(default_dir .)
+elseif(Python_SITEARCH MATCHES "dist-packages" AND CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(default_dir lib/python3/dist-packages)
 elseif(Python_SITEARCH MATCHES "dist-packages")
   set(default_dir lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
 else()

@@ -16,6 +16,13 @@ int object_index(const CompatibleSet& set, py::handle which, const char* what) {
   return i;
 }
 
+int checked_object(const Blender& b, int i) {
+  if (i < 0 || i >= b.num_objects())
+    throw InvalidInput("object " + std::to_string(i) + " out of range: the set has " + std::to_string(b.num_objects()) +
+                       " objects");
+  return i;
+}
+
 }  // namespace
 
 BlendOptions blend_options_from(const CompatibleSet& set, const std::string& mode, py::handle base,
@@ -131,8 +138,12 @@ void bind_blend(py::module_& m) {
           "mesh", [](const Blender& b) { return to_tuple(b.mesh()); }, "The current blend as (V float64, F).")
       .def_property_readonly("num_objects", &Blender::num_objects, "N.")
       .def_property_readonly("num_vertices", &Blender::num_vertices, "V.")
-      .def("is_sparse", &Blender::is_sparse, py::arg("object"), "Whether object i is stored sparse.")
-      .def("moved_vertices", &Blender::moved_vertices, py::arg("object"), "How many vertices object i moves.")
+      .def(
+          "is_sparse", [](const Blender& b, int i) { return b.is_sparse(checked_object(b, i)); }, py::arg("object"),
+          "Whether object i is stored sparse.")
+      .def(
+          "moved_vertices", [](const Blender& b, int i) { return b.moved_vertices(checked_object(b, i)); },
+          py::arg("object"), "How many vertices object i moves.")
       .def_property_readonly("storage_bytes", &Blender::storage_bytes, "Bytes of precomputed data.");
 }
 

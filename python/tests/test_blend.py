@@ -103,6 +103,20 @@ def test_blender_equals_blend_within_float32(py_set):
         b.set_weights({"cube": 1.0})
 
 
+def test_sparse_storage():
+    V, F = mm.make_shape("sphere", 10)
+    moved = V.copy()
+    moved[:10] += 0.1  # a local target: 10 of the vertices
+    s = mm.CompatibleSet(["base", "local", "all"], F, [V, moved, 2 * V])
+    b = mm.Blender(s)
+    assert not b.is_sparse(0) and b.is_sparse(1) and not b.is_sparse(2)
+    assert b.moved_vertices(1) == 10 and b.moved_vertices(2) == len(V)
+    b.set_weights([0, 0.5, 0.25])
+    assert np.abs(b.positions - mm.blend(s, [0, 0.5, 0.25])).max() < 1e-5
+    with pytest.raises(mm.InvalidInput, match="object 3 out of range"):
+        b.is_sparse(3)
+
+
 def test_space_weights():
     for n in (3, 5):
         corners = [mm.polygon_weights(n, (np.cos(a), np.sin(a)))
