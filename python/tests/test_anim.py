@@ -21,6 +21,8 @@ def test_keys_and_evaluation():
     assert [k[0] for k in a.keys] == [0.0, 1.0, 2.5] and a.keys[2][2] == (0.1, -0.2)
     assert np.allclose(a.evaluate(0.25), [0.75, 0.25, 0])  # linear between keys
     assert np.allclose(a.evaluate(9.0), mm.polygon_weights(3, (0.1, -0.2)))  # clamped after the last key
+    a.mode = "average"
+    assert np.allclose(a.coefficients(0.25), [0, 0.25, 0])  # relative form, base 0: c_i = w_i / sum w
     a.interpolation = "step"
     assert np.allclose(a.evaluate(0.9), [1, 0, 0])
     with pytest.raises(mm.InvalidInput):

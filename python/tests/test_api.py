@@ -7,7 +7,6 @@ import re
 import threading
 import time
 
-import numpy as np
 
 import multimorph as mm
 

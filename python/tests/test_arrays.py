@@ -90,6 +90,9 @@ def test_compatible_set_from_arrays_checks_shapes():
     assert s.positions.shape == (2, len(V), 3) and s.positions.dtype == np.float64
     assert np.array_equal(s.positions[1], V + 1)
     assert np.array_equal(s.faces, F)
+    assert s.index_of("b") == 1 and np.array_equal(s.mesh("b")[0], V + 1) and np.array_equal(s.mesh(0)[1], F)
+    with pytest.raises(mm.InvalidInput, match="a, b"):  # the message lists the names
+        s.index_of("c")
     with pytest.raises(mm.InvalidInput):
         mm.CompatibleSet(["a", "b"], F, [V, V[:-1]])  # different vertex counts
     with pytest.raises(ValueError, match=r"positions: expected a float64 array of shape \(N, V, 3\)"):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import multimorph as mm
-from conftest import NAMES, run_cli
+from conftest import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -101,6 +101,9 @@ def test_blender_equals_blend_within_float32(py_set):
         avg.set_weights([1, -1, 0])  # average mode: the weights sum to 0
     with pytest.raises(TypeError, match="takes numbers"):
         b.set_weights({"cube": 1.0})
+    rigid = mm.Blender(py_set, method="rigid")
+    rigid.set_weights([0.25, 0.5, 0.25])
+    assert np.abs(rigid.positions - mm.blend(py_set, [0.25, 0.5, 0.25], method="rigid")).max() < 1e-5
 
 
 def test_sparse_storage():

@@ -1,6 +1,5 @@
 """read_mesh / write_mesh / encode_mesh against the files the CLI writes."""
 
-import pathlib
 
 import numpy as np
 import pytest
