@@ -7,7 +7,6 @@ import re
 import threading
 import time
 
-
 import multimorph as mm
 
 
