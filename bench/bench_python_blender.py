@@ -4,7 +4,7 @@
 1M vertices x 8 dense targets (random, as bench_blend.cpp's BM_Blend8Targets), every coefficient
 changing each frame. Both loops drive the same Blender object on the same weights: the Python loop
 calls Blender.set_weights per frame; the yardstick (_multimorph._time_set_weights) makes the same
-calls in a C++ loop. Rounds alternate between the two; the median frame time of each is printed.
+calls in a C++ loop. Rounds alternate between the two.
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/bench_python_blender.py [--vertices N] [--rounds R]
 """
@@ -47,13 +47,14 @@ def main():
         for w in weights:
             b.set_weights(w)
         py.append((time.perf_counter() - start) / args.frames)
-    cpp_ms, py_ms = 1e3 * statistics.median(cpp), 1e3 * statistics.median(py)
+    # Paired rounds share the machine's load at the time: the median of their ratios, and the best
+    # round of each (the least disturbed), are the robust figures on a shared machine.
+    ratios = [p / c for p, c in zip(py, cpp)]
     print(f"Blender.set_weights, {args.vertices} vertices x {args.targets} targets, {args.rounds} rounds of "
-          f"{args.frames} frames (median per frame)")
-    print(f"  C++ loop    {cpp_ms:8.3f} ms")
-    print(f"  Python loop {py_ms:8.3f} ms")
-    print(f"  ratio Python / C++: {py_ms / cpp_ms:.3f}")
-
+          f"{args.frames} frames, ms per frame (median / best round)")
+    print(f"  C++ loop    {1e3 * statistics.median(cpp):8.3f} / {1e3 * min(cpp):8.3f}")
+    print(f"  Python loop {1e3 * statistics.median(py):8.3f} / {1e3 * min(py):8.3f}")
+    print(f"  ratio Python / C++: {statistics.median(ratios):.3f} (median of rounds), {min(py) / min(cpp):.3f} (best rounds)")
 
 if __name__ == "__main__":
     main()
