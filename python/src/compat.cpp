@@ -29,7 +29,8 @@ CompatMethod method_options(const std::string& method, const MethodArgs& a) {
       throw InvalidInput("schedule " + *a.schedule + ": expected direct or pairwise");
     if (a.schedule == "pairwise") b.schedule = OverlaySchedule::pairwise;
     if (a.max_supermesh) b.max_vertices = *a.max_supermesh;
-    if (a.simplify) b.simplify = {.target_vertices = *a.simplify, .max_error = std::numeric_limits<double>::infinity()};
+    if (a.simplify)
+      b.simplify = {.target_vertices = *a.simplify, .max_error = std::numeric_limits<double>::infinity(), .keep = {}};
     return b;
   }
   if (method != "remesh") throw InvalidInput("method " + method + ": expected remesh or overlay");

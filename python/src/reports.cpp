@@ -45,7 +45,8 @@ py::dict to_dict(const CompatInputReport& in) {
   d["name"] = in.name, d["input_vertices"] = in.input_vertices, d["input_faces"] = in.input_faces;
   d["reoriented"] = in.reoriented, d["landmark_vertices"] = in.landmark_vertices;
   d["sphere_map"] = to_dict(in.sphere_map), d["registration"] = to_dict(in.registration);
-  d["landmark_error_deg"] = in.landmark_error_deg, d["to_first"] = to_dict(in.to_first);
+  d["landmark_error_deg"] = in.landmark_error_deg, d["landmark_error"] = in.landmark_error;
+  d["landmark_distortion"] = in.landmark_distortion, d["to_first"] = to_dict(in.to_first);
   d["hausdorff"] = in.hausdorff, d["rms"] = in.rms;
   d["max_normal_deviation_deg"] = in.max_normal_deviation_deg;
   d["mean_normal_deviation_deg"] = in.mean_normal_deviation_deg;
@@ -87,6 +88,7 @@ py::dict to_dict(const CompatReport& r) {
   d["angle_weight"] = r.angle_weight, d["vertices"] = r.vertices, d["faces"] = r.faces;
   d["grid_reached_tolerance"] = r.grid_reached_tolerance, d["grid_fold_rounds"] = r.grid_fold_rounds;
   d["grid_worst_error"] = r.grid_worst_error, d["frame_warnings"] = r.frame_warnings;
+  d["landmark_warnings"] = r.landmark_warnings, d["landmark_outputs"] = r.landmark_outputs;
   py::list inputs;
   for (const CompatInputReport& in : r.inputs) inputs.append(to_dict(in));
   d["inputs"] = inputs, d["stage_seconds"] = stage_seconds(r.stage_seconds);

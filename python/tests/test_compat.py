@@ -76,7 +76,13 @@ def test_landmarks_from_a_list_and_from_a_file(inputs, tmp_path):
     assert np.array_equal(by_list.positions, by_file.positions)
     without = mm.make_compatible(meshes, names=NAMES[:2], grid="ico:2", measure=False)
     assert not np.array_equal(by_list.positions, without.positions)  # the landmarks were used
-    assert "landmarks" in dict(by_list.report["inputs"][1]["stage_seconds"])
+    # Each landmark is an output vertex exactly on it in every output.
+    outputs = by_list.report["landmark_outputs"]
+    for i, (V, F) in enumerate(meshes):
+        for k, mark in enumerate(marks[i]):
+            at = V[mark] if isinstance(mark, int) else np.array(mark)
+            assert np.abs(by_list.positions[i][outputs[k]] - at).max() <= 1e-9 * np.ptp(V, axis=0).max()
+        assert by_list.report["inputs"][i]["landmark_error"] <= 1e-9
     with pytest.raises(mm.InvalidInput):
         mm.make_compatible(meshes, landmarks=[[0], [1, 2]])  # different counts
 
