@@ -5,7 +5,10 @@
 // the yardstick). The error of output vertex i is |original_i - map⁻¹(copy_i)| as % of the
 // original's diagonal; the halfway blend's Hausdorff distance to the original is set against the
 // original's remesh alone. Registration's time is set against the sphere maps' time.
-//   bench_correspondence [-g GRID] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...
+// With --landmarks K, both runs are registered and the first also gets K ground-truth landmarks
+// (farthest points of the original and their images on the copy): the yardstick is then
+// registration without them, and the landmarks' largest miss and time are printed.
+//   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...
 // (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.)
 #include <cstdio>
 #include <cstring>
@@ -49,6 +52,27 @@ double seconds_of(const mm::CompatReport& r, const std::string& stage) {
   return 0;
 }
 
+// K landmarks spread over `mesh` (farthest-point order) and the same surface points on the copy:
+// the deformation's images, given as points (compat takes the closest surface point).
+std::vector<std::vector<mm::Landmark>> true_landmarks(const mm::TriMesh& mesh, const Case& copy, int count) {
+  std::vector<int> chosen = {0};
+  std::vector<double> distance(mesh.num_vertices(), 1e300);
+  while (static_cast<int>(chosen.size()) < count) {
+    int far = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      distance[v] = std::min(distance[v], (mesh.positions[v] - mesh.positions[chosen.back()]).norm());
+      if (distance[v] > distance[far]) far = v;
+    }
+    chosen.push_back(far);
+  }
+  std::vector<std::vector<mm::Landmark>> out(2);
+  for (int v : chosen) {
+    out[0].push_back(v);
+    out[1].push_back(copy.deformation.forward(mesh.positions[v]));
+  }
+  return out;
+}
+
 // The halfway blend, in the original's frame.
 mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& d) {
   mm::TriMesh half{set.shapes[0], set.triangles};
@@ -61,12 +85,15 @@ mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& 
 
 int main(int argc, char** argv) {
   std::string grid = mm::RemeshOptions{}.grid.name, picture, copies_dir;
+  int landmarks = 0;
   std::vector<std::string> shapes;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "-g") && i + 1 < argc)
       grid = argv[++i];
     else if (!std::strcmp(argv[i], "--picture") && i + 1 < argc)
       picture = argv[++i];
+    else if (!std::strcmp(argv[i], "--landmarks") && i + 1 < argc)
+      landmarks = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--copies") && i + 1 < argc)
       copies_dir = argv[++i];
     else
@@ -74,9 +101,15 @@ int main(int argc, char** argv) {
   }
   if (shapes.empty()) shapes = {"letter_g"};
   std::printf("grid %s; error of vertex i as %% of the diagonal: mean / p95 / max\n\n", grid.c_str());
-  std::printf(
-      "| shape | copy | registered | own maps (`--align world`) | halfway blend's Hausdorff: registered / own maps "
-      "(remesh alone) | registration s (sphere maps s) |\n|---|---|---|---|---|---|\n");
+  if (landmarks > 0)
+    std::printf(
+        "| shape | copy | registered + %d landmarks | registered | halfway blend's Hausdorff: with / without "
+        "(remesh alone) | landmarks: largest miss %% of diagonal, s (sphere maps s) |\n|---|---|---|---|---|---|\n",
+        landmarks);
+  else
+    std::printf(
+        "| shape | copy | registered | own maps (`--align world`) | halfway blend's Hausdorff: registered / own maps "
+        "(remesh alone) | registration s (sphere maps s) |\n|---|---|---|---|---|---|\n");
   std::vector<std::vector<mm::LabelledTile>> rows;
   for (const std::string& s : shapes) {
     const bool file = s.find('.') != std::string::npos;
@@ -97,18 +130,28 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 2; ++k) {
         mm::CompatOptions options;
         options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
-        options.align = k == 0 ? mm::AlignMode::Auto : mm::AlignMode::World;
+        options.align = k == 0 || landmarks > 0 ? mm::AlignMode::Auto : mm::AlignMode::World;
+        if (k == 0 && landmarks > 0) options.landmarks = true_landmarks(mesh, c, landmarks);
         runs[k] = mm::make_compatible({mesh, c.mesh}, {name, "copy"}, options);
         errors[k] = mm::truth::correspondence_error(runs[k].set, 0, 1, c.deformation, diag);
         hausdorff[k] = mm::surface_distance(halfway(runs[k].set, c.deformation), mesh).hausdorff() / diag;
       }
       const mm::CompatReport& r = runs[0].report;
+      const double first_column = landmarks > 0 ? 100 * std::max(r.inputs[0].landmark_error, r.inputs[1].landmark_error)
+                                                : seconds_of(r, "registration");
+      double landmark_seconds = 0;
+      for (const auto& [stage, s] : r.inputs[1].stage_seconds)
+        if (stage == "landmarks") landmark_seconds += s;
       std::printf(
-          "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | %.2f (%.2f) |\n",
+          landmarks > 0 ? "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
+                          "%.2g, %.2f (%.2f) |\n"
+                        : "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
+                          "%.2f (%.2f) |\n",
           name.c_str(), mesh.num_vertices(), c.name.c_str(), c.mesh.num_vertices(), 100 * errors[0].mean,
           100 * errors[0].p95, 100 * errors[0].max, 100 * errors[1].mean, 100 * errors[1].p95, 100 * errors[1].max,
-          100 * hausdorff[0], 100 * hausdorff[1], 100 * r.inputs[0].hausdorff, seconds_of(r, "registration"),
-          seconds_of(r, "sphere maps") - seconds_of(r, "registration"));
+          100 * hausdorff[0], 100 * hausdorff[1], 100 * r.inputs[0].hausdorff, first_column,
+          landmarks > 0 ? landmark_seconds : seconds_of(r, "sphere maps") - seconds_of(r, "registration"),
+          seconds_of(r, "sphere maps") - seconds_of(r, "registration") - (landmarks > 0 ? landmark_seconds : 0));
       std::fflush(stdout);
       if (!picture.empty() && rows.empty()) {
         auto label = [](const char* what, double h) {

@@ -257,6 +257,53 @@ TEST_F(CompatCli, TheToolWritesWhatTheLibraryMakes) {
 
 // --register rigid writes a turned copy in the first input's frame; without it compat notes the
 // turn and names the option. Options of the other method are refused.
+// Eight landmarks through the tool: each is the vertex of every output that report.json names, exactly
+// on the landmark of its input; a landmark file that misses an input is refused before any work.
+TEST_F(CompatCli, LandmarksAreOutputVerticesExactlyOnThem) {
+  const fs::path fine = dir_ / "fine";
+  ASSERT_EQ(run_cli("shapes capsule -r 15 -o '" + fine.string() + "'").exit_code, 0);
+  const TriMesh a = read_mesh(dir_ / "in" / "capsule.obj"), b = read_mesh(fine / "capsule.obj");
+  std::vector<int> la = {0}, lb;  // farthest points of a, and b's vertices nearest to them
+  std::vector<double> distance(a.num_vertices(), 1e300);
+  while (la.size() < 8) {
+    int far = 0;
+    for (int v = 0; v < a.num_vertices(); ++v) {
+      distance[v] = std::min(distance[v], (a.positions[v] - a.positions[la.back()]).norm());
+      if (distance[v] > distance[far]) far = v;
+    }
+    la.push_back(far);
+  }
+  for (int v : la) {
+    int best = 0;
+    for (int w = 0; w < b.num_vertices(); ++w)
+      if ((b.positions[w] - a.positions[v]).norm() < (b.positions[best] - a.positions[v]).norm()) best = w;
+    lb.push_back(best);
+  }
+  const fs::path marks = dir_ / "marks.json", out = dir_ / "landmarked";
+  std::ofstream(marks) << nlohmann::json({la, lb}).dump();
+  const CliResult r = run_cli("compat " + in("capsule") + " '" + (fine / "capsule.obj").string() +
+                              "' -g ico:3 --landmarks '" + marks.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  const std::vector<int> outputs = j["landmark_outputs"];
+  ASSERT_EQ(outputs.size(), 8u);
+  const TriMesh outs[] = {read_mesh(out / "capsule.obj"), read_mesh(out / "capsule-2.obj")};
+  const TriMesh* ins[] = {&a, &b};
+  const std::vector<int>* lists[] = {&la, &lb};
+  for (int i = 0; i < 2; ++i) {
+    const double diagonal = bounding_box(*ins[i]).diagonal();
+    for (size_t k = 0; k < outputs.size(); ++k)
+      EXPECT_LE((outs[i].positions[outputs[k]] - ins[i]->positions[(*lists[i])[k]]).norm(), 1e-9 * diagonal) << i << k;
+    EXPECT_LE(j["inputs"][i]["landmark_error_percent"].get<double>(), 1e-7);
+  }
+  std::ofstream(marks) << R"({"capsule": [0], "nobody": [1]})";
+  const CliResult bad = run_cli("compat " + in("capsule") + " " + in("cone") + " --landmarks '" + marks.string() +
+                                "' -o '" + (dir_ / "bad_marks").string() + "'");
+  EXPECT_EQ(bad.exit_code, 3) << bad.err;  // a malformed input file
+  EXPECT_NE(bad.err.find("no landmarks for 'cone'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad_marks"));
+}
+
 TEST_F(CompatCli, RegisterAndMethodOptions) {
   TriMesh turned = read_mesh(dir_ / "in" / "letter_g.obj");  // no symmetry: one right orientation
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(2.0, Vec3(1, 0.2, 0).normalized()).toRotationMatrix();
