@@ -296,12 +296,30 @@ TEST_F(CompatCli, LandmarksAreOutputVerticesExactlyOnThem) {
       EXPECT_LE((outs[i].positions[outputs[k]] - ins[i]->positions[(*lists[i])[k]]).norm(), 1e-9 * diagonal) << i << k;
     EXPECT_LE(j["inputs"][i]["landmark_error_percent"].get<double>(), 1e-7);
   }
+  EXPECT_EQ(r.err.find("sizes differ"), std::string::npos) << r.err;  // one size
   std::ofstream(marks) << R"({"capsule": [0], "nobody": [1]})";
   const CliResult bad = run_cli("compat " + in("capsule") + " " + in("cone") + " --landmarks '" + marks.string() +
                                 "' -o '" + (dir_ / "bad_marks").string() + "'");
   EXPECT_EQ(bad.exit_code, 3) << bad.err;  // a malformed input file
   EXPECT_NE(bad.err.find("no landmarks for 'cone'"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad_marks"));
+}
+
+// Inputs of very different sizes: compat says so on stderr, naming the options that help, and in
+// report.json.
+TEST_F(CompatCli, VeryDifferentSizesAreNoted) {
+  TriMesh tiny = read_mesh(dir_ / "in" / "cube.obj");
+  for (Vec3& p : tiny.positions) p *= 0.05;
+  write_mesh(dir_ / "tiny.obj", tiny);
+  const fs::path out = dir_ / "sizes";
+  const CliResult r =
+      run_cli("compat " + in("sphere") + " '" + (dir_ / "tiny.obj").string() + "' -g ico:2 -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("sizes differ"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--normalize"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--frame each"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_NE(j["size_warning"].get<std::string>().find("tiny (diagonal"), std::string::npos);
 }
 
 TEST_F(CompatCli, RegisterAndMethodOptions) {

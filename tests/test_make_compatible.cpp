@@ -259,6 +259,26 @@ TEST(MakeCompatible, LandmarksThatCannotBeMetAreReported) {
   EXPECT_EQ(made.set.num_vertices(), 642);
 }
 
+// Inputs whose sizes differ more than 3x are named with their diagonals, unless the outputs are
+// scaled to one size (normalize, OutputFrame::Similarity).
+TEST(MakeCompatible, VeryDifferentSizesAreReported) {
+  const TriMesh big = make_shape("sphere", {.resolution = 8});
+  TriMesh small = make_shape("cube", {.resolution = 4});
+  for (Vec3& p : small.positions) p *= 0.1;
+  CompatOptions options = remesh_on("ico:2");
+  options.measure = false;
+  const std::string w = make_compatible({big, small}, {"big", "small"}, options).report.size_warning;
+  EXPECT_NE(w.find("sizes differ"), std::string::npos) << w;
+  EXPECT_NE(w.find("small (diagonal"), std::string::npos) << w;
+  EXPECT_NE(w.find("to big"), std::string::npos) << w;
+  options.normalize = true;
+  EXPECT_TRUE(make_compatible({big, small}, {"big", "small"}, options).report.size_warning.empty());
+  options.normalize = false;
+  options.frame = OutputFrame::Similarity;
+  EXPECT_TRUE(make_compatible({big, small}, {"big", "small"}, options).report.size_warning.empty());
+  EXPECT_TRUE(make_compatible({big, big}, {"a", "b"}, remesh_on("ico:2")).report.size_warning.empty());
+}
+
 TEST(MakeCompatible, BadInputs) {
   const TriMesh cube = make_shape("cube", {.resolution = 4});
   EXPECT_THROW((void)make_compatible({}, {}), InvalidInput);

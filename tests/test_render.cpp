@@ -248,6 +248,22 @@ TEST(ContactSheet, PairsSheetHasARowPerPair) {
   EXPECT_THROW((void)pairs_sheet(two, {.grid = 1}), InvalidInput);
 }
 
+// A tiny object beside a large one: in one common frame it is a few pixels; framed on its own
+// (SheetFrame::each) it fills its tile like the large one does.
+TEST(ContactSheet, EachTileFramedOnItsOwnShowsASmallObject) {
+  const TriMesh s = sphere(12);
+  std::vector<TriMesh> meshes(2, s);
+  for (Vec3& p : meshes[1].positions) p *= 0.02;
+  const CompatibleSet set = make_compatible_set(meshes, {"large", "tiny"});
+  SheetOptions o{.tile = {.width = 40, .height = 40, .supersample = 1}, .grid = 3, .labels = false};
+  const Image common = pairs_sheet(set, o);
+  o.frame = SheetFrame::each;
+  const Image each = pairs_sheet(set, o);
+  EXPECT_LT(tile_ink(common, o.tile, 2, 0), 10);
+  EXPECT_GT(tile_ink(each, o.tile, 2, 0), 200);
+  EXPECT_EQ(tile_ink(each, o.tile, 0, 0), tile_ink(common, o.tile, 0, 0));  // the large one frames both ways alike
+}
+
 TEST(ContactSheet, SheetsBeyondTheLimitAreRefusedBeforeAnyWork) {
   const CompatibleSet set = three_spheres();
   // 50 × 50 tiles of 256²: 12800² pixels (164 megapixels); 10⁵ cells would be 10¹⁰ before the tiles.

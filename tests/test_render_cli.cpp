@@ -105,6 +105,11 @@ TEST(RenderCli, RendersASetBlendAndSheets) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("160x90"), std::string::npos) << r.out;
   EXPECT_TRUE(is_png(d.bytes("q.png")));
+  r = run_cli("render " + d("set.glb") + " -o " + d("e.png") + " --sheet pairs --grid 4 --size 40x30 --frame each");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("e.png"), d.bytes("q.png"));  // the objects differ in size: each tile framed on its own
+  r = run_cli("render " + d("set.glb") + " -o " + d("x.png") + " --weights 0,1,0 --frame each");
+  EXPECT_EQ(r.exit_code, 2) << "--frame needs --sheet";
 }
 
 TEST(RenderCli, TakesTheWeightOptionsOfBlend) {

@@ -48,6 +48,7 @@ void add_render_command(CLI::App& app, int& result) {
     ImageArgs image;
     WeightArgs weights;
     std::string sheet;
+    std::string frame;
     int grid = 5;
     bool no_labels = false;
     bool timings = false;
@@ -68,6 +69,11 @@ void add_render_command(CLI::App& app, int& result) {
                 ->check(CLI::IsMember({"polygon", "pairs"}));
   cmd->add_option("--grid", opt->grid, "Sheet: polygon K x K cells, pairs K steps")->capture_default_str();
   cmd->add_flag("--no-labels", opt->no_labels, "Sheet: no weights printed on the tiles");
+  cmd->add_option("--frame", opt->frame,
+                  "Sheet: common (one frame for every tile: sizes compare; the default) or each (every tile framed "
+                  "to its own shape)")
+      ->check(CLI::IsMember({"common", "each"}))
+      ->needs(s);
   cmd->add_flag("--timings", opt->timings, "Print the seconds of each stage (read, normals, BVH, rays, PNG)");
   for (auto* w : weight_choices) s->excludes(w);
 
@@ -105,6 +111,7 @@ void add_render_command(CLI::App& app, int& result) {
     const BlendOptions bo = blend_options(opt->weights, set);
     if (sheet) {
       SheetOptions so{.tile = ro, .grid = opt->grid, .blend = bo, .labels = !opt->no_labels};
+      if (opt->frame == "each") so.frame = SheetFrame::each;
       if (!opt->weights.coords.empty()) {
         if (opt->sheet != "polygon")
           throw InvalidInput("--coords applies to --polygon, --polyhedron and --sheet polygon");

@@ -128,6 +128,10 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
     std::cerr << "multimorph: note: " << w << "; blends between them pass through collapsed shapes "
               << "(--register rigid writes every output in the first one's frame)\n";
   for (const std::string& w : made.report.landmark_warnings) std::cerr << "multimorph: note: " << w << "\n";
+  if (!made.report.size_warning.empty())
+    std::cerr << "multimorph: note: " << made.report.size_warning
+              << "; blends and contact sheets are dominated by the largest (--normalize scales every output to "
+                 "diagonal 1; render --sheet --frame each frames every tile on its own)\n";
   run.set = std::move(made.set);
   run.report = std::move(made.report);
   return run;
@@ -149,17 +153,26 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     std::printf("  exact clean-up: %d -> %d vertices\n", report.cleanup.vertices_before, report.cleanup.vertices_after);
   if (report.simplify.vertices_before > 0)
     std::printf("  simplified: %d -> %d vertices\n", report.simplify.vertices_before, report.simplify.vertices_after);
-  std::printf("  %-16s %9s %9s %10s %9s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|", "Hausdorff",
-              "RMS", "normals", "folded area");
+  if (measured)
+    std::printf("  %-16s %9s %9s %11s %9s %9s %15s %19s\n", "object", "in verts", "in faces", "map |log A|",
+                "Hausdorff", "RMS", "normal dev mean/max", "folded faces (area)");
+  else
+    std::printf("  %-16s %9s %9s %11s\n", "object", "in verts", "in faces", "map |log A|");
   for (const CompatInputReport& r : report.inputs) {
     if (measured)
-      std::printf("  %-16s %9d %9d %10.3f %8.3f%% %8.3f%% %7.1f° %10.4f%%\n", r.name.c_str(), r.input_vertices,
-                  r.input_faces, r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms,
-                  r.max_normal_deviation_deg, 100 * r.folded_area_fraction);
+      std::printf("  %-16s %9d %9d %11.3f %8.3f%% %8.3f%% %9.1f° / %5.1f° %8d (%7.4f%%)\n", r.name.c_str(),
+                  r.input_vertices, r.input_faces, r.sphere_map.mean_log_area_ratio, 100 * r.hausdorff, 100 * r.rms,
+                  r.mean_normal_deviation_deg, r.max_normal_deviation_deg, r.folded_faces,
+                  100 * r.folded_area_fraction);
     else
-      std::printf("  %-16s %9d %9d %10.3f\n", r.name.c_str(), r.input_vertices, r.input_faces,
+      std::printf("  %-16s %9d %9d %11.3f\n", r.name.c_str(), r.input_vertices, r.input_faces,
                   r.sphere_map.mean_log_area_ratio);
   }
+  if (measured)
+    std::printf(
+        "  (map |log A|: the sphere map's mean area distortion; Hausdorff, RMS: output to input, %% of the input's "
+        "diagonal;\n   normal dev: angle between an output face and the input surface under its centre, mean and "
+        "largest;\n   folded faces: output faces turned more than 90° from the surface, left after the fold repair)\n");
   for (const CompatInputReport& r : report.inputs) {
     const InputRegistration& g = r.registration;
     if (g.reference) {

@@ -97,6 +97,7 @@ nlohmann::json compat_report_json(const CompatReport& r) {
           {"grid_worst_error_percent", 100 * r.grid_worst_error},
           {"frame_warnings", r.frame_warnings},
           {"landmark_warnings", r.landmark_warnings},
+          {"size_warning", r.size_warning},
           {"landmark_outputs", r.landmark_outputs},
           {"inputs", inputs},
           {"seconds", stage_seconds_json(r.stage_seconds)}};

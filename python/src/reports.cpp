@@ -89,6 +89,7 @@ py::dict to_dict(const CompatReport& r) {
   d["grid_reached_tolerance"] = r.grid_reached_tolerance, d["grid_fold_rounds"] = r.grid_fold_rounds;
   d["grid_worst_error"] = r.grid_worst_error, d["frame_warnings"] = r.frame_warnings;
   d["landmark_warnings"] = r.landmark_warnings, d["landmark_outputs"] = r.landmark_outputs;
+  d["size_warning"] = r.size_warning;
   py::list inputs;
   for (const CompatInputReport& in : r.inputs) inputs.append(to_dict(in));
   d["inputs"] = inputs, d["stage_seconds"] = stage_seconds(r.stage_seconds);

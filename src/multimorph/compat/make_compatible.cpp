@@ -140,6 +140,23 @@ void check_landmarks(const CompatibleSet& set, const std::vector<TriMesh>& meshe
   }
 }
 
+// The size warning (CompatReport::size_warning) for inputs whose diagonals differ much.
+std::string size_warning(const std::vector<TriMesh>& meshes, const std::vector<std::string>& names) {
+  size_t small = 0, large = 0;
+  std::vector<double> diagonal;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    diagonal.push_back(bounding_box(meshes[i]).diagonal());
+    if (diagonal[i] < diagonal[small]) small = i;
+    if (diagonal[i] > diagonal[large]) large = i;
+  }
+  if (!(diagonal[large] > kSizeRatioWarning * diagonal[small])) return {};
+  char text[512];
+  std::snprintf(text, sizeof text, "the inputs' sizes differ %.3gx: %s (diagonal %.3g) to %s (%.3g)",
+                diagonal[large] / diagonal[small], names[small].c_str(), diagonal[small], names[large].c_str(),
+                diagonal[large]);
+  return text;
+}
+
 void normalize_in_place(std::vector<Vec3>& positions) {
   const BoundingBox box = bounding_box(TriMesh{positions, {}});
   const double scale = box.diagonal() > 0 ? 1.0 / box.diagonal() : 1.0;
@@ -193,6 +210,7 @@ CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vect
     r.reoriented = prepare_morph_input(meshes[i], names[i]);
   }
   const std::vector<std::vector<int>> landmarks = landmark_vertices(meshes, names, options.landmarks, report);
+  if (!options.normalize && options.frame != OutputFrame::Similarity) report.size_warning = size_warning(meshes, names);
   for (size_t i = 0; i < n; ++i) {
     report.inputs[i].input_vertices = meshes[i].num_vertices();
     report.inputs[i].input_faces = meshes[i].num_faces();

@@ -129,6 +129,10 @@ struct CompatReport {
   //! first, while the outputs keep their own frames (OutputFrame::Own): blends of them pass through
   //! collapsed shapes, which OutputFrame::Rigid or Similarity avoids.
   std::vector<std::string> frame_warnings;
+  //! When the inputs' bounding-box diagonals differ more than kSizeRatioWarning times and the outputs
+  //! keep their sizes (no normalize, no OutputFrame::Similarity): the smallest and the largest. A blend
+  //! or a contact sheet is then dominated by the largest. Empty otherwise.
+  std::string size_warning;
   //! Landmarks that needed an extreme warp of an input's map (distortion above kLandmarkDistortionWarning:
   //! are they the corresponding points?) or could not be met exactly.
   std::vector<std::string> landmark_warnings;
@@ -136,6 +140,8 @@ struct CompatReport {
   std::vector<CompatInputReport> inputs;
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
+
+inline constexpr double kSizeRatioWarning = 3;
 
 //! A landmark warp that distorts a map triangle's shape more than this many times is reported.
 inline constexpr double kLandmarkDistortionWarning = 10;

@@ -45,9 +45,12 @@ class TileRenderer {
       : set_(set), options_(o), blender_(set, {.blend = o.blend}) {
     if (set.num_objects() < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
     tile_ = o.tile;
-    BoundingBox box = bounding_box(set.mesh(0));
-    for (int i = 1; i < set.num_objects(); ++i) box = union_box(box, bounding_box(set.mesh(i)));
-    tile_.frame = box;
+    tile_.frame.reset();  // SheetFrame::each: every tile frames its own shape
+    if (o.frame == SheetFrame::common) {
+      BoundingBox box = bounding_box(set.mesh(0));
+      for (int i = 1; i < set.num_objects(); ++i) box = union_box(box, bounding_box(set.mesh(i)));
+      tile_.frame = box;
+    }
   }
   [[nodiscard]] int tile_width() const { return tile_.width; }
   [[nodiscard]] int tile_height() const { return tile_.height; }

@@ -16,12 +16,17 @@ namespace mm {
 //! (PNG's readers' common limit).
 inline constexpr double kMaxSheetPixels = 1e8;
 
+//! How a sheet's tiles are framed: one box around every object (sizes compare), or each tile around
+//! its own shape (a small object among large ones stays visible).
+enum class SheetFrame { common, each };
+
 struct SheetOptions {
   RenderOptions tile{.width = 256, .height = 256};  //!< one tile (its frame is set by the sheet)
   int grid = 5;        //!< polygon: K × K cells over the polygon's bounding box; pairs: K steps 0 → 1
   BlendOptions blend;  //!< how weights become shapes (weights of a space sum to 1, so any mode)
   PolygonCoordinates coordinates = PolygonCoordinates::wachspress;
   bool labels = true;  //!< weights printed on each tile
+  SheetFrame frame = SheetFrame::common;
   Color label_color{40, 40, 40};
 };
 
