@@ -140,8 +140,9 @@ int main(int argc, char** argv) {
       const double first_column = landmarks > 0 ? 100 * std::max(r.inputs[0].landmark_error, r.inputs[1].landmark_error)
                                                 : seconds_of(r, "registration");
       double landmark_seconds = 0;
-      for (const auto& [stage, s] : r.inputs[1].stage_seconds)
-        if (stage == "landmarks") landmark_seconds += s;
+      for (const mm::CompatInputReport& in : r.inputs)  // the input that is not the reference was warped
+        for (const auto& [stage, s] : in.stage_seconds)
+          if (stage == "landmarks") landmark_seconds += s;
       std::printf(
           landmarks > 0 ? "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
                           "%.2g, %.2f (%.2f) |\n"

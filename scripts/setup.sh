@@ -12,6 +12,8 @@ packages=(
   libeigen3-dev libsuitesparse-dev libembree-dev libtbb-dev libassimp-dev
   libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev libpugixml-dev
   libcgal-dev libgmp-dev libmpfr-dev libpng-dev
+  # the labels' font (render/text.h)
+  fonts-dejavu-core
   # an optimized BLAS behind CHOLMOD (Debian's default libblas.so.3 is the reference one):
   # the 1M-face conformal map's factorization 9.8 s -> 5.8-6.3 s
   libopenblas0-pthread

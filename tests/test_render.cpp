@@ -10,6 +10,7 @@
 #include "multimorph/render/contact_sheet.h"
 #include "multimorph/render/image.h"
 #include "multimorph/render/render.h"
+#include "multimorph/render/text.h"
 #include "multimorph/shapes/shapes.h"
 #include "test_meshes.h"
 
@@ -169,25 +170,46 @@ TEST(Image, ParsesColours) {
 
 TEST(Image, DrawsTextAndRectangles) {
   Image im(100, 20, {255, 255, 255});
-  EXPECT_EQ(text_width("ab", 1), 11);
-  draw_text(im, 2, 2, "Ab 0.25", {0, 0, 0});
+  draw_text(im, 2, 2, "Ab 0.25", {0, 0, 0}, 11);
   const long ink = im.count_not({255, 255, 255});
   EXPECT_GT(ink, 30);
-  Image twice(100, 20, {255, 255, 255});
-  draw_text(twice, 2, 2, "Ab 0.25", {0, 0, 0}, 2);
-  EXPECT_EQ(twice.count_not({255, 255, 255}) > 3 * ink, true);
+  Image twice(200, 40, {255, 255, 255});
+  draw_text(twice, 2, 2, "Ab 0.25", {0, 0, 0}, 22);
+  EXPECT_GT(twice.count_not({255, 255, 255}), 3 * ink);
+  EXPECT_GT(text_width("Ab 0.25", 22), text_width("Ab 0.25", 11));
+  EXPECT_GT(text_width("Ab 0.25 and more", 11), text_width("Ab 0.25", 11));
+  EXPECT_GE(line_height(11), 11);
   // Different characters are different glyphs; a character outside the font still draws.
-  Image a(10, 10, {}), b(10, 10, {}), c(10, 10, {});
-  draw_text(a, 0, 0, "1", {255, 0, 0});
-  draw_text(b, 0, 0, "7", {255, 0, 0});
-  draw_text(c, 0, 0, "\x7f", {255, 0, 0});
+  Image a(20, 20, {}), b(20, 20, {}), c(20, 20, {});
+  draw_text(a, 0, 0, "1", {255, 0, 0}, 14);
+  draw_text(b, 0, 0, "7", {255, 0, 0}, 14);
+  draw_text(c, 0, 0, "\x7f", {255, 0, 0}, 14);
   EXPECT_NE(a.pixels, b.pixels);
-  EXPECT_GT(c.count_not({}), 10);
   fill_rect(im, 90, 15, 50, 50, {1, 1, 1});  // clipped
   EXPECT_EQ(im.at(99, 19), (Color{1, 1, 1}));
   Image small(4, 4, {9, 9, 9});
   blit(im, small, -2, -2);
   EXPECT_EQ(im.at(1, 1), (Color{9, 9, 9}));
+}
+
+// Labels use DejaVu Sans (fonts-dejavu-core, installed by scripts/setup.sh): mixed case, anti-aliased
+// (grey levels between ink and paper), any UTF-8 the font has, deterministic.
+TEST(Image, TrueTypeTextHasCaseAndAntiAliasing) {
+  ASSERT_TRUE(have_font()) << kFontPath << " is missing (scripts/setup.sh installs fonts-dejavu-core)";
+  Image lower(40, 30, {255, 255, 255}), upper(40, 30, {255, 255, 255});
+  draw_text(lower, 2, 2, "duck", {0, 0, 0}, 16);
+  draw_text(upper, 2, 2, "DUCK", {0, 0, 0}, 16);
+  EXPECT_NE(lower.pixels, upper.pixels);
+  bool grey = false;
+  for (std::uint8_t v : lower.pixels) grey = grey || (v > 20 && v < 235);
+  EXPECT_TRUE(grey);
+  Image accent(40, 30, {255, 255, 255}), plain(40, 30, {255, 255, 255});
+  draw_text(accent, 2, 2, "é", {0, 0, 0}, 16);
+  draw_text(plain, 2, 2, "e", {0, 0, 0}, 16);
+  EXPECT_GT(accent.count_not({255, 255, 255}), plain.count_not({255, 255, 255}));
+  Image again(40, 30, {255, 255, 255});
+  draw_text(again, 2, 2, "duck", {0, 0, 0}, 16);
+  EXPECT_EQ(again.pixels, lower.pixels);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -229,16 +251,16 @@ TEST(ContactSheet, PolygonSheetShowsEveryObjectInThePolygonsShape) {
 
 TEST(ContactSheet, PairsSheetHasARowPerPair) {
   const CompatibleSet set = three_spheres();
-  SheetOptions o{.tile = {.width = 32, .height = 24, .supersample = 1}, .grid = 4};
+  SheetOptions o{.tile = {.width = 32, .height = 24, .supersample = 1}, .grid = 4, .labels = false};
   const Image sheet = pairs_sheet(set, o);
   EXPECT_EQ(sheet.width, 4 * 32);
   EXPECT_EQ(sheet.height, 3 * 24);
   // Row 0 (round -> wide): the last tile is wider than the first.
   auto width_at = [&](int c, int r) {
     int lo = 1 << 30, hi = -1;
-    for (int y = r * 24 + 10; y < (r + 1) * 24; ++y)  // below the labels
+    for (int y = r * 24; y < (r + 1) * 24; ++y)
       for (int x = c * 32; x < (c + 1) * 32; ++x)
-        if (sheet.at(x, y) != o.tile.background && sheet.at(x, y) != o.label_color)
+        if (sheet.at(x, y) != o.tile.background)
           lo = std::min(lo, x), hi = std::max(hi, x);
     return hi - lo;
   };

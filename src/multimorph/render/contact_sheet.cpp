@@ -8,17 +8,19 @@
 
 #include "multimorph/blend/blender.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/render/text.h"
 
 namespace mm {
 namespace {
 
 // Lines of text at the top left of a tile, in the font size that suits the tile.
 void draw_label(Image& tile, const std::vector<std::string>& lines, Color color) {
-  const int scale = tile.width >= 400 ? 2 : 1;
-  int y = 3 * scale;
+  const double pixels = std::clamp(tile.width / 22.0, 10.0, 24.0);
+  const int margin = static_cast<int>(pixels / 3);
+  int y = margin;
   for (const std::string& line : lines) {
-    draw_text(tile, 3 * scale, y, line, color, scale);
-    y += glyph_height(scale) + 2 * scale;
+    draw_text(tile, margin, y, line, color, pixels);
+    y += line_height(pixels);
   }
 }
 
@@ -64,7 +66,7 @@ class TileRenderer {
         if (std::abs(weights[i]) < 0.005) continue;
         char value[32];
         std::snprintf(value, sizeof value, " %.2f", weights[i]);
-        lines.push_back(set_.names[i].substr(0, 12) + value);
+        lines.push_back(set_.names[i] + value);
       }
       draw_label(tile, lines, options_.label_color);
     }

@@ -67,15 +67,4 @@ void fill_rect(Image& image, int x, int y, int w, int h, Color c);
 //! Copies `src` with its top-left corner at (x, y), clipped to `dst`.
 void blit(Image& dst, const Image& src, int x, int y);
 
-//! Height and advance of the built-in font's glyphs at `scale` (pixels per font dot).
-[[nodiscard]] inline int glyph_height(int scale = 1) { return 7 * scale; }
-[[nodiscard]] inline int glyph_advance(int scale = 1) { return 6 * scale; }
-//! Width in pixels of `text` drawn by draw_text at `scale`.
-[[nodiscard]] int text_width(std::string_view text, int scale = 1);
-
-//! Draws one line of text with its top-left corner at (x, y) in the built-in 5×7 font, clipped.
-//! The font has digits, letters (lower case drawn as upper case) and  . , : ; = + - _ % ( ) / # ' ! ? < > * ;
-//! any other character is drawn as a hollow box.
-void draw_text(Image& image, int x, int y, std::string_view text, Color c, int scale = 1);
-
 }  // namespace mm
