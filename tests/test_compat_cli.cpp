@@ -322,6 +322,26 @@ TEST_F(CompatCli, VeryDifferentSizesAreNoted) {
   EXPECT_NE(j["size_warning"].get<std::string>().find("tiny (diagonal"), std::string::npos);
 }
 
+// A rerun into the same folder replaces the previous run's outputs (report.json lists the files it
+// wrote) and leaves everything else there alone.
+TEST_F(CompatCli, ARerunIntoTheSameFolderLeavesNoOldMeshes) {
+  const fs::path out = dir_ / "rerun";
+  ASSERT_EQ(
+      run_cli("compat " + in("sphere") + " " + in("cube") + " " + in("cone") + " -g ico:2 -o '" + out.string() + "'")
+          .exit_code,
+      0);
+  ASSERT_TRUE(fs::exists(out / "cone.obj"));
+  std::ofstream(out / "notes.txt") << "mine";
+  const CliResult r = run_cli("compat " + in("sphere") + " " + in("capsule") + " -g ico:2 -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "cone.obj"));
+  EXPECT_FALSE(fs::exists(out / "cube.obj"));
+  EXPECT_TRUE(fs::exists(out / "capsule.obj"));
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["files"], nlohmann::json({"sphere.obj", "capsule.obj", "set.glb", "report.json"}));
+}
+
 TEST_F(CompatCli, RegisterAndMethodOptions) {
   TriMesh turned = read_mesh(dir_ / "in" / "letter_g.obj");  // no symmetry: one right orientation
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(2.0, Vec3(1, 0.2, 0).normalized()).toRotationMatrix();

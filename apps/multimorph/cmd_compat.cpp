@@ -2,6 +2,7 @@
 // multimorph distance A B [--samples N] [--json]
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
@@ -14,6 +15,25 @@
 #include "multimorph/measure/distance.h"
 
 namespace mm::cli {
+
+namespace {
+
+// The files a previous compat wrote into `dir` (its report.json's "files"): plain names only, so that
+// a hand-edited manifest cannot reach outside the folder.
+std::vector<std::string> previous_outputs(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+  std::vector<std::string> out;
+  if (!old.is_object() || !old.contains("files") || !old["files"].is_array()) return out;
+  for (const nlohmann::json& f : old["files"])
+    if (f.is_string()) {
+      const std::string name = f.get<std::string>();
+      if (!name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos) out.push_back(name);
+    }
+  return out;
+}
+
+}  // namespace
 
 void add_compat_command(CLI::App& app, int& result) {
   struct Options {
@@ -44,9 +64,20 @@ void add_compat_command(CLI::App& app, int& result) {
     const CompatRun run = run_compat(opt->compat, paths);
     const CompatibleSet& set = run.set;
     make_output_dir(dir);
-    for (int i = 0; i < set.num_objects(); ++i) write_mesh(dir / (names[i] + "." + opt->format), set.mesh(i));
+    const std::vector<std::string> before = previous_outputs(dir);
+    std::vector<std::string> files;
+    for (int i = 0; i < set.num_objects(); ++i) {
+      files.push_back(names[i] + "." + opt->format);
+      write_mesh(dir / files.back(), set.mesh(i));
+    }
     write_set_glb(dir / "set.glb", set);
-    write_file_atomically(dir / "report.json", compat_report_json(run.report).dump(2) + "\n");
+    files.insert(files.end(), {"set.glb", "report.json"});
+    nlohmann::json report = compat_report_json(run.report);
+    report["files"] = files;
+    write_file_atomically(dir / "report.json", report.dump(2) + "\n");
+    // A rerun into the same folder leaves no mesh of the previous run beside the new ones.
+    for (const std::string& old : before)
+      if (std::find(files.begin(), files.end(), old) == files.end()) std::filesystem::remove(dir / old);
     print_compat_report(set, run.report, !opt->compat.no_measure);
     std::printf("wrote %s/{%s...}.%s, set.glb, report.json\n", dir.string().c_str(), names[0].c_str(),
                 opt->format.c_str());
