@@ -137,7 +137,8 @@ std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& d
 }
 
 LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions, const std::vector<int>& landmarks,
-                          const std::vector<Vec3>& targets, const SphereMapOptions& relaxation) {
+                          const std::vector<Vec3>& targets, const SphereMapOptions& relaxation,
+                          const ProgressCallback& progress) {
   const std::vector<Tri>& triangles = mesh.triangles;
   if (landmarks.size() != targets.size() || landmarks.empty())
     throw InvalidInput("landmarks: need the same number (>= 1) of landmarks and targets");
@@ -202,7 +203,7 @@ LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directio
     }
   }
   // 3. The rest of the way, exactly, by a warp.
-  LandmarkWarp warp = warp_to_landmarks(mesh, std::move(fit.directions), landmarks, targets, relaxation);
+  LandmarkWarp warp = warp_to_landmarks(mesh, std::move(fit.directions), landmarks, targets, relaxation, progress);
   fit.directions = std::move(warp.directions);
   fit.max_error = warp.max_error;
   fit.exact = warp.exact;

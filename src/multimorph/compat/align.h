@@ -53,6 +53,6 @@ struct LandmarkFit {
 //! \throw InvalidInput on a bad index, a count mismatch or a repeated landmark.
 [[nodiscard]] LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions,
                                         const std::vector<int>& landmarks, const std::vector<Vec3>& targets,
-                                        const SphereMapOptions& relaxation = {});
+                                        const SphereMapOptions& relaxation = {}, const ProgressCallback& progress = {});
 
 }  // namespace mm

@@ -60,7 +60,8 @@ std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
     tbb::parallel_for(size_t{0}, n, [&](size_t i) {
       if (i == reference) return;
       Stopwatch watch;
-      LandmarkFit fit = fit_landmarks(meshes[i], maps[i], landmarks[i], targets, map_options);
+      LandmarkFit fit = fit_landmarks(meshes[i], maps[i], landmarks[i], targets, map_options,
+                                      progress.prefixed(report.inputs[i].name + ": "));
       maps[i] = std::move(fit.directions);
       report.inputs[i].landmark_error_deg = fit.max_error * 180.0 / std::numbers::pi;
       report.inputs[i].landmark_distortion = fit.max_distortion;

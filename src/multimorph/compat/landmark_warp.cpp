@@ -181,7 +181,8 @@ class Flow {
 }  // namespace
 
 LandmarkWarp warp_to_landmarks(const TriMesh& mesh, std::vector<Vec3> directions, const std::vector<int>& landmarks,
-                               const std::vector<Vec3>& targets, const SphereMapOptions& relaxation) {
+                               const std::vector<Vec3>& targets, const SphereMapOptions& relaxation,
+                               const ProgressCallback& progress) {
   const std::vector<Tri>& triangles = mesh.triangles;
   if (landmarks.size() != targets.size() || landmarks.empty())
     throw InvalidInput("landmarks: need the same number (>= 1) of landmarks and targets");
@@ -200,7 +201,9 @@ LandmarkWarp warp_to_landmarks(const TriMesh& mesh, std::vector<Vec3> directions
   LandmarkWarp warp;
   Flow flow(triangles, directions, landmarks, targets);
   double fraction = 1.0;
+  const double start = flow.remaining();
   for (int it = 0; it < kMaxIterations; ++it) {
+    report_progress(progress, "landmarks", start > 0 ? std::clamp(1 - flow.remaining() / start, 0.0, 1.0) : 1.0);
     if (flow.remaining() < kSnap) {
       warp.exact = flow.snap();
       break;

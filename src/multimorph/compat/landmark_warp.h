@@ -9,6 +9,7 @@
 //! flow has squeezed the map so that no step is possible, the map is relaxed and the flow goes on.
 #include <vector>
 
+#include "multimorph/core/progress.h"
 #include "multimorph/core/tri_mesh.h"
 #include "multimorph/param/sphere_map.h"
 
@@ -29,10 +30,11 @@ struct LandmarkWarp {
 //! exactly (unit vectors, distinct). Where the flow squeezes the map so that no step is possible,
 //! the map is relaxed (improve_sphere_map with `relaxation`'s energy, the landmarks held by a data
 //! term) and the flow goes on. When it still stalls, the map as far as it got is returned with
-//! exact = false.
+//! exact = false. `progress` hears "landmarks" with the share of the way made.
 //! \throw InvalidInput for counts that differ, an index out of range, a repeated landmark or target.
 [[nodiscard]] LandmarkWarp warp_to_landmarks(const TriMesh& mesh, std::vector<Vec3> directions,
                                              const std::vector<int>& landmarks, const std::vector<Vec3>& targets,
-                                             const SphereMapOptions& relaxation = {});
+                                             const SphereMapOptions& relaxation = {},
+                                             const ProgressCallback& progress = {});
 
 }  // namespace mm
