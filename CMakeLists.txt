@@ -16,6 +16,7 @@ option(MM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 include(CMakeDependentOption)
 cmake_dependent_option(MM_BUILD_PYTHON "Build the multimorph Python module in python/ (pybind11, NumPy)" ON
                        "NOT MM_SANITIZE" OFF)
+option(MM_BUILD_BLENDER_ADDON "Zip the Blender add-on in blender/ (tested when the Python module is built)" ON)
 
 if(MM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -40,6 +41,9 @@ if(MM_BUILD_TESTS)
 endif()
 if(MM_BUILD_PYTHON)  # after enable_testing: it registers the Python* tests
   add_subdirectory(python)
+endif()
+if(MM_BUILD_BLENDER_ADDON)  # after python: its tests load the module
+  add_subdirectory(blender)
 endif()
 if(MM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
