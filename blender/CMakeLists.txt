@@ -29,13 +29,13 @@ if(MM_BUILD_TESTS AND MM_BUILD_PYTHON)
   endif()
   set(scratch ${CMAKE_BINARY_DIR}/blender-test)
   foreach(case Register MakeCompatible Landmarks Errors Blend ImportSet Install)
-    add_test(NAME Blender${case}
+    add_test(NAME BlenderAddon${case}
              COMMAND ${MM_BLENDER_EXECUTABLE} --background --factory-startup --python-exit-code 1
                      --python ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_addon.py --
                      ${case} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/python ${MM_BLENDER_ZIP}
                      $<TARGET_FILE:multimorph_cli> ${scratch}/${case})
-    set_tests_properties(Blender${case} PROPERTIES
-      TIMEOUT 120 LABELS blender
+    set_tests_properties(BlenderAddon${case} PROPERTIES
+      TIMEOUT 120 LABELS blender_addon
       ENVIRONMENT "BLENDER_USER_SCRIPTS=${scratch}/${case}/scripts;BLENDER_USER_CONFIG=${scratch}/${case}/config;\
 PYTHONDONTWRITEBYTECODE=1")
   endforeach()

@@ -1,4 +1,4 @@
-"""The Blender add-on in Debian's Blender, one case per run (ctest Blender<Case>, blender/CMakeLists.txt).
+"""The Blender add-on in Debian's Blender, one case per run (ctest BlenderAddon<Case>, blender/CMakeLists.txt).
 
 blender --background --factory-startup --python-exit-code 1 --python test_addon.py -- \\
     CASE ADDON_DIR MODULE_DIR ADDON_ZIP MULTIMORPH_CLI SCRATCH_DIR
@@ -338,6 +338,15 @@ def case_blend():
             worst = max(worst, error)
             check(error <= 1e-5, f"{point} {mode}: Blender's mix is {error:.3g} of the diagonal from mm.blend")
     print(f"  12 blends: Blender's shape key mix within {worst:.2e} of the diagonal of mm.blend")
+    # Polygon weights sum to 1, where average and relative agree: the conversion of weights that
+    # do not (as a data record's) is checked directly.
+    from multimorph_blender.meshes import relative_values
+    w = [0.5, 1.0, 0.25, 2.0]
+    for mode in ("RELATIVE", "AVERAGE", "MEAN"):
+        for block, value in zip(obj.data.shape_keys.key_blocks[1:], relative_values(w, mode)):
+            block.value = value
+        error = np.abs(evaluated_vertices(obj) - mm.blend(s, w, mode=mode.lower())).max() / diagonal
+        check(error <= 1e-5, f"weights {w} {mode}: Blender's mix is {error:.3g} of the diagonal from mm.blend")
     # The sidebar's settings re-blend at once, and mean-value coordinates are honoured.
     obj.multimorph.mode = 'RELATIVE'
     obj.multimorph.coordinates = 'mean-value'
@@ -430,10 +439,10 @@ CASES = {
 def main():
     try:
         CASES[CASE]()
-        print(f"ok   Blender{CASE}")
+        print(f"ok   BlenderAddon{CASE}")
         code = 0
     except Failure as e:
-        print(f"FAIL Blender{CASE}: {e}")
+        print(f"FAIL BlenderAddon{CASE}: {e}")
         code = 1
     except BaseException:
         traceback.print_exc()
