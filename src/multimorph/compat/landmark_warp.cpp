@@ -23,7 +23,8 @@ constexpr int kMaxRelaxations = 40;
 constexpr int kRelaxIterations = 4;
 
 // Wendland's C2 kernel with support radius 1 (positive definite in R^3, hence on the sphere with chord
-// distances): |grad| <= 2.1, so a step whose coefficients are small against the radius cannot fold.
+// distances). |grad| <= 2.1: a step whose coefficients are small against the radius strains the map
+// little (the exact orientation test has the last word).
 double wendland(double r) {
   if (r >= 1) return 0;
   const double s = 1 - r;
