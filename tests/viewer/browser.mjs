@@ -107,6 +107,9 @@ const diagonal = (v) => {
 
 try {
   check("the page loads the set", await page.evaluate(() => document.body.dataset.ready) === "true", errors.join("; "));
+  const icon = await fetch(`${server.url}/favicon.svg`);
+  check("the favicon is served", icon.status === 200 && (icon.headers.get("content-type") || "").startsWith("image/svg+xml"),
+        `${icon.status} ${icon.headers.get("content-type")}`);
   const names = await page.evaluate(() => window.__mm.names);
   check("the objects' names are at the polygon's vertices",
         JSON.stringify(await page.locator("#space text").allTextContents()) === JSON.stringify(names), names.join(","));
@@ -154,15 +157,23 @@ try {
   check("the slider changes the picture", slidPixels > 500, `${slidPixels} pixels changed`);
 
   await page.evaluate(() => document.getElementById("panel").scrollTo(0, 0));  // the screenshots show its top
-  await page.keyboard.press("F12");
+  await page.keyboard.press("w");
   const wirePixels = await changedPixels();
-  check("F12 toggles the wireframe", await page.locator("#wireframe.on").count() === 1 && wirePixels > 500, `${wirePixels} pixels changed`);
+  check("W toggles the wireframe", await page.locator("#wireframe.on").count() === 1 && wirePixels > 500, `${wirePixels} pixels changed`);
   await screenshot("wireframe");
+  await page.keyboard.press("w");
+  check("W again takes it off", await page.locator("#wireframe.on").count() === 0);
   await page.keyboard.press("F12");
-  await page.keyboard.press("F11");
-  check("F11 shows the help", await page.locator("#help").isVisible());
+  check("F12 toggles it too", await page.locator("#wireframe.on").count() === 1);
+  await page.keyboard.press("F12");
+  await page.keyboard.press("h");
+  check("H shows the help", await page.locator("#help").isVisible());
   await screenshot("help");
+  await page.keyboard.press("h");
+  await page.keyboard.press("?");
+  check("? shows the help", await page.locator("#help").isVisible());
   await page.keyboard.press("F11");
+  check("F11 hides it", !(await page.locator("#help").isVisible()));
 
   // ---- the tetrahedron (four objects): a slice height and a point in the slice triangle
   check("four objects offer the tetrahedron", await page.locator("#space-choice").isVisible());

@@ -169,8 +169,10 @@ async function main() {
   $("help-close").addEventListener("click", toggleHelp);
   window.addEventListener("keydown", (event) => {
     const typing = ["INPUT", "SELECT", "TEXTAREA"].includes(event.target.tagName) && event.target.type !== "range";
+    // F12 and F11 are the browser's own keys where it keeps them: every action has a plain key too.
     const action = { F12: toggleWireframe, F11: toggleHelp, ...(typing ? {} : {
       "+": () => view.zoom(true), "=": () => view.zoom(true), "-": () => view.zoom(false),
+      w: toggleWireframe, W: toggleWireframe, h: toggleHelp, H: toggleHelp, "?": toggleHelp,
       o: toggleOverlay, O: toggleOverlay, " ": () => anim.toggle() }) }[event.key];
     if (!action) return;
     event.preventDefault();

@@ -25,8 +25,8 @@ add_custom_command(
 
 # PATH|CONTENT-TYPE|FILE, comma-separated (text types are served as UTF-8).
 set(MM_WEB_ASSETS "/index.html|text/html|${MM_WEB_DIR}/index.html,/style.css|text/css|${MM_WEB_DIR}/style.css,\
-/viewer.js|text/javascript|${MM_WEB_OUT}/viewer.js")
-set(MM_WEB_ASSET_FILES ${MM_WEB_DIR}/index.html ${MM_WEB_DIR}/style.css ${MM_WEB_OUT}/viewer.js)
+/viewer.js|text/javascript|${MM_WEB_OUT}/viewer.js,/favicon.svg|image/svg+xml|${MM_WEB_DIR}/favicon.svg")
+set(MM_WEB_ASSET_FILES ${MM_WEB_DIR}/index.html ${MM_WEB_DIR}/style.css ${MM_WEB_OUT}/viewer.js ${MM_WEB_DIR}/favicon.svg)
 add_custom_command(
   OUTPUT ${MM_WEB_OUT}/web_assets.cpp
   COMMAND ${CMAKE_COMMAND} "-DASSETS=${MM_WEB_ASSETS}" -DOUTPUT=${MM_WEB_OUT}/web_assets.cpp
