@@ -107,7 +107,7 @@ const diagonal = (v) => {
 
 try {
   check("the page loads the set", await page.evaluate(() => document.body.dataset.ready) === "true", errors.join("; "));
-  const icon = await fetch(`${server.url}/favicon.svg`);
+  const icon = await fetch(new URL("favicon.svg", server.url));
   check("the favicon is served", icon.status === 200 && (icon.headers.get("content-type") || "").startsWith("image/svg+xml"),
         `${icon.status} ${icon.headers.get("content-type")}`);
   const names = await page.evaluate(() => window.__mm.names);
