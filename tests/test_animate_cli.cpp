@@ -108,6 +108,26 @@ TEST(AnimateCli, RigidFramesAreTheLibrarysRigidBlend) {
   EXPECT_FALSE(fs::exists(d.dir / "a.glb"));
 }
 
+// --inbetween: every frame follows the target's path through its in-between (the frame at the
+// in-between's weight is the in-between); glTF, which has no in-betweens, is refused for now.
+TEST(AnimateCli, InbetweenFramesFollowThePath) {
+  const Dir d = make_dir("inbetween_frames");
+  write_text(d.dir / "keys.xml", R"(<multimorph-animation version="1" objects="3">
+  <key time="0" weights="0,0,0"/><key time="1" weights="0,1,0"/></multimorph-animation>)");
+  const CliResult r = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --fps 10 --frames " +
+                              d.q("frames") + " --format ply --inbetween obj2=obj1@0.4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const TriMesh at = read_mesh(d.dir / "frames" / "frame_0004.ply");  // t = 0.4: weight 0.4 on obj1
+  double worst = 0;
+  for (int v = 0; v < at.num_vertices(); ++v) worst = std::max(worst, (at.positions[v] - d.set.shapes[2][v]).norm());
+  EXPECT_LT(worst, 1e-6);  // the PLY frames hold float32
+  const CliResult glb = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") +
+                                " --inbetween obj2=obj1@0.4 -o " + d.q("a.glb"));
+  EXPECT_EQ(glb.exit_code, 2);
+  EXPECT_NE(glb.err.find("glTF has no in-betweens"), std::string::npos) << glb.err;
+  EXPECT_FALSE(fs::exists(d.dir / "a.glb"));
+}
+
 TEST(AnimateCli, ConvertsXmlToJson) {
   const Dir d = make_dir("convert");
   write_text(d.dir / "keys.xml", kKeysXml);

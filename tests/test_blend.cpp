@@ -3,6 +3,7 @@
 
 #include "blend_sets.h"
 #include "multimorph/blend/blend.h"
+#include "multimorph/blend/blender.h"
 #include "multimorph/blend/masks.h"
 #include "multimorph/core/errors.h"
 
@@ -120,5 +121,89 @@ TEST(Blend, MaskLimitsATargetToItsVertices) {
   const Vec3 expected = only2[nv / 3] + 0.5 * 0.8 * (set.shapes[1][nv / 3] - set.shapes[0][nv / 3]);
   EXPECT_LE((masked[nv / 3] - expected).norm(), 1e-12 * diag(set));
 }
+}  // namespace
+}  // namespace mm
+
+namespace mm {
+namespace {
+
+using namespace mm::test;
+
+// In-betweens (3ds Max's progressive morph): the target's delta follows the piecewise-linear path
+// base -> in-between(s) -> target, each reached exactly at its weight, the end segments extended.
+TEST(Inbetweens, TheTargetsDeltaFollowsThePathThroughThem) {
+  const CompatibleSet set = make_set(4);
+  const auto& B = set.shapes[0];
+  const auto& T = set.shapes[1];
+  const auto& I = set.shapes[2];  // T's shape at 0.4
+  const auto& J = set.shapes[3];  // T's shape at 0.8
+  const BlendOptions one{.inbetweens = {{.target = 1, .object = 2, .weight = 0.4}}};
+  const auto at = [&](double x, const BlendOptions& o) {
+    return blend_positions(set, std::vector<double>{0, x, 0, 0}, o);
+  };
+  EXPECT_EQ(at(0.4, one), I);  // exactly the in-between at its weight
+  EXPECT_EQ(at(1.0, one), T);
+  EXPECT_EQ(at(0.0, one), B);
+  const auto expect_near = [&](const std::vector<Vec3>& got, auto&& expected, const char* what, double within = 1e-12) {
+    double worst = 0;
+    for (int v = 0; v < set.num_vertices(); ++v) worst = std::max(worst, (got[v] - expected(v)).norm());
+    EXPECT_LT(worst, within) << what;
+  };
+  expect_near(
+      at(0.2, one), [&](int v) { return Vec3(0.5 * B[v] + 0.5 * I[v]); }, "half way to the in-between");
+  expect_near(
+      at(0.7, one), [&](int v) { return Vec3(I[v] + 0.5 * (T[v] - I[v])); }, "half way on to the target");
+  expect_near(
+      at(1.3, one), [&](int v) { return Vec3(I[v] + 1.5 * (T[v] - I[v])); }, "beyond 1: the last segment");
+  expect_near(
+      at(-0.2, one), [&](int v) { return Vec3(B[v] - 0.5 * (I[v] - B[v])); }, "below 0: the first segment");
+  // Two in-betweens, given in any order.
+  const BlendOptions two{
+      .inbetweens = {{.target = 1, .object = 3, .weight = 0.8}, {.target = 1, .object = 2, .weight = 0.4}}};
+  EXPECT_EQ(at(0.8, two), J);
+  expect_near(
+      at(0.6, two), [&](int v) { return Vec3(0.5 * I[v] + 0.5 * J[v]); }, "between the in-betweens");
+  expect_near(
+      at(0.9, two), [&](int v) { return Vec3(0.5 * J[v] + 0.5 * T[v]); }, "between the last and the target");
+  // The coefficients are what every blend uses: the float Blender agrees.
+  Blender blender(set, {.blend = two});
+  blender.set_weights(std::vector<double>{0, 0.6, 0, 0});
+  const TriMesh mesh = blender.mesh();
+  expect_near(
+      mesh.positions, [&](int v) { return Vec3(0.5 * I[v] + 0.5 * J[v]); }, "the Blender (float)", 1e-6 * diag(set));
+}
+
+TEST(Inbetweens, MeanModeCountsOnlyTheObjectsThatAreNotInBetweens) {
+  const CompatibleSet set = make_set(3);
+  const std::vector<double> c =
+      relative_coefficients(std::vector<double>{0, 0, 0},
+                            {.mode = BlendMode::mean, .inbetweens = {{.target = 1, .object = 2, .weight = 0.5}}});
+  // Two objects count: the target's 1/2 is exactly the in-between's weight, so the in-between alone.
+  EXPECT_EQ(c, (std::vector<double>{0, 0, 1}));
+}
+
+TEST(Inbetweens, BadInBetweensAreRefused) {
+  const CompatibleSet set = make_set(4);
+  const std::vector<double> w = {0, 0.5, 0, 0};
+  for (const std::vector<Inbetween>& bad : std::vector<std::vector<Inbetween>>{
+           {{.target = 1, .object = 2, .weight = 0}},    // at 0
+           {{.target = 1, .object = 2, .weight = 1}},    // at 1
+           {{.target = 1, .object = 2, .weight = 1.5}},  // outside
+           {{.target = 1, .object = 2, .weight = 0.5},
+            {.target = 1, .object = 3, .weight = 0.5}},  // twice at one weight
+           {{.target = 1, .object = 0, .weight = 0.5}},  // the base
+           {{.target = 0, .object = 2, .weight = 0.5}},  // the base as target
+           {{.target = 1, .object = 1, .weight = 0.5}},  // its own target
+           {{.target = 1, .object = 7, .weight = 0.5}},  // unknown
+           {{.target = 1, .object = 2, .weight = 0.3}, {.target = 3, .object = 2, .weight = 0.6}},  // used twice
+           {{.target = 1, .object = 2, .weight = 0.3}, {.target = 2, .object = 3, .weight = 0.6}},  // chained
+       })
+    EXPECT_THROW((void)blend_positions(set, w, {.inbetweens = bad}), InvalidInput) << bad.size();
+  // An in-between object with a weight of its own.
+  EXPECT_THROW((void)blend_positions(set, std::vector<double>{0, 0.5, 0.2, 0},
+                                     {.inbetweens = {{.target = 1, .object = 2, .weight = 0.5}}}),
+               InvalidInput);
+}
+
 }  // namespace
 }  // namespace mm

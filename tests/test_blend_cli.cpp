@@ -223,6 +223,30 @@ TEST(BlendCli, RigidMethodIsTheLibrarysRotationAwareBlend) {
   EXPECT_EQ(run_cli("blend " + f.args(2) + "--weights 0,1 --method curved -o " + f.out("c.obj")).exit_code, 2);
 }
 
+// --inbetween NAME=TARGET@W: at W the blend is NAME exactly; past it, on the way from NAME to TARGET.
+// A bad in-between is a usage error.
+TEST(BlendCli, InbetweensShapeTheTargetsPath) {
+  const Files f = make_files("inbetween", 3);
+  CliResult r = run_cli("blend " + f.args(3) + "--weights 0,0.4,0 --inbetween wide=up@0.4 -o " + f.out("at.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read(f, "at.obj").positions, f.meshes[2].positions);
+  r = run_cli("blend " + f.args(3) + "--weights 0,0.7,0 --inbetween wide=up@0.4 -o " + f.out("past.obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const TriMesh past = read(f, "past.obj");
+  double worst = 0;
+  for (int v = 0; v < past.num_vertices(); ++v)
+    worst =
+        std::max(worst, (past.positions[v] - (0.5 * f.meshes[2].positions[v] + 0.5 * f.meshes[1].positions[v])).norm());
+  EXPECT_LT(worst, 1e-5);  // OBJ text precision
+  for (const char* bad : {"wide=up@1", "wide=up@0", "wide=up", "nobody=up@0.5", "base=up@0.5", "up=up@0.5"})
+    EXPECT_EQ(
+        run_cli("blend " + f.args(3) + "--weights 0,0.5,0 --inbetween " + bad + " -o " + f.out("x.obj")).exit_code, 2)
+        << bad;
+  r = run_cli("blend " + f.args(3) + "--weights 0,0.5,0.2 --inbetween wide=up@0.5 -o " + f.out("y.obj"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("takes no weight of its own"), std::string::npos) << r.err;
+}
+
 TEST(BlendCli, ErrorsHaveTheirExitCodes) {
   const Files f = make_files("errors");
   EXPECT_EQ(run_cli("blend " + f.args(3) + "-o " + f.out("x.obj")).exit_code, 2);  // no weights

@@ -77,6 +77,37 @@ TEST(Settings, RigidMethodRoundTripsAndLinearIsTheDefault) {
                IoError);
 }
 
+// In-betweens are part of the settings (XML <inbetween>, JSON "inbetweens"), read back exactly, and
+// checked against the object count and base.
+TEST(Settings, InbetweensRoundTrip) {
+  Animation a(3, {.base = 0});
+  a.add_key(0.0, std::vector<double>{0, 0, 0});
+  a.add_key(1.0, std::vector<double>{0, 1, 0});
+  a.set_inbetweens({{.target = 1, .object = 2, .weight = 0.3}});
+  for (SettingsFormat f : {SettingsFormat::xml, SettingsFormat::json}) {
+    const Animation back = parse_settings(format_settings(a, f), "mem");
+    ASSERT_EQ(back.options().inbetweens.size(), 1u);
+    EXPECT_EQ(back.options().inbetweens[0].object, 2);
+    EXPECT_EQ(back.options().inbetweens[0].target, 1);
+    EXPECT_EQ(back.options().inbetweens[0].weight, 0.3);
+    EXPECT_EQ(back.blend_options().inbetweens.size(), 1u);
+    // Half way in time is weight 0.5 on the target: past its in-between at 0.3.
+    const std::vector<double> c = back.coefficients(0.5);
+    EXPECT_NEAR(c[1], (0.5 - 0.3) / 0.7, 1e-12);
+    EXPECT_NEAR(c[2], 1 - (0.5 - 0.3) / 0.7, 1e-12);
+  }
+  EXPECT_THROW(a.set_inbetweens({{.target = 1, .object = 0, .weight = 0.5}}), InvalidInput);  // the base
+  EXPECT_THROW((void)parse_settings(R"(<multimorph-animation objects="3"><inbetween object="2" target="1" weight="1"/>
+      <key time="0" weights="1,0,0"/><key time="1" weights="0,1,0"/></multimorph-animation>)",
+                                    "bad.xml"),
+               IoError);
+  EXPECT_THROW(
+      (void)parse_settings(R"({"multimorph_animation": 1, "objects": 3, "inbetweens": [{"object": 5, "target": 1,
+      "weight": 0.5}], "keys": [{"time": 0, "weights": [1, 0, 0]}, {"time": 1, "weights": [0, 1, 0]}]})",
+                           "bad.json"),
+      IoError);
+}
+
 TEST(Settings, FilesByExtension) {
   const fs::path dir = mm::test::scratch_root("settings");
   fs::create_directories(dir);

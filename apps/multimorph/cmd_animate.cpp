@@ -9,6 +9,7 @@
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
+#include "multimorph/blend/weight_source.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/anim_gltf.h"
 #include "multimorph/io/set_gltf.h"
@@ -23,6 +24,7 @@ namespace mm::cli {
 void add_animate_command(CLI::App& app, int& result) {
   struct Options {
     std::string set, keys, mode, method, interpolation, base, output, frames, format = "obj", save, video, gif;
+    std::vector<std::string> inbetweens;  // NAME=TARGET@W
     double fps = kDefaultFps;
     ImageArgs image;
   };
@@ -45,6 +47,11 @@ void add_animate_command(CLI::App& app, int& result) {
   cmd->add_option("--interpolation", opt->interpolation, "Override the settings' interpolation: linear, step or cubic")
       ->check(CLI::IsMember({"linear", "step", "cubic"}));
   cmd->add_option("--base", opt->base, "Override the settings' base object, by name (relative mode)");
+  cmd->add_option("--inbetween", opt->inbetweens,
+                  "NAME=TARGET@W: object NAME is TARGET's shape at weight W in (0, 1), added to the settings' "
+                  "in-betweens (repeatable; not with -o)")
+      ->expected(1)
+      ->take_all();
   cmd->add_option("-o,--output", opt->output, "Animated glTF binary to write (.glb)");
   cmd->add_option("--frames", opt->frames, "Directory for one mesh per frame (frame_0000.obj, ...)");
   cmd->add_option("--format", opt->format, "Frame format")->check(CLI::IsMember({"obj", "ply"}))->capture_default_str();
@@ -93,6 +100,15 @@ void add_animate_command(CLI::App& app, int& result) {
           "--video or --gif");
     if (!opt->interpolation.empty()) anim.set_interpolation(parse_interpolation(opt->interpolation));
     if (!opt->base.empty()) anim.set_base(set.index_of(opt->base));
+    if (!opt->inbetweens.empty()) {
+      std::vector<Inbetween> all = anim.options().inbetweens;
+      for (const std::string& b : opt->inbetweens) all.push_back(parse_inbetween(b, set));
+      anim.set_inbetweens(std::move(all));
+    }
+    if (!anim.options().inbetweens.empty() && !opt->output.empty())
+      throw InvalidInput(
+          "-o: glTF has no in-betweens and their export as extra morph targets is not written yet; an animation "
+          "with in-betweens is written as --frames, --video or --gif");
     require_playable(anim, opt->keys);
     const BlendOptions bo = anim.blend_options();
     std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),

@@ -103,6 +103,11 @@ std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
   cmd.add_option("--mask", a.masks, "NAME=FILE: limit a target to the vertices of a mask file (repeatable)")
       ->expected(1)
       ->take_all();
+  cmd.add_option("--inbetween", a.inbetweens,
+                 "NAME=TARGET@W: object NAME is TARGET's shape at weight W in (0, 1); TARGET's delta follows the "
+                 "path through its in-betweens (repeatable)")
+      ->expected(1)
+      ->take_all();
   const std::vector<CLI::Option*> choices = {w, p, t, h, c};
   for (auto* x : choices)
     for (auto* y : choices)
@@ -128,6 +133,9 @@ BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
     if (!bo.masks[i].empty()) throw InvalidInput("--mask: two masks for '" + name + "'");
     bo.masks[i] = vertex_mask(set.mesh(bo.base), read_mask(file));
   }
+  for (const std::string& b : a.inbetweens) bo.inbetweens.push_back(parse_inbetween(b, set));
+  if (!bo.inbetweens.empty())
+    (void)apply_inbetweens(std::vector<double>(set.num_objects(), 0.0), bo.base, bo.inbetweens);
   return bo;
 }
 

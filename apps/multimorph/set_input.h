@@ -35,7 +35,8 @@ struct WeightArgs {
   std::string csv, columns;
   int row = -1;
   bool raw = false;
-  std::vector<std::string> masks;  //!< NAME=FILE
+  std::vector<std::string> masks;       //!< NAME=FILE
+  std::vector<std::string> inbetweens;  //!< NAME=TARGET@W
 
   //! Whether one of the ways of giving weights was used.
   [[nodiscard]] bool given() const;

@@ -34,8 +34,16 @@ Animation::Animation(int object_count, AnimationOptions options) : object_count_
   const int base = options.base;
   options_ = std::move(options);
   options_.base = 0;
+  std::vector<Inbetween> inbetweens = std::move(options_.inbetweens);
+  options_.inbetweens.clear();
   set_base(base);
   set_names(std::move(names));
+  set_inbetweens(std::move(inbetweens));
+}
+
+void Animation::set_inbetweens(std::vector<Inbetween> inbetweens) {
+  if (!inbetweens.empty()) (void)apply_inbetweens(std::vector<double>(object_count_, 0.0), options_.base, inbetweens);
+  options_.inbetweens = std::move(inbetweens);
 }
 
 void Animation::set_base(int base) {

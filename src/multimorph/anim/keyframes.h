@@ -48,6 +48,7 @@ struct AnimationOptions {
   PolygonCoordinates coordinates = PolygonCoordinates::wachspress;  //!< for keys given as points
   std::vector<std::string> names = {};                              //!< empty, or #N object names (informational)
   BlendMethod method = BlendMethod::linear;                         //!< how each frame blends (rigid: rigid_blend.h)
+  std::vector<Inbetween> inbetweens = {};                           //!< in-between targets (blend.h)
 };
 
 //! Keys sorted by time, unique times. Evaluation needs at least two keys.
@@ -76,6 +77,7 @@ class Animation {
     o.mode = options_.mode;
     o.base = options_.base;
     o.method = options_.method;
+    o.inbetweens = options_.inbetweens;
     return o;
   }
 
@@ -92,6 +94,8 @@ class Animation {
   void set_interpolation(Interpolation kind) { options_.interpolation = kind; }
   void set_mode(BlendMode mode) { options_.mode = mode; }
   void set_method(BlendMethod method) { options_.method = method; }
+  //! \throw InvalidInput as apply_inbetweens for in-betweens that do not fit this animation's objects and base.
+  void set_inbetweens(std::vector<Inbetween> inbetweens);
   //! \throw InvalidInput for a base out of range.
   void set_base(int base);
   //! \throw InvalidInput for names that are not empty and not #N.

@@ -128,6 +128,21 @@ Animation parse_xml(std::string_view text, std::string_view source) {
     p.options.base = static_cast<int>(b);
   }
   for (const pugi::xml_node o : root.children("object")) p.options.names.emplace_back(o.attribute("name").value());
+  for (const pugi::xml_node b : root.children("inbetween")) {
+    const auto index = [&](const char* what) {
+      const auto a = b.attribute(what);
+      if (!a) bad(source, std::string("an <inbetween> without ") + what);
+      const double i = parse_number(a.value(), source, std::string("inbetween ") + what);
+      if (i != std::floor(i) || i < 0 || i >= p.objects)
+        bad(source, std::string("inbetween ") + what + ": '" + a.value() + "' is not an object index");
+      return static_cast<int>(i);
+    };
+    const auto w = b.attribute("weight");
+    if (!w) bad(source, "an <inbetween> without weight");
+    p.options.inbetweens.push_back({.target = index("target"),
+                                    .object = index("object"),
+                                    .weight = parse_number(w.value(), source, "inbetween weight")});
+  }
   for (const pugi::xml_node k : root.children("key")) {
     const auto t = k.attribute("time");
     if (!t) bad(source, "a <key> without time");
@@ -176,6 +191,17 @@ Animation parse_json(std::string_view text, std::string_view source) {
       p.options.base = b.get<int>();
     }
     if (j.contains("names")) p.options.names = j.at("names").get<std::vector<std::string>>();
+    if (j.contains("inbetweens"))
+      for (const auto& b : j.at("inbetweens")) {
+        const auto index = [&](const char* what) {
+          const auto& i = b.at(what);
+          if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() >= p.objects)
+            bad(source, std::string("inbetween ") + what + ": " + i.dump() + " is not an object index");
+          return i.get<int>();
+        };
+        p.options.inbetweens.push_back(
+            {.target = index("target"), .object = index("object"), .weight = b.at("weight").get<double>()});
+      }
     if (!j.contains("keys") || !j.at("keys").is_array()) bad(source, "missing \"keys\" (an array)");
     for (const auto& k : j.at("keys")) {
       if (!k.is_object() || !k.contains("time") || !k.at("time").is_number())
@@ -204,6 +230,8 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
     j["base"] = o.base;
     j["coordinates"] = to_string(o.coordinates);
     if (!o.names.empty()) j["names"] = o.names;
+    for (const Inbetween& b : o.inbetweens)
+      j["inbetweens"].push_back({{"object", b.object}, {"target", b.target}, {"weight", b.weight}});
     j["keys"] = nlohmann::ordered_json::array();
     for (const Keyframe& k : a.keys()) {
       nlohmann::ordered_json key;
@@ -226,6 +254,12 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
   root.append_attribute("base") = o.base;
   root.append_attribute("coordinates") = to_string(o.coordinates).c_str();
   for (const std::string& name : o.names) root.append_child("object").append_attribute("name") = name.c_str();
+  for (const Inbetween& b : o.inbetweens) {
+    pugi::xml_node node = root.append_child("inbetween");
+    node.append_attribute("object") = b.object;
+    node.append_attribute("target") = b.target;
+    node.append_attribute("weight") = number(b.weight).c_str();
+  }
   for (const Keyframe& k : a.keys()) {
     pugi::xml_node key = root.append_child("key");
     key.append_attribute("time") = number(k.time).c_str();

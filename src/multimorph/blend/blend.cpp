@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "multimorph/blend/detail/blend_checks.h"
@@ -50,7 +51,11 @@ std::vector<double> relative_coefficients(std::span<const double> weights, const
   const bool normalize =
       options.mode == BlendMode::average || (options.mode == BlendMode::relative && options.base_weight_counts);
   if (options.mode == BlendMode::mean) {
-    for (std::size_t i = 0; i < n; ++i) c[i] = 1.0 / static_cast<double>(n);
+    std::vector<char> inbetween(n, 0);
+    for (const Inbetween& b : options.inbetweens)
+      if (b.object >= 0 && b.object < static_cast<int>(n)) inbetween[b.object] = 1;
+    const double count = static_cast<double>(n - std::count(inbetween.begin(), inbetween.end(), 1));
+    for (std::size_t i = 0; i < n; ++i) c[i] = inbetween[i] ? 0.0 : 1.0 / count;
   } else if (normalize) {
     double sum = 0.0;
     for (double w : weights) sum += w;
@@ -64,7 +69,55 @@ std::vector<double> relative_coefficients(std::span<const double> weights, const
     for (std::size_t i = 0; i < n; ++i) c[i] = weights[i];
   }
   c[options.base] = 0.0;
-  return c;
+  return options.inbetweens.empty() ? c : apply_inbetweens(std::move(c), options.base, options.inbetweens);
+}
+
+std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
+  const int n = static_cast<int>(c.size());
+  const auto name = [](int i) { return "object " + std::to_string(i); };
+  std::vector<char> is_inbetween(n, 0);
+  for (const Inbetween& b : inbetweens) {
+    if (b.target < 0 || b.target >= n || b.object < 0 || b.object >= n)
+      throw InvalidInput("in-between: target " + std::to_string(b.target) + ", object " + std::to_string(b.object) +
+                         ": out of range [0, " + std::to_string(n) + ")");
+    if (b.target == base || b.object == base)
+      throw InvalidInput("in-between: the base (" + name(base) + ") is neither a target nor an in-between");
+    if (b.object == b.target) throw InvalidInput("in-between: " + name(b.object) + " is its own target");
+    if (!(b.weight > 0 && b.weight < 1))
+      throw InvalidInput("in-between " + name(b.object) + ": its weight " + std::to_string(b.weight) +
+                         " is not strictly between 0 and 1");
+    if (is_inbetween[b.object]) throw InvalidInput("in-between: " + name(b.object) + " is given twice");
+    is_inbetween[b.object] = 1;
+  }
+  for (const Inbetween& b : inbetweens) {
+    if (is_inbetween[b.target])
+      throw InvalidInput("in-between: " + name(b.target) + " is an in-between and cannot have its own");
+    for (const Inbetween& o : inbetweens)
+      if (&o != &b && o.target == b.target && o.weight == b.weight)
+        throw InvalidInput("in-between: " + name(b.object) + " and " + name(o.object) + " are both at weight " +
+                           std::to_string(b.weight) + " of " + name(b.target));
+    if (c[b.object] != 0)
+      throw InvalidInput("in-between " + name(b.object) + " takes no weight of its own (it has " +
+                         std::to_string(c[b.object]) + "): its target's weight moves along it");
+  }
+  std::vector<double> out = c;
+  for (int target = 0; target < n; ++target) {
+    std::vector<std::pair<double, int>> path;  // (weight, object): the base at 0, the target at 1
+    for (const Inbetween& b : inbetweens)
+      if (b.target == target) path.push_back({b.weight, b.object});
+    if (path.empty()) continue;
+    path.push_back({0.0, -1});
+    path.push_back({1.0, target});
+    std::sort(path.begin(), path.end());
+    const double x = c[target];
+    size_t j = 0;  // the segment [path[j], path[j + 1]] holding x (the end ones extend)
+    while (j + 2 < path.size() && x > path[j + 1].first) ++j;
+    const double t = (x - path[j].first) / (path[j + 1].first - path[j].first);
+    out[target] = 0;
+    if (path[j].second >= 0) out[path[j].second] += 1 - t;
+    out[path[j + 1].second] += t;
+  }
+  return out;
 }
 
 std::vector<Vec3> blend_positions(const CompatibleSet& set, std::span<const double> weights,

@@ -35,6 +35,16 @@ enum class BlendMethod {
 //! \throw InvalidInput for another name.
 [[nodiscard]] BlendMethod parse_blend_method(std::string_view name);
 
+//! An in-between target (3ds Max's progressive morph, Maya's in-betweens, USD's inbetween shapes):
+//! object `object` of the set is target `target`'s shape at weight `weight` in (0, 1). A target's
+//! delta then follows the piecewise-linear path through its in-betweens (apply_inbetweens); the
+//! in-between object takes no weight of its own.
+struct Inbetween {
+  int target = 0;
+  int object = 0;
+  double weight = 0.5;
+};
+
 struct BlendOptions {
   BlendMode mode = BlendMode::relative;
   int base = 0;  //!< index of the base object b (relative mode; the other modes need none, but
@@ -50,14 +60,29 @@ struct BlendOptions {
   std::vector<std::vector<double>> masks;
   //! linear, or rigid (no masks; the coefficients are the same, applied to rotations and stretches).
   BlendMethod method = BlendMethod::linear;
+  //! In-between targets (any number per target); applied to the coefficients (apply_inbetweens).
+  std::vector<Inbetween> inbetweens;
 };
 
 //! #N coefficients c of the relative form (c_b = 0) for `weights` (#N, finite).
-//! relative: c_i = w_i; base_weight_counts: c_i = w_i / Σ w; average: c_i = w_i / Σ w; mean: 1/N.
+//! relative: c_i = w_i; base_weight_counts: c_i = w_i / Σ w; average: c_i = w_i / Σ w; mean: 1/N
+//! (N without the in-between objects). Then the in-betweens' paths (apply_inbetweens).
 //! \throw InvalidInput for a wrong count, a non-finite weight, a base out of range, Σ w = 0
-//! where the mode divides by it.
+//! where the mode divides by it; bad in-betweens, or a weight on an in-between object.
 [[nodiscard]] std::vector<double> relative_coefficients(std::span<const double> weights,
                                                         const BlendOptions& options = {});
+
+//! The in-between paths on relative-form coefficients c (#N, c_b = 0): for a target T with
+//! in-betweens I_1..I_m at weights 0 < w_1 < ... < w_m < 1 (w_0 = 0 the base, w_{m+1} = 1 T itself),
+//! its delta at c_T = x in [w_j, w_{j+1}] is D(x) = D_j + (x − w_j)/(w_{j+1} − w_j) (D_{j+1} − D_j),
+//! D_0 = 0: the coefficient x moves to the segment's two ends, (1 − t) on I_j and t on I_{j+1}.
+//! Below 0 and above 1 the first and last segments extend. Linear in the deltas, so every blend
+//! (linear, rigid, an animation) follows the path.
+//! \throw InvalidInput (naming the objects by index) for a target or object out of range or the
+//! base, an object that is its own target or an in-between twice, a weight outside (0, 1) or twice
+//! on one target, an in-between object with a coefficient of its own.
+[[nodiscard]] std::vector<double> apply_inbetweens(std::vector<double> c, int base,
+                                                   const std::vector<Inbetween>& inbetweens);
 
 //! The blended positions, in double: each vertex as Σ_i a_i T_i with a_b = 1 − Σ_{i≠b} a_i, so a
 //! weight of 1 on one target (the others 0) reproduces it bit for bit and all weights 0 give the

@@ -1,5 +1,6 @@
 #include "multimorph/blend/weight_source.h"
 
+#include <cstdlib>
 #include <type_traits>
 
 #include "multimorph/blend/detail/space_common.h"
@@ -92,6 +93,22 @@ std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend
   }
   if (blend.mode == BlendMode::mean) line += " (ignored in mean mode)";
   return line;
+}
+
+Inbetween parse_inbetween(std::string_view text, const CompatibleSet& set) {
+  const size_t eq = text.find('='), at = text.rfind('@');
+  if (eq == std::string_view::npos || at == std::string_view::npos || at < eq || eq == 0 || at == eq + 1)
+    throw InvalidInput("in-between '" + std::string(text) +
+                       "': expected NAME=TARGET@W (object NAME is TARGET at weight W)");
+  const std::string weight(text.substr(at + 1));
+  char* end = nullptr;
+  const double w = std::strtod(weight.c_str(), &end);
+  if (weight.empty() || end != weight.c_str() + weight.size() || !(w > 0 && w < 1))
+    throw InvalidInput("in-between '" + std::string(text) + "': the weight " + weight +
+                       " is not a number strictly between 0 and 1");
+  return {.target = set.index_of(std::string(text.substr(eq + 1, at - eq - 1))),
+          .object = set.index_of(std::string(text.substr(0, eq))),
+          .weight = w};
 }
 
 }  // namespace mm

@@ -58,4 +58,9 @@ struct ResolvedWeights {
 [[nodiscard]] std::string describe_weights(const CompatibleSet& set, const BlendOptions& blend,
                                            const std::vector<double>& weights, bool given);
 
+//! An in-between given as `NAME=TARGET@W` (`--inbetween`): object NAME of `set` is object TARGET's
+//! shape at weight W. \throw InvalidInput for another form, an unknown name, W not a number in
+//! (0, 1) (the rest is checked where it is used: apply_inbetweens).
+[[nodiscard]] Inbetween parse_inbetween(std::string_view text, const CompatibleSet& set);
+
 }  // namespace mm
