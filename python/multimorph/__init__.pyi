@@ -124,16 +124,17 @@ def csv_weights(path: Path, record: int, columns: Sequence[str], *, normalize: b
 def blend(
     set: CompatibleSet, weights: Weights = None, *, mode: str = "relative", base: Union[int, str] = 0,
     base_weight_counts: bool = False, method: str = "linear",
-    masks: Optional[Mapping[str, npt.ArrayLike]] = None,
+    masks: Optional[Mapping[str, npt.ArrayLike]] = None, inbetweens: Optional[Sequence[str]] = None,
 ) -> Vertices:
-    """The blend's positions (V, 3) float64, exact in double; faces: set.faces."""
+    """The blend's positions (V, 3) float64, exact in double; faces: set.faces. inbetweens: ["NAME=TARGET@W"]."""
 
 class Blender:
     """Precomputed float32 blending of one set; `positions` is a live zero-copy view."""
     def __init__(
         self, set: CompatibleSet, *, mode: str = "relative", base: Union[int, str] = 0,
         base_weight_counts: bool = False, method: str = "linear",
-        masks: Optional[Mapping[str, npt.ArrayLike]] = None, sparse_fraction: float = 0.25,
+        masks: Optional[Mapping[str, npt.ArrayLike]] = None, inbetweens: Optional[Sequence[str]] = None,
+        sparse_fraction: float = 0.25,
     ) -> None: ...
     def set_weights(self, weights: Union[Sequence[float], npt.NDArray[np.float64]]) -> None: ...
     def set_coefficients(self, coefficients: Union[Sequence[float], npt.NDArray[np.float64]]) -> None: ...

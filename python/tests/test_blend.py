@@ -47,6 +47,8 @@ def py_blend(s, tmp_path, *args, **kwargs):
         (["--weights", "sphere=0.6"], {"sphere": 0.6}, {}),
         (["--mode", "mean"], None, {"mode": "mean"}),
         (["--weights", "0.25,0.5,0.25", "--method", "rigid"], [0.25, 0.5, 0.25], {"method": "rigid"}),
+        (["--weights", "sphere=0.7", "--inbetween", "cylinder=sphere@0.4"], {"sphere": 0.7},
+         {"inbetweens": ["cylinder=sphere@0.4"]}),
     ],
 )
 def test_blend_equals_the_cli_bit_for_bit(set_file, tmp_path, cli_args, weights, options):
@@ -147,3 +149,18 @@ def test_bad_blend_options(py_set):
         mm.blend(py_set, {"nobody": 1.0})
     with pytest.raises(ValueError, match=r"masks\[cube\]"):
         mm.blend(py_set, [0, 1, 0], masks={"cube": np.ones(3)})
+
+
+def test_inbetweens(py_set):
+    names = py_set.names
+    target, inbetween = names[1], names[2]
+    at = mm.blend(py_set, {target: 0.4}, inbetweens=[f"{inbetween}={target}@0.4"])
+    assert np.array_equal(at, py_set.positions[2])  # the in-between itself at its weight
+    b = mm.Blender(py_set, inbetweens=[f"{inbetween}={target}@0.4"])
+    b.set_weights([0, 0.4, 0])
+    assert np.abs(b.positions - py_set.positions[2]).max() < 1e-5
+    for bad in ([f"{inbetween}={target}@1"], [f"nobody={target}@0.5"], [f"{names[0]}={target}@0.5"]):
+        with pytest.raises(mm.InvalidInput):
+            mm.blend(py_set, {target: 0.4}, inbetweens=bad)
+    with pytest.raises(mm.InvalidInput):
+        mm.blend(py_set, {target: 0.4, inbetween: 0.1}, inbetweens=[f"{inbetween}={target}@0.4"])
