@@ -342,6 +342,22 @@ try {
     }
   }
 
+  // ---- without WebGL (--disable-3d-apis): the panel still works and the
+  // canvas area says why it is empty.
+  {
+    const { browser: b3, page: p3 } = await openPage(server.url, undefined, ["--disable-3d-apis"]);
+    try {
+      const message = await p3.locator("#gl-error").isVisible() ? await p3.locator("#gl-error").textContent() : "";
+      check("without WebGL the canvas area says so", message.startsWith("No 3D view"), message);
+      check("without WebGL the sliders are there", await p3.locator("#sliders input").count() === await page.locator("#sliders input").count());
+      await p3.locator('#sliders input[data-object="1"]').fill("60");
+      const w = await p3.evaluate(() => window.__mm.state().weights);
+      check("without WebGL a slider still sets its weight", Math.abs(w[1] - 0.6) < 1e-9, w.join(","));
+    } finally {
+      await b3.close();
+    }
+  }
+
   const ms = await page.evaluate(() => window.__mm.frameTime(30));
   console.log(`# frame time (drag in the polygon, ${await page.evaluate(() => window.__mm.vertexCount)} vertices, software GL): ${ms.toFixed(2)} ms`);
   // The page asks for /originals.glb, which a set file does not have: that 404 is expected.

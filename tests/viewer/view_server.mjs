@@ -12,12 +12,11 @@ const CHROMIUM = process.env.MM_CHROMIUM ?? "/usr/bin/chromium";
 
 //! Opens `url` in a new headless Chromium (software WebGL: SwiftShader) and waits until the
 //! page has loaded its set. Returns { browser, page, errors } (errors: the page's, as text).
-export async function openPage(url, viewport = { width: 1100, height: 700 }) {
+//! `args`: Chromium's flags (the default gives it WebGL through SwiftShader).
+export async function openPage(url, viewport = { width: 1100, height: 700 },
+                               args = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]) {
   const { chromium } = clientRequire("playwright-core");
-  const browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"],
-  });
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ["--no-sandbox", ...args] });
   const page = await browser.newPage({ viewport });
   const errors = [];
   page.on("pageerror", (e) => errors.push(e.message));

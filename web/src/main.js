@@ -21,6 +21,10 @@ function status(message) {
 async function main() {
   const view = await createScene($("canvas"), "set.glb");
   const { names } = view;
+  if (view.glError) {  // the panel works; the canvas area says why it stays empty
+    $("gl-error").textContent = `No 3D view: ${view.glError}. The weights, the animation and the exports still work.`;
+    $("gl-error").hidden = false;
+  }
   const n = names.length;
   document.title = `multimorph view: ${names.join(", ")}`;
   // weights: #N shown; point: the n-gon point they came from (or null); tetra: the slice

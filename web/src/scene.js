@@ -7,8 +7,14 @@ import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 const ZOOM_STEP = 1.2;
 
 export async function createScene(canvas, url) {
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio);
+  // Without WebGL the set still loads and the panel still works; `glError` says why nothing is drawn.
+  let renderer = null, glError = null;
+  try {
+    renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    renderer.setPixelRatio(window.devicePixelRatio);
+  } catch (e) {
+    glError = e?.message || String(e);
+  }
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf4f4f0);
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
@@ -43,14 +49,14 @@ export async function createScene(canvas, url) {
   controls.addEventListener("change", render);
   const resize = () => {
     const { clientWidth: w, clientHeight: h } = canvas;
-    renderer.setSize(w, h, false);
+    renderer?.setSize(w, h, false);
     camera.aspect = w / Math.max(1, h);
     camera.updateProjectionMatrix();
     render();
   };
   new ResizeObserver(resize).observe(canvas);
   resize();
-  renderer.setAnimationLoop(() => {
+  renderer?.setAnimationLoop(() => {
     if (!dirty) return;
     dirty = false;
     renderer.render(scene, camera);
@@ -59,6 +65,7 @@ export async function createScene(canvas, url) {
   const geometry = mesh.geometry;
   return {
     names,
+    glError,
     vertexCount: geometry.attributes.position.count,
     //! Adds an object to the scene (the overlay); it is drawn from the next frame.
     add(object) {
@@ -83,6 +90,7 @@ export async function createScene(canvas, url) {
     },
     //! Renders now and waits for the GPU (for frame times).
     renderNow() {
+      if (!renderer) return;
       renderer.render(scene, camera);
       renderer.getContext().readPixels(0, 0, 1, 1, WebGL2RenderingContext.RGBA, WebGL2RenderingContext.UNSIGNED_BYTE, new Uint8Array(4));
     },
