@@ -55,18 +55,8 @@ double seconds_of(const mm::CompatReport& r, const std::string& stage) {
 // K landmarks spread over `mesh` (farthest-point order) and the same surface points on the copy:
 // the deformation's images, given as points (compat takes the closest surface point).
 std::vector<std::vector<mm::Landmark>> true_landmarks(const mm::TriMesh& mesh, const Case& copy, int count) {
-  std::vector<int> chosen = {0};
-  std::vector<double> distance(mesh.num_vertices(), 1e300);
-  while (static_cast<int>(chosen.size()) < count) {
-    int far = 0;
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      distance[v] = std::min(distance[v], (mesh.positions[v] - mesh.positions[chosen.back()]).norm());
-      if (distance[v] > distance[far]) far = v;
-    }
-    chosen.push_back(far);
-  }
   std::vector<std::vector<mm::Landmark>> out(2);
-  for (int v : chosen) {
+  for (int v : mm::truth::farthest_point_samples(mesh, count)) {
     out[0].push_back(v);
     out[1].push_back(copy.deformation.forward(mesh.positions[v]));
   }

@@ -14,6 +14,7 @@
 #include "multimorph/io/write_mesh.h"
 #include "multimorph/param/sphere_map.h"
 #include "scratch_dir.h"
+#include "support/ground_truth.h"
 
 namespace fs = std::filesystem;
 
@@ -263,22 +264,9 @@ TEST_F(CompatCli, LandmarksAreOutputVerticesExactlyOnThem) {
   const fs::path fine = dir_ / "fine";
   ASSERT_EQ(run_cli("shapes capsule -r 15 -o '" + fine.string() + "'").exit_code, 0);
   const TriMesh a = read_mesh(dir_ / "in" / "capsule.obj"), b = read_mesh(fine / "capsule.obj");
-  std::vector<int> la = {0}, lb;  // farthest points of a, and b's vertices nearest to them
-  std::vector<double> distance(a.num_vertices(), 1e300);
-  while (la.size() < 8) {
-    int far = 0;
-    for (int v = 0; v < a.num_vertices(); ++v) {
-      distance[v] = std::min(distance[v], (a.positions[v] - a.positions[la.back()]).norm());
-      if (distance[v] > distance[far]) far = v;
-    }
-    la.push_back(far);
-  }
-  for (int v : la) {
-    int best = 0;
-    for (int w = 0; w < b.num_vertices(); ++w)
-      if ((b.positions[w] - a.positions[v]).norm() < (b.positions[best] - a.positions[v]).norm()) best = w;
-    lb.push_back(best);
-  }
+  const std::vector<int> la = truth::farthest_point_samples(a, 8);  // and b's vertices nearest to them
+  std::vector<int> lb;
+  for (int v : la) lb.push_back(truth::nearest_vertex(b, a.positions[v]));
   const fs::path marks = dir_ / "marks.json", out = dir_ / "landmarked";
   std::ofstream(marks) << nlohmann::json({la, lb}).dump();
   const CliResult r = run_cli("compat " + in("capsule") + " '" + (fine / "capsule.obj").string() +

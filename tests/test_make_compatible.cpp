@@ -9,6 +9,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/shapes/shapes.h"
+#include "support/ground_truth.h"
 #include "test_meshes.h"
 
 namespace mm {
@@ -178,31 +179,16 @@ TEST(MakeCompatible, LandmarksAreMatched) {
   EXPECT_LT(report.inputs[1].landmark_error_deg, 1e-6);
 }
 
-// `count` vertices of `mesh` spread over it (farthest-point order from vertex 0), and for `other`
-// the vertex nearest to each: corresponding landmarks on two triangulations of one surface.
+// `count` vertices of `mesh` spread over it, and for `to` the vertex nearest to each: corresponding
+// landmarks on two triangulations of one surface.
 std::vector<Landmark> spread_landmarks(const TriMesh& mesh, int count) {
-  std::vector<int> chosen = {0};
-  std::vector<double> distance(mesh.num_vertices(), 1e300);
-  while (static_cast<int>(chosen.size()) < count) {
-    int far = 0;
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      distance[v] = std::min(distance[v], (mesh.positions[v] - mesh.positions[chosen.back()]).norm());
-      if (distance[v] > distance[far]) far = v;
-    }
-    chosen.push_back(far);
-  }
+  const std::vector<int> chosen = truth::farthest_point_samples(mesh, count);
   return {chosen.begin(), chosen.end()};
 }
 std::vector<Landmark> matching_landmarks(const TriMesh& from, const std::vector<Landmark>& landmarks,
                                          const TriMesh& to) {
   std::vector<Landmark> out;
-  for (const Landmark& l : landmarks) {
-    const Vec3& p = from.positions[std::get<int>(l)];
-    int best = 0;
-    for (int v = 0; v < to.num_vertices(); ++v)
-      if ((to.positions[v] - p).norm() < (to.positions[best] - p).norm()) best = v;
-    out.push_back(best);
-  }
+  for (const Landmark& l : landmarks) out.push_back(truth::nearest_vertex(to, from.positions[std::get<int>(l)]));
   return out;
 }
 

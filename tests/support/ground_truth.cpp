@@ -156,17 +156,24 @@ Deformation twist(const TriMesh& mesh, double degrees) {
   auto turn = [](const Vec3& p, double a) -> Vec3 {
     return {p.x(), std::cos(a) * p.y() - std::sin(a) * p.z(), std::sin(a) * p.y() + std::cos(a) * p.z()};
   };
-  return in_frame("twisted " + std::to_string(static_cast<int>(degrees)) + "°", f,
-                  [rate, turn](const Vec3& p) { return turn(p, rate * p.x()); },
-                  [rate, turn](const Vec3& q) { return turn(q, -rate * q.x()); });
+  return in_frame(
+      "twisted " + std::to_string(static_cast<int>(degrees)) + "°", f,
+      [rate, turn](const Vec3& p) { return turn(p, rate * p.x()); },
+      [rate, turn](const Vec3& q) { return turn(q, -rate * q.x()); });
 }
 
 Deformation stretch(const TriMesh& mesh, double factor) {
   const Frame f = long_axis_frame(mesh);
   char name[32];
   std::snprintf(name, sizeof name, "stretched %.2gx", factor);
-  return in_frame(name, f, [factor](const Vec3& p) -> Vec3 { return {factor * p.x(), p.y(), p.z()}; },
-                  [factor](const Vec3& q) -> Vec3 { return {q.x() / factor, q.y(), q.z()}; });
+  return in_frame(
+      name, f,
+      [factor](const Vec3& p) -> Vec3 {
+        return {factor * p.x(), p.y(), p.z()};
+      },
+      [factor](const Vec3& q) -> Vec3 {
+        return {q.x() / factor, q.y(), q.z()};
+      });
 }
 
 TriMesh deformed(TriMesh mesh, const Deformation& d) {
@@ -189,6 +196,27 @@ CorrespondenceError correspondence_error(const CompatibleSet& set, int original,
   r.p95 = e[std::min(e.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(e.size())))];
   r.max = e.back();
   return r;
+}
+
+std::vector<int> farthest_point_samples(const TriMesh& mesh, int count) {
+  std::vector<int> chosen = {0};
+  std::vector<double> distance(mesh.num_vertices(), 1e300);
+  while (static_cast<int>(chosen.size()) < count) {
+    int far = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      distance[v] = std::min(distance[v], (mesh.positions[v] - mesh.positions[chosen.back()]).norm());
+      if (distance[v] > distance[far]) far = v;
+    }
+    chosen.push_back(far);
+  }
+  return chosen;
+}
+
+int nearest_vertex(const TriMesh& mesh, const Vec3& p) {
+  int best = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if ((mesh.positions[v] - p).norm() < (mesh.positions[best] - p).norm()) best = v;
+  return best;
 }
 
 }  // namespace mm::truth

@@ -52,4 +52,9 @@ struct CorrespondenceError {
 [[nodiscard]] CorrespondenceError correspondence_error(const CompatibleSet& set, int original, int copy,
                                                        const Deformation& copy_deformation, double diagonal);
 
+//! `count` vertices spread over `mesh` (farthest-point order from vertex 0): landmarks for tests.
+[[nodiscard]] std::vector<int> farthest_point_samples(const TriMesh& mesh, int count);
+//! The vertex of `mesh` nearest to `p`.
+[[nodiscard]] int nearest_vertex(const TriMesh& mesh, const Vec3& p);
+
 }  // namespace mm::truth
