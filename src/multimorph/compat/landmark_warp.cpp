@@ -3,7 +3,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -23,7 +22,7 @@ constexpr int kMaxRelaxations = 40;
 constexpr int kRelaxIterations = 4;
 
 // Wendland's C2 kernel with support radius 1 (positive definite in R^3, hence on the sphere with chord
-// distances). |grad| <= 2.1: a step whose coefficients are small against the radius strains the map
+// distances). |grad| <= 2.1: a step whose moves are small against the radius strains the map
 // little (the exact orientation test has the last word).
 double wendland(double r) {
   if (r >= 1) return 0;
@@ -86,9 +85,10 @@ class Flow {
     const size_t n = landmarks_.size();
     std::vector<Vec3> p(n);
     for (size_t k = 0; k < n; ++k) p[k] = d_[landmarks_[k]];
-    // Each kernel reaches short of the nearest other landmark (one that stays is not dragged along,
-    // and the interpolation stays well conditioned) and, where that allows, over three times its
-    // ring, so that the triangles there follow the landmark.
+    // Each kernel reaches short of the nearest other landmark (one that stays is not dragged along)
+    // and, where that allows, over three times its ring, so that the triangles there follow the
+    // landmark. Each kernel is then 1 at its own landmark and 0 at every other: the field moves each
+    // landmark by its own move exactly, with no interpolation system to solve.
     std::vector<double> radius(n);
     for (size_t k = 0; k < n; ++k) {
       double nearest = 2.0, ring = 0.0;
@@ -99,7 +99,7 @@ class Flow {
         for (int x : triangles_[faces_[i]]) ring = std::max(ring, (d_[x] - p[k]).norm());
       radius[k] = std::min({1.0, 0.9 * nearest, std::max(0.5 * nearest, 3.0 * ring)});
     }
-    Eigen::MatrixXd kernel(n, n), move(n, 3);
+    std::vector<Vec3> move(n);
     for (size_t k = 0; k < n; ++k) {
       const double r = angle_between(p[k], targets_[k]);
       const Vec3 forward = heading(p[k], targets_[k]);
@@ -118,11 +118,9 @@ class Flow {
       }
       h.normalize();
       // A tangent of length tan(a) lands, after normalization, a radians along the arc.
-      move.row(k) = (std::tan(fraction * std::min(r, kMaxMove * radius[k])) * h).transpose();
-      for (size_t j = 0; j < n; ++j) kernel(k, j) = wendland((p[k] - p[j]).norm() / radius[j]);
+      move[k] = std::tan(fraction * std::min(r, kMaxMove * radius[k])) * h;
+      if (!move[k].allFinite()) return false;
     }
-    const Eigen::MatrixXd coefficients = kernel.partialPivLu().solve(move);
-    if (!coefficients.allFinite()) return false;
 
     const size_t nv = d_.size();
     next_.resize(nv);
@@ -133,7 +131,7 @@ class Flow {
         Vec3 u = Vec3::Zero();
         for (size_t j = 0; j < n; ++j) {
           const double w = wendland((x - p[j]).norm() / radius[j]);
-          if (w > 0) u += w * coefficients.row(j).transpose();
+          if (w > 0) u += w * move[j];
         }
         u -= u.dot(x) * x;
         next_[v] = u.squaredNorm() > 0 ? Vec3((x + u).normalized()) : x;
