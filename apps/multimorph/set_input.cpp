@@ -134,8 +134,7 @@ BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
     bo.masks[i] = vertex_mask(set.mesh(bo.base), read_mask(file));
   }
   for (const std::string& b : a.inbetweens) bo.inbetweens.push_back(parse_inbetween(b, set));
-  if (!bo.inbetweens.empty())
-    (void)apply_inbetweens(std::vector<double>(set.num_objects(), 0.0), bo.base, bo.inbetweens);
+  check_inbetweens(set.num_objects(), bo.base, bo.inbetweens);
   return bo;
 }
 

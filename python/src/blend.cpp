@@ -38,7 +38,7 @@ BlendOptions blend_options_from(const CompatibleSet& set, const std::string& mod
   if (!inbetweens.is_none()) {
     if (py::isinstance<py::str>(inbetweens)) throw py::type_error("inbetweens: a list of \"NAME=TARGET@W\" strings");
     for (py::handle b : inbetweens) o.inbetweens.push_back(parse_inbetween(b.cast<std::string>(), set));
-    (void)apply_inbetweens(std::vector<double>(set.num_objects(), 0.0), o.base, o.inbetweens);  // refused here
+    check_inbetweens(set.num_objects(), o.base, o.inbetweens);
   }
   if (!masks.is_none()) {
     o.masks.resize(set.num_objects());

@@ -42,7 +42,7 @@ Animation::Animation(int object_count, AnimationOptions options) : object_count_
 }
 
 void Animation::set_inbetweens(std::vector<Inbetween> inbetweens) {
-  if (!inbetweens.empty()) (void)apply_inbetweens(std::vector<double>(object_count_, 0.0), options_.base, inbetweens);
+  check_inbetweens(object_count_, options_.base, inbetweens);
   options_.inbetweens = std::move(inbetweens);
 }
 

@@ -72,8 +72,8 @@ std::vector<double> relative_coefficients(std::span<const double> weights, const
   return options.inbetweens.empty() ? c : apply_inbetweens(std::move(c), options.base, options.inbetweens);
 }
 
-std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
-  const int n = static_cast<int>(c.size());
+void check_inbetweens(int objects, int base, const std::vector<Inbetween>& inbetweens) {
+  const int n = objects;
   const auto name = [](int i) { return "object " + std::to_string(i); };
   std::vector<char> is_inbetween(n, 0);
   for (const Inbetween& b : inbetweens) {
@@ -96,10 +96,16 @@ std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std:
       if (&o != &b && o.target == b.target && o.weight == b.weight)
         throw InvalidInput("in-between: " + name(b.object) + " and " + name(o.object) + " are both at weight " +
                            std::to_string(b.weight) + " of " + name(b.target));
-    if (c[b.object] != 0)
-      throw InvalidInput("in-between " + name(b.object) + " takes no weight of its own (it has " +
-                         std::to_string(c[b.object]) + "): its target's weight moves along it");
   }
+}
+
+std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
+  const int n = static_cast<int>(c.size());
+  check_inbetweens(n, base, inbetweens);
+  for (const Inbetween& b : inbetweens)
+    if (c[b.object] != 0)
+      throw InvalidInput("in-between object " + std::to_string(b.object) + " takes no weight of its own (it has " +
+                         std::to_string(c[b.object]) + "): its target's weight moves along it");
   std::vector<double> out = c;
   for (int target = 0; target < n; ++target) {
     std::vector<std::pair<double, int>> path;  // (weight, object): the base at 0, the target at 1

@@ -78,11 +78,15 @@ struct BlendOptions {
 //! D_0 = 0: the coefficient x moves to the segment's two ends, (1 − t) on I_j and t on I_{j+1}.
 //! Below 0 and above 1 the first and last segments extend. Linear in the deltas, so every blend
 //! (linear, rigid, an animation) follows the path.
-//! \throw InvalidInput (naming the objects by index) for a target or object out of range or the
-//! base, an object that is its own target or an in-between twice, a weight outside (0, 1) or twice
-//! on one target, an in-between object with a coefficient of its own.
+//! \throw InvalidInput as check_inbetweens, or for an in-between object with a coefficient of its own.
 [[nodiscard]] std::vector<double> apply_inbetweens(std::vector<double> c, int base,
                                                    const std::vector<Inbetween>& inbetweens);
+
+//! Whether `inbetweens` fit a set of `objects` objects with base `base`, before any weights.
+//! \throw InvalidInput (naming the objects by index) for a target or object out of range or the
+//! base, an object that is its own target, an in-between twice or of two targets, a target that is an
+//! in-between, a weight outside (0, 1) or twice on one target.
+void check_inbetweens(int objects, int base, const std::vector<Inbetween>& inbetweens);
 
 //! The blended positions, in double: each vertex as Σ_i a_i T_i with a_b = 1 − Σ_{i≠b} a_i, so a
 //! weight of 1 on one target (the others 0) reproduces it bit for bit and all weights 0 give the
