@@ -40,10 +40,7 @@ void add_param_command(CLI::App& app, int& result) {
     if (!opt->report.empty()) check_output_file(opt->report);
     const TriMesh mesh = load_morph_input(opt->input);
     SphereMapOptions options;
-    options.method = opt->method == "conformal"     ? SphereMapMethod::Conformal
-                     : opt->method == "tutte"       ? SphereMapMethod::Tutte
-                     : opt->method == "progressive" ? SphereMapMethod::Progressive
-                                                    : SphereMapMethod::Auto;
+    options.method = parse_sphere_map_method(opt->method);
     options.area_balance = !opt->no_area_balance;
     options.angle_weight = opt->angle_weight;
     ProgressBar bar;

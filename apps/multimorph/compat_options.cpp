@@ -94,10 +94,7 @@ CompatOptions compat_options(const CompatArgs& a, const std::vector<std::string>
     options.method = RemeshOptions{
         .grid = parse_grid_spec(a.grid), .crease_angle_deg = a.crease_angle, .repair_folds = !a.no_fold_repair};
   }
-  options.align = a.align == "none"        ? AlignMode::None
-                  : a.align == "principal" ? AlignMode::Principal
-                  : a.align == "world"     ? AlignMode::World
-                                           : AlignMode::Auto;
+  options.align = parse_align_mode(a.align);
   options.frame = a.frame == "rigid"        ? OutputFrame::Rigid
                   : a.frame == "similarity" ? OutputFrame::Similarity
                                             : OutputFrame::Own;

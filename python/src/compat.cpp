@@ -44,14 +44,6 @@ CompatMethod method_options(const std::string& method, const MethodArgs& a) {
   return r;
 }
 
-AlignMode align_mode(const std::string& name) {
-  if (name == "auto") return AlignMode::Auto;
-  if (name == "world") return AlignMode::World;
-  if (name == "principal") return AlignMode::Principal;
-  if (name == "none") return AlignMode::None;
-  throw InvalidInput("align " + name + ": expected auto, world, principal or none");
-}
-
 OutputFrame output_frame(const std::string& name) {
   if (name == "own") return OutputFrame::Own;
   if (name == "rigid") return OutputFrame::Rigid;
@@ -108,7 +100,7 @@ void bind_compat(py::module_& m) {
                                                  .max_supermesh = max_supermesh,
                                                  .repair_folds = repair_folds,
                                                  .simplify = simplify});
-        options.align = align_mode(align);
+        options.align = parse_align_mode(align);
         options.frame = output_frame(frame);
         options.landmarks = landmarks_from(landmarks, unique);
         options.normalize = normalize;

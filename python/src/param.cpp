@@ -5,14 +5,6 @@
 namespace mm::python {
 namespace {
 
-SphereMapMethod parse_method(const std::string& name) {
-  if (name == "auto") return SphereMapMethod::Auto;
-  if (name == "conformal") return SphereMapMethod::Conformal;
-  if (name == "tutte") return SphereMapMethod::Tutte;
-  if (name == "progressive") return SphereMapMethod::Progressive;
-  throw InvalidInput("method " + name + ": expected auto, conformal, tutte or progressive");
-}
-
 StretchEnergy parse_energy(const std::string& name) {
   if (name == "area_and_angle") return StretchEnergy::AreaAndAngle;
   if (name == "symmetric_dirichlet") return StretchEnergy::SymmetricDirichlet;
@@ -28,7 +20,7 @@ void bind_param(py::module_& m) {
       [](py::handle V, py::handle F, const std::string& method, bool area_balance, const std::string& energy,
          std::optional<double> angle_weight, int max_iterations, double tolerance, py::object progress) {
         const TriMesh mesh = mesh_from(V, F);
-        SphereMapOptions options{.method = parse_method(method),
+        SphereMapOptions options{.method = parse_sphere_map_method(method),
                                  .area_balance = area_balance,
                                  .energy = parse_energy(energy),
                                  .angle_weight = angle_weight,

@@ -186,6 +186,14 @@ void fit_frames(CompatibleSet& set, OutputFrame frame, CompatReport& report) {
 
 }  // namespace
 
+AlignMode parse_align_mode(std::string_view name) {
+  if (name == "auto") return AlignMode::Auto;
+  if (name == "world") return AlignMode::World;
+  if (name == "principal") return AlignMode::Principal;
+  if (name == "none") return AlignMode::None;
+  throw InvalidInput("align " + std::string(name) + ": expected auto, world, principal or none");
+}
+
 double default_angle_weight(const CompatMethod& method) {
   const auto* remesh = std::get_if<RemeshOptions>(&method);
   return !remesh || remesh->grid.kind == GridSpec::Kind::Adaptive ? 10.0 : kDefaultAngleWeight;

@@ -8,6 +8,7 @@
 //! the benchmarks all call this.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -58,6 +59,8 @@ enum class AlignMode {
   Principal,  //!< each map rotated to match its shape in its principal frame (inputs in arbitrary orientations)
   None,       //!< the raw maps
 };
+//! "auto", "world", "principal", "none" (`compat --align`). \throw InvalidInput for another name.
+[[nodiscard]] AlignMode parse_align_mode(std::string_view name);
 
 //! A landmark: a vertex index, or a point on (or near) the surface, which the input gets as a vertex
 //! (its closest surface point; the face or edge there is split).

@@ -11,8 +11,8 @@
 
 #include "multimorph/core/errors.h"
 #include "multimorph/core/sphere_predicates.h"
-#include "multimorph/core/topology.h"
 #include "multimorph/core/stopwatch.h"
+#include "multimorph/core/topology.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/param/detail/progressive.h"
 #include "multimorph/param/detail/puncture_map.h"
@@ -21,8 +21,6 @@
 
 namespace mm {
 namespace {
-
-
 
 //! The used vertices of a mesh, renumbered 0..n-1 (sphere maps ignore unused vertices).
 struct Compaction {
@@ -70,19 +68,33 @@ void require_sphere_mappable(const TriMesh& mesh) {
   const MeshReport r = analyze(mesh);
   const auto why = r.blockers();
   if (!why.empty()) throw TopologyError("mesh: " + why.front());
-  if (!r.consistently_oriented)
-    throw TopologyError("mesh: inconsistently oriented faces (orient_outward fixes them)");
+  if (!r.consistently_oriented) throw TopologyError("mesh: inconsistently oriented faces (orient_outward fixes them)");
 }
 
 const char* method_name(SphereMapMethod m) {
   switch (m) {
-    case SphereMapMethod::Auto: return "auto";
-    case SphereMapMethod::Conformal: return "conformal";
-    case SphereMapMethod::Tutte: return "tutte";
-    case SphereMapMethod::Progressive: return "progressive";
+    case SphereMapMethod::Auto:
+      return "auto";
+    case SphereMapMethod::Conformal:
+      return "conformal";
+    case SphereMapMethod::Tutte:
+      return "tutte";
+    case SphereMapMethod::Progressive:
+      return "progressive";
   }
   return "?";
 }
+
+}  // namespace
+
+SphereMapMethod parse_sphere_map_method(std::string_view name) {
+  for (auto m :
+       {SphereMapMethod::Auto, SphereMapMethod::Conformal, SphereMapMethod::Tutte, SphereMapMethod::Progressive})
+    if (name == method_name(m)) return m;
+  throw InvalidInput("method " + std::string(name) + ": expected auto, conformal, tutte or progressive");
+}
+
+namespace {
 
 detail::StretchOptions stretch_options(const SphereMapOptions& o) {
   const double alpha = o.angle_weight.value_or(kDefaultAngleWeight);
@@ -199,10 +211,10 @@ struct SphereMapper::Impl {
   SparseCholesky improve_solver;  // area balancing after a conformal or Tutte map
   std::optional<detail::CollapseHierarchy> hierarchy;
 
-  Impl(std::vector<Tri> tris, int nv, SphereMapOptions o)
-      : options(std::move(o)), num_vertices(nv), compact(tris, nv) {
+  Impl(std::vector<Tri> tris, int nv, SphereMapOptions o) : options(std::move(o)), num_vertices(nv), compact(tris, nv) {
     check_targets(options.targets, static_cast<size_t>(nv));
-    if (!options.targets.empty() && !compact.identity) options.targets = compact_targets(options.targets, compact.to_full);
+    if (!options.targets.empty() && !compact.identity)
+      options.targets = compact_targets(options.targets, compact.to_full);
   }
 
   SphereMap run(const std::vector<Vec3>& positions);

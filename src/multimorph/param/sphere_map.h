@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -94,11 +95,11 @@ struct SphereMapReport {
   double mean_log_area_ratio = 0;  //!< surface-area-weighted mean |log area ratio|
   double min_area_ratio = 0;
   double max_area_ratio = 0;
-  double mean_qc = 0;              //!< surface-area-weighted mean quasi-conformal ratio
+  double mean_qc = 0;  //!< surface-area-weighted mean quasi-conformal ratio
   double max_qc = 0;
-  double min_spherical_area = 0;   //!< smallest spherical triangle area (steradians)
-  int sweeps = 0;                  //!< optimization iterations (global step + local sweep) at full resolution
-  double energy = 0;               //!< final energy / its lower bound (1: no distortion); 0 if none
+  double min_spherical_area = 0;  //!< smallest spherical triangle area (steradians)
+  int sweeps = 0;                 //!< optimization iterations (global step + local sweep) at full resolution
+  double energy = 0;              //!< final energy / its lower bound (1: no distortion); 0 if none
   std::vector<std::pair<std::string, double>> stage_seconds;  //!< wall time per stage, in order
   double target_rms = 0;  //!< with targets: their weighted RMS angle to the map's directions (radians)
 };
@@ -118,6 +119,9 @@ struct BijectivityCheck {
 
 //! \pre every index in `triangles` < directions.size().
 [[nodiscard]] BijectivityCheck check_sphere_map(const std::vector<Tri>& triangles, const std::vector<Vec3>& directions);
+
+//! "auto", "conformal", "tutte", "progressive" (`param --method`). \throw InvalidInput for another name.
+[[nodiscard]] SphereMapMethod parse_sphere_map_method(std::string_view name);
 
 //! The spherical map of `mesh`.
 //! \pre closed, manifold, one component, genus 0 (see require_morphable), consistently oriented.
