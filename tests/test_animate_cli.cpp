@@ -109,7 +109,7 @@ TEST(AnimateCli, RigidFramesAreTheLibrarysRigidBlend) {
 }
 
 // --inbetween: every frame follows the target's path through its in-between (the frame at the
-// in-between's weight is the in-between); glTF, which has no in-betweens, is refused for now.
+// in-between's weight is the in-between), and so does the glTF export.
 TEST(AnimateCli, InbetweenFramesFollowThePath) {
   const Dir d = make_dir("inbetween_frames");
   write_text(d.dir / "keys.xml", R"(<multimorph-animation version="1" objects="3">
@@ -121,11 +121,12 @@ TEST(AnimateCli, InbetweenFramesFollowThePath) {
   double worst = 0;
   for (int v = 0; v < at.num_vertices(); ++v) worst = std::max(worst, (at.positions[v] - d.set.shapes[2][v]).norm());
   EXPECT_LT(worst, 1e-6);  // the PLY frames hold float32
+  // glTF: obj2 is a plain morph target, and the track gets a key at 0.4 s where obj2's weight is 1.
   const CliResult glb = run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") +
                                 " --inbetween obj2=obj1@0.4 -o " + d.q("a.glb"));
-  EXPECT_EQ(glb.exit_code, 2);
-  EXPECT_NE(glb.err.find("glTF has no in-betweens"), std::string::npos) << glb.err;
-  EXPECT_FALSE(fs::exists(d.dir / "a.glb"));
+  ASSERT_EQ(glb.exit_code, 0) << glb.err;
+  EXPECT_NE(glb.out.find("3 samples, 1 at in-betweens' weights, exact"), std::string::npos) << glb.out;
+  EXPECT_EQ(read_set_glb(d.dir / "a.glb").num_objects(), 3);
 }
 
 TEST(AnimateCli, ConvertsXmlToJson) {

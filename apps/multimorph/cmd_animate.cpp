@@ -105,10 +105,6 @@ void add_animate_command(CLI::App& app, int& result) {
       for (const std::string& b : opt->inbetweens) all.push_back(parse_inbetween(b, set));
       anim.set_inbetweens(std::move(all));
     }
-    if (!anim.options().inbetweens.empty() && !opt->output.empty())
-      throw InvalidInput(
-          "-o: glTF has no in-betweens and their export as extra morph targets is not written yet; an animation "
-          "with in-betweens is written as --frames, --video or --gif");
     require_playable(anim, opt->keys);
     const BlendOptions bo = anim.blend_options();
     std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),
@@ -127,8 +123,10 @@ void add_animate_command(CLI::App& app, int& result) {
       const char* kind = track.interpolation == Interpolation::step    ? "STEP"
                          : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
                                                                        : "LINEAR";
-      std::printf("wrote %s (%d vertices, %d morph targets, glTF %s sampler, %zu samples%s)\n", opt->output.c_str(),
-                  set.num_vertices(), set.num_objects() - 1, kind, track.times.size(),
+      const std::string corners =
+          track.inbetween_keys ? ", " + std::to_string(track.inbetween_keys) + " at in-betweens' weights" : "";
+      std::printf("wrote %s (%d vertices, %d morph targets, glTF %s sampler, %zu samples%s%s)\n", opt->output.c_str(),
+                  set.num_vertices(), set.num_objects() - 1, kind, track.times.size(), corners.c_str(),
                   track.resampled ? ", resampled: average mode normalizes" : ", exact");
     }
     if (!opt->frames.empty()) {

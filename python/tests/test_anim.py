@@ -58,6 +58,23 @@ def test_write_animation_equals_the_cli_byte_for_byte(options, cli_compat, tmp_p
     assert np.array_equal(mm.read_set(tmp_path / "py.glb").positions, s.positions)
 
 
+@pytest.mark.parametrize("interpolation", ["linear", "cubic"])
+def test_write_animation_with_inbetweens_equals_the_cli(interpolation, cli_compat, tmp_path):
+    # Object 1 is object 2's shape at 0.4: the track gets a key where object 2's weight crosses it.
+    a = mm.Animation(3, interpolation=interpolation, names=NAMES)
+    a.add_key(0.0, [1, 0, 0])
+    a.add_key(1.0, [0, 0, 1])
+    a.add_key(2.0, [0, 0, 0.2])
+    keys = tmp_path / "keys.json"
+    mm.write_settings(keys, a)
+    inbetween = f"--inbetween={NAMES[1]}={NAMES[2]}@0.4"
+    run_cli("animate", cli_compat / "set.glb", "--keys", keys, inbetween, "--save-settings", tmp_path / "with.json",
+            "-o", tmp_path / "cli.glb")
+    s = mm.read_set(cli_compat / "set.glb")
+    mm.write_animation(tmp_path / "py.glb", s, mm.read_settings(tmp_path / "with.json"))
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+
+
 def test_write_animation_refusals(py_set, tmp_path):
     with pytest.raises(mm.InvalidInput, match="settings for 4 objects, the set has 3"):
         a = mm.Animation(4)

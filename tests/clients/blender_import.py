@@ -23,6 +23,8 @@ CASES = {
     "average": (SET, [0.25, 0.75, 1.5]),
     "average_cubic": (SET, [0.5, 1.0, 2.0]),
     "sparse": (["stretched", "lifted"], [0.5, 1.0, 2.0]),
+    "inbetween": (SET, [0.25, 0.75, 1.5]),
+    "inbetween_cubic": (SET, [1.0, 2.0]),
 }
 
 

@@ -5,7 +5,8 @@
 #   partial.glb (a set whose targets move part of the base, written here), and anim_NAME.glb
 #   with frames_NAME/ at 4 fps (t = 0, 0.25, ..., 2 s) for NAME in linear, step, cubic
 #   (relative mode), average (key sums differ: resampled), average_cubic (equal sums:
-#   CUBICSPLINE) and sparse (partial.glb, cubic).
+#   CUBICSPLINE), sparse (partial.glb, cubic) and inbetween, inbetween_cubic (letter_g an
+#   in-between of the cylinder).
 # Usage: make_files.sh MULTIMORPH DIR
 set -euo pipefail
 mm=$(realpath "$1") dir=$2
@@ -49,5 +50,17 @@ anim cubic set.glb keys.xml --interpolation cubic
 anim average set.glb keys.xml --mode average
 anim average_cubic set.glb keys_unit.xml --mode average --interpolation cubic
 anim sparse partial.glb keys.xml --interpolation cubic
+# In-betweens: letter_g is the cylinder's shape at weight 0.4, and the cylinder's weight goes 0 → 1 →
+# 0.2, crossing 0.4 at 0.4 s and 1.75 s, between the sampled times: the track needs a key at each.
+cat >keys_inbetween.xml <<'EOF'
+<multimorph-animation version="1" objects="3" interpolation="linear" mode="relative" base="0">
+  <key time="0" weights="1,0,0"/>
+  <key time="1" weights="0,0,1"/>
+  <key time="2" weights="0,0,0.2"/>
+</multimorph-animation>
+EOF
+anim inbetween set.glb keys_inbetween.xml --inbetween letter_g=cylinder@0.4
+anim inbetween_cubic set.glb keys_inbetween.xml --inbetween letter_g=cylinder@0.4 --interpolation cubic
+grep -q "at in-betweens' weights" <(grep anim_inbetween.glb make_files.log) || { echo "make_files.sh: no key at the in-between" >&2; exit 1; }
 grep -q 'resampled' <(grep anim_average.glb make_files.log) || { echo "make_files.sh: average mode was not resampled" >&2; exit 1; }
 grep -q 'CUBICSPLINE' <(grep anim_average_cubic.glb make_files.log) || { echo "make_files.sh: average cubic is not CUBICSPLINE" >&2; exit 1; }

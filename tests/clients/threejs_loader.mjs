@@ -19,7 +19,8 @@ const TIMES = [0.25, 0.75, 1.5];
 const CASES = [
   { file: "set.glb", targets: SET },
   { file: "partial.glb", targets: PARTIAL },
-  ...[["linear", "linear"], ["step", "step"], ["cubic", "cubic"], ["average", "linear"], ["average_cubic", "cubic"]].map(
+  ...[["linear", "linear"], ["step", "step"], ["cubic", "cubic"], ["average", "linear"], ["average_cubic", "cubic"], ["inbetween", "linear"],
+    ["inbetween_cubic", "cubic"]].map(
     ([n, interpolation]) => ({ file: `anim_${n}.glb`, frames: `frames_${n}`, targets: SET, interpolation })),
   { file: "anim_sparse.glb", frames: "frames_sparse", targets: PARTIAL, interpolation: "cubic" },
 ];

@@ -9,6 +9,11 @@
 namespace mm {
 namespace {
 
+// #N coefficients at t before the in-betweens' paths.
+std::vector<double> raw_coefficients(const Animation& animation, double t) {
+  return coefficients_before_inbetweens(animation.evaluate(t), animation.blend_options());
+}
+
 // Whether the coefficient map is affine in the weights: not in average mode with key sums that
 // differ (then it divides by a sum that changes with time). `sum` gets the first key's sum.
 bool is_affine(const Animation& animation, double& sum) {
@@ -26,10 +31,11 @@ bool is_affine(const Animation& animation, double& sum) {
 }
 
 // The largest gap between the track's straight lines and the weights at the midpoints of q
-// even pieces of [a, b].
+// even pieces of [a, b], before the in-betweens' paths (their corners become keys of their own:
+// split_at_inbetweens).
 double midpoint_error(const Animation& animation, double a, double b, std::size_t q) {
   const int base = animation.blend_options().base;
-  const auto at = [&](double t) { return target_weights(animation.coefficients(t), base); };
+  const auto at = [&](double t) { return target_weights(raw_coefficients(animation, t), base); };
   double worst = 0.0;
   std::vector<double> left = at(a);
   for (std::size_t i = 0; i < q; ++i) {
@@ -59,6 +65,87 @@ void resample_interval(const Animation& animation, double a, double b, double t0
     for (std::size_t i = 1; i < q; ++i) times.push_back(a + (b - a) * static_cast<double>(i) / static_cast<double>(q));
   }
   times.push_back(b);
+}
+
+// A key of the track in relative-form coefficients before the in-betweens' paths: c (#N) and, for
+// a cubic track, its derivative per second dc (#N).
+struct CoefficientKey {
+  double time = 0.0;
+  std::vector<double> c, dc;
+};
+
+// The cubic Hermite of [a, b] at s in [0, 1]: value (derivative = false) or derivative per second.
+double hermite(const CoefficientKey& a, const CoefficientKey& b, std::size_t i, double s, bool derivative) {
+  const double h = b.time - a.time, s2 = s * s, s3 = s2 * s;
+  if (derivative)
+    return ((6 * s2 - 6 * s) * a.c[i] + (3 * s2 - 4 * s + 1) * h * a.dc[i] + (-6 * s2 + 6 * s) * b.c[i] +
+            (3 * s2 - 2 * s) * h * b.dc[i]) /
+           h;
+  return (2 * s3 - 3 * s2 + 1) * a.c[i] + (s3 - 2 * s2 + s) * h * a.dc[i] + (-2 * s3 + 3 * s2) * b.c[i] +
+         (s3 - s2) * h * b.dc[i];
+}
+
+// Parameters s in (0, 1) where target i's coefficient crosses w on the piece [a, b].
+std::vector<double> crossings(const CoefficientKey& a, const CoefficientKey& b, std::size_t i, double w, bool cubic) {
+  if (!cubic) {
+    const double xa = a.c[i], xb = b.c[i];
+    if ((xa < w && w < xb) || (xb < w && w < xa)) return {(w - xa) / (xb - xa)};
+    return {};
+  }
+  // A cubic crosses a level at most three times: bracket on a fine grid, then bisect.
+  constexpr int kBrackets = 64;
+  std::vector<double> found;
+  const auto f = [&](double s) { return hermite(a, b, i, s, false) - w; };
+  double s0 = 0.0, f0 = f(0.0);
+  for (int k = 1; k <= kBrackets; ++k) {
+    const double s1 = static_cast<double>(k) / kBrackets, f1 = f(s1);
+    if ((f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0)) {
+      double lo = s0, hi = s1;
+      for (int it = 0; it < 80 && hi - lo > 0; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        ((f(mid) < 0) == (f0 < 0) ? lo : hi) = mid;
+      }
+      found.push_back(0.5 * (lo + hi));
+    }
+    s0 = s1;
+    f0 = f1;
+  }
+  return found;
+}
+
+// Inserts a key wherever a target's coefficient crosses one of its in-betweens' weights between
+// two keys, so that the in-betweens' piecewise-linear paths bend only at keys: between keys the
+// morph weights are then affine (cubic) in the coefficients again, and the track is exact.
+std::vector<CoefficientKey> split_at_inbetweens(const std::vector<CoefficientKey>& keys,
+                                                const std::vector<Inbetween>& inbetweens, bool cubic) {
+  std::vector<CoefficientKey> out = {keys.front()};
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const CoefficientKey &a = keys[k], &b = keys[k + 1];
+    std::vector<std::pair<double, const Inbetween*>> at;  // (s, in-between crossed)
+    for (const Inbetween& ib : inbetweens)
+      for (double s : crossings(a, b, static_cast<std::size_t>(ib.target), ib.weight, cubic)) at.push_back({s, &ib});
+    std::sort(at.begin(), at.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [s, ib] : at) {
+      CoefficientKey key;
+      key.time = a.time + s * (b.time - a.time);
+      // A crossing within float32 of a key (the file's times) is that key; the weights it skips
+      // differ by less than float32 resolves.
+      if (!(static_cast<float>(key.time) > static_cast<float>(out.back().time) &&
+            static_cast<float>(key.time) < static_cast<float>(b.time)))
+        continue;
+      key.c.resize(a.c.size());
+      for (std::size_t i = 0; i < a.c.size(); ++i)
+        key.c[i] = cubic ? hermite(a, b, i, s, false) : (1 - s) * a.c[i] + s * b.c[i];
+      key.c[static_cast<std::size_t>(ib->target)] = ib->weight;  // on the corner exactly: the in-between itself
+      if (cubic) {
+        key.dc.resize(a.c.size());
+        for (std::size_t i = 0; i < a.c.size(); ++i) key.dc[i] = hermite(a, b, i, s, true);
+      }
+      out.push_back(std::move(key));
+    }
+    out.push_back(b);
+  }
+  return out;
 }
 
 }  // namespace
@@ -113,31 +200,49 @@ WeightTrack weight_track(const Animation& animation, double fps) {
       throw InvalidInput("key times " + std::to_string(track.times[k - 1]) + " and " + std::to_string(track.times[k]) +
                          " are the same time in glTF (float32)");
 
-  const auto push = [&](const std::vector<double>& g) { track.values.insert(track.values.end(), g.begin(), g.end()); };
-  if (track.interpolation != Interpolation::cubic) {
-    if (affine) {
-      for (const Keyframe& k : keys) push(target_weights(relative_coefficients(k.weights, bo), bo.base));
-    } else {
-      for (double t : track.times) push(target_weights(animation.coefficients(t), bo.base));
-    }
-    return track;
+  // The keys in coefficients before the in-betweens (cubic: with their derivatives), then a key
+  // at every corner of an in-between's path, then each mapped to morph weights.
+  std::vector<CoefficientKey> raw(track.times.size());
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    raw[k].time = track.times[k];
+    raw[k].c = affine ? coefficients_before_inbetweens(keys[k].weights, bo) : raw_coefficients(animation, raw[k].time);
   }
-  // Cubic and affine: values map by the affine map, tangents by its linear part.
-  const auto tangents = animation.cubic_tangents();
-  const std::vector<double> zero(n, 0.0);
-  const std::vector<double> g0 = target_weights(zero, bo.base);
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    std::vector<double> dc(n, 0.0);  // the coefficients' derivative
-    if (bo.mode == BlendMode::relative) {
-      for (int i = 0; i < n; ++i) dc[i] = i == bo.base ? 0.0 : tangents[k][i];
-    } else if (bo.mode == BlendMode::average) {
-      for (int i = 0; i < n; ++i) dc[i] = tangents[k][i] / sum0;
-    }  // mean: constant
-    std::vector<double> dg = target_weights(dc, bo.base);
+  const bool cubic = track.interpolation == Interpolation::cubic;
+  if (cubic) {  // affine: the coefficients' derivatives are the tangents mapped by the linear part
+    const auto tangents = animation.cubic_tangents();
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      raw[k].dc.assign(n, 0.0);
+      if (bo.mode == BlendMode::relative) {
+        for (int i = 0; i < n; ++i) raw[k].dc[i] = i == bo.base ? 0.0 : tangents[k][i];
+      } else if (bo.mode == BlendMode::average) {
+        for (int i = 0; i < n; ++i) raw[k].dc[i] = tangents[k][i] / sum0;
+      }                                                                      // mean: constant
+      for (const Inbetween& ib : bo.inbetweens) raw[k].dc[ib.object] = 0.0;  // they take no weight
+    }
+  }
+  if (!bo.inbetweens.empty() && track.interpolation != Interpolation::step) {
+    const std::size_t before = raw.size();
+    raw = split_at_inbetweens(raw, bo.inbetweens, cubic);
+    track.inbetween_keys = raw.size() - before;
+    track.times.clear();
+    for (const CoefficientKey& key : raw) track.times.push_back(key.time);
+  }
+
+  const auto push = [&](const std::vector<double>& g) { track.values.insert(track.values.end(), g.begin(), g.end()); };
+  const auto path = [&](const std::vector<double>& c) {
+    return bo.inbetweens.empty() ? c : apply_inbetweens(c, bo.base, bo.inbetweens);
+  };
+  const std::vector<double> g0 = target_weights(std::vector<double>(n, 0.0), bo.base);
+  const auto tangent = [&](const CoefficientKey& key, int side) {  // linear part of target_weights ∘ path
+    std::vector<double> dg = target_weights(
+        bo.inbetweens.empty() ? key.dc : apply_inbetweens_slope(key.c, key.dc, bo.base, bo.inbetweens, side), bo.base);
     for (std::size_t j = 0; j < dg.size(); ++j) dg[j] -= g0[j];
-    push(dg);
-    push(target_weights(relative_coefficients(keys[k].weights, bo), bo.base));
-    push(dg);
+    return dg;
+  };
+  for (const CoefficientKey& key : raw) {
+    if (cubic) push(tangent(key, -1));  // glTF's order: in-tangent, value, out-tangent
+    push(target_weights(path(key.c), bo.base));
+    if (cubic) push(tangent(key, +1));
   }
   return track;
 }

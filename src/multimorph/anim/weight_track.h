@@ -15,6 +15,10 @@
 //!   samples (a power of two, at most kMaxSamplesPerInterval) whose straight lines stay within
 //!   kResampleTolerance of the curve at their midpoints: a key an hour (or 10⁹ s) away costs
 //!   what its curve needs, not its frames.
+//! In-betweens (blend.h) bend each target's path at their weights: the track gets a key wherever
+//! a target's coefficient crosses one of them between keys (linear: where the line does; cubic:
+//! the roots of the Hermite, with different in- and out-tangents there), so the paths stay exact
+//! in every mode above; glTF sees the in-between objects as plain morph targets.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -36,8 +40,9 @@ struct WeightTrack {
   //! #K × (N−1) weights, key-major; for cubic #K × 3 × (N−1): in-tangent, value, out-tangent
   //! per key (glTF's order), tangents per second.
   std::vector<double> values;
-  bool resampled = false;  //!< true when sampled (average mode with key sums that differ)
-  int objects = 0;         //!< N: the set the track animates has N objects, N − 1 morph targets
+  bool resampled = false;          //!< true when sampled (average mode with key sums that differ)
+  std::size_t inbetween_keys = 0;  //!< keys added where a weight crosses an in-between
+  int objects = 0;                 //!< N: the set the track animates has N objects, N − 1 morph targets
   // What the track was made from (an animated glTF records it):
   Interpolation key_interpolation = Interpolation::linear;  //!< the animation's interpolation
   BlendMode mode = BlendMode::relative;                     //!< its blend mode

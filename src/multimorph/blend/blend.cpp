@@ -45,6 +45,11 @@ BlendMethod parse_blend_method(std::string_view name) {
 }
 
 std::vector<double> relative_coefficients(std::span<const double> weights, const BlendOptions& options) {
+  std::vector<double> c = coefficients_before_inbetweens(weights, options);
+  return options.inbetweens.empty() ? c : apply_inbetweens(std::move(c), options.base, options.inbetweens);
+}
+
+std::vector<double> coefficients_before_inbetweens(std::span<const double> weights, const BlendOptions& options) {
   check_weights(weights, options);
   const std::size_t n = weights.size();
   std::vector<double> c(n, 0.0);
@@ -69,7 +74,7 @@ std::vector<double> relative_coefficients(std::span<const double> weights, const
     for (std::size_t i = 0; i < n; ++i) c[i] = weights[i];
   }
   c[options.base] = 0.0;
-  return options.inbetweens.empty() ? c : apply_inbetweens(std::move(c), options.base, options.inbetweens);
+  return c;
 }
 
 void check_inbetweens(int objects, int base, const std::vector<Inbetween>& inbetweens) {
@@ -99,29 +104,73 @@ void check_inbetweens(int objects, int base, const std::vector<Inbetween>& inbet
   }
 }
 
-std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
-  const int n = static_cast<int>(c.size());
-  check_inbetweens(n, base, inbetweens);
+namespace {
+
+// Target `target`'s path: (weight, object) from the base (0, −1) through its in-betweens to the
+// target itself (1, target); only the base and the target when it has none.
+std::vector<std::pair<double, int>> inbetween_path(int target, const std::vector<Inbetween>& inbetweens) {
+  std::vector<std::pair<double, int>> path = {{0.0, -1}, {1.0, target}};
+  for (const Inbetween& b : inbetweens)
+    if (b.target == target) path.push_back({b.weight, b.object});
+  std::sort(path.begin(), path.end());
+  return path;
+}
+
+// The segment [path[j], path[j + 1]] that holds x (the end ones extend); at an in-between's weight
+// the one below it (side < 0) or above it (side > 0).
+std::size_t path_segment(const std::vector<std::pair<double, int>>& path, double x, int side) {
+  std::size_t j = 0;
+  while (j + 2 < path.size() && (side < 0 ? x > path[j + 1].first : x >= path[j + 1].first)) ++j;
+  return j;
+}
+
+void check_no_inbetween_coefficient(std::span<const double> c, const std::vector<Inbetween>& inbetweens) {
   for (const Inbetween& b : inbetweens)
     if (c[b.object] != 0)
       throw InvalidInput("in-between object " + std::to_string(b.object) + " takes no weight of its own (it has " +
                          std::to_string(c[b.object]) + "): its target's weight moves along it");
+}
+
+}  // namespace
+
+std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
+  const int n = static_cast<int>(c.size());
+  check_inbetweens(n, base, inbetweens);
+  check_no_inbetween_coefficient(c, inbetweens);
   std::vector<double> out = c;
   for (int target = 0; target < n; ++target) {
-    std::vector<std::pair<double, int>> path;  // (weight, object): the base at 0, the target at 1
-    for (const Inbetween& b : inbetweens)
-      if (b.target == target) path.push_back({b.weight, b.object});
-    if (path.empty()) continue;
-    path.push_back({0.0, -1});
-    path.push_back({1.0, target});
-    std::sort(path.begin(), path.end());
+    const auto path = inbetween_path(target, inbetweens);
+    if (path.size() == 2) continue;
     const double x = c[target];
-    size_t j = 0;  // the segment [path[j], path[j + 1]] holding x (the end ones extend)
-    while (j + 2 < path.size() && x > path[j + 1].first) ++j;
+    const std::size_t j = path_segment(path, x, -1);
     const double t = (x - path[j].first) / (path[j + 1].first - path[j].first);
     out[target] = 0;
     if (path[j].second >= 0) out[path[j].second] += 1 - t;
     out[path[j + 1].second] += t;
+  }
+  return out;
+}
+
+std::vector<double> apply_inbetweens_slope(std::span<const double> c, std::span<const double> dc, int base,
+                                           const std::vector<Inbetween>& inbetweens, int side) {
+  const int n = static_cast<int>(c.size());
+  check_inbetweens(n, base, inbetweens);
+  check_no_inbetween_coefficient(c, inbetweens);
+  if (dc.size() != c.size())
+    throw InvalidInput("apply_inbetweens_slope: " + std::to_string(dc.size()) + " derivatives for " +
+                       std::to_string(n) + " coefficients");
+  check_no_inbetween_coefficient(dc, inbetweens);
+  std::vector<double> out(dc.begin(), dc.end());
+  for (int target = 0; target < n; ++target) {
+    const auto path = inbetween_path(target, inbetweens);
+    if (path.size() == 2) continue;
+    // The segment the coefficient comes from (side < 0) or goes to (side > 0) along dc.
+    const int toward = dc[target] == 0 ? side : (dc[target] > 0) == (side > 0) ? 1 : -1;
+    const std::size_t j = path_segment(path, c[target], toward);
+    const double dt = dc[target] / (path[j + 1].first - path[j].first);
+    out[target] = 0;
+    if (path[j].second >= 0) out[path[j].second] -= dt;
+    out[path[j + 1].second] += dt;
   }
   return out;
 }

@@ -71,6 +71,11 @@ struct BlendOptions {
 //! where the mode divides by it; bad in-betweens, or a weight on an in-between object.
 [[nodiscard]] std::vector<double> relative_coefficients(std::span<const double> weights,
                                                         const BlendOptions& options = {});
+//! relative_coefficients before the in-betweens' paths (in-between objects 0, each target's
+//! coefficient as its weight gives it): relative_coefficients = apply_inbetweens of it.
+//! \throw InvalidInput as relative_coefficients, less the in-betweens' checks.
+[[nodiscard]] std::vector<double> coefficients_before_inbetweens(std::span<const double> weights,
+                                                                 const BlendOptions& options = {});
 
 //! The in-between paths on relative-form coefficients c (#N, c_b = 0): for a target T with
 //! in-betweens I_1..I_m at weights 0 < w_1 < ... < w_m < 1 (w_0 = 0 the base, w_{m+1} = 1 T itself),
@@ -81,6 +86,12 @@ struct BlendOptions {
 //! \throw InvalidInput as check_inbetweens, or for an in-between object with a coefficient of its own.
 [[nodiscard]] std::vector<double> apply_inbetweens(std::vector<double> c, int base,
                                                    const std::vector<Inbetween>& inbetweens);
+//! The one-sided derivative of apply_inbetweens at c along dc (#N each, dc of an in-between object
+//! 0): the paths are piecewise linear, so where a target's coefficient is exactly an in-between's
+//! weight, the slope of the segment it comes from (side < 0: c − ε dc) or goes to (side > 0: c + ε dc).
+//! \throw InvalidInput as apply_inbetweens, or for dc of another size or on an in-between object.
+[[nodiscard]] std::vector<double> apply_inbetweens_slope(std::span<const double> c, std::span<const double> dc,
+                                                         int base, const std::vector<Inbetween>& inbetweens, int side);
 
 //! Whether `inbetweens` fit a set of `objects` objects with base `base`, before any weights.
 //! \throw InvalidInput (naming the objects by index) for a target or object out of range or the
