@@ -5,7 +5,8 @@
 // interpretation; the tetrahedron picker's weights are `blend --tetra`'s; the key table refuses
 // a duplicate time, plays (the picture changes), and its shapes at the frame times are
 // `animate --frames`' (linear, step, cubic; relative and average); the exports (shape, PNG, animation GLB, settings saved
-// and loaded again) are the CLI's files byte for byte; the original-over-remesh overlay.
+// and loaded again) are the CLI's files byte for byte; the original-over-remesh overlay; the
+// canvas is `render`'s picture of the base, and a blend shades with `blend`'s corner normals.
 // Screenshots of the main states go to WORK_DIR (and to MM_VIEW_SCREENSHOTS when set, e.g. docs/).
 // Usage: node browser.mjs MULTIMORPH SET.glb WORK_DIR (WORK_DIR/shapes: the set's plain meshes)
 import { execFileSync, spawn } from "node:child_process";
@@ -116,6 +117,31 @@ try {
   await changedPixels();
   await screenshot("start");
 
+  // The canvas looks like `multimorph render` of the same shape at its size: the same framing,
+  // normals, material and light (antialiasing differs along the silhouette and the edges).
+  const size = await page.evaluate(() => { const c = document.getElementById("canvas"); return [c.width, c.height]; });
+  const rendered = join(work, "render_start.png");
+  execFileSync(mm, ["render", set, "--weights", names.map((_, i) => (i === 0 ? 1 : 0)).join(","), "--size",
+                    size.join("x"), "-o", rendered], { encoding: "utf8" });
+  const apart = await page.evaluate(async (png) => {
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    const image = new Image();
+    image.src = `data:image/png;base64,${png}`;
+    await image.decode();
+    const pixels = (source) => {
+      const c = Object.assign(document.createElement("canvas"), { width: image.width, height: image.height });
+      const ctx = c.getContext("2d");
+      ctx.drawImage(source, 0, 0);
+      return ctx.getImageData(0, 0, c.width, c.height).data;
+    };
+    const a = pixels(document.getElementById("canvas")), b = pixels(image);
+    let far = 0;
+    for (let i = 0; i < a.length; i += 4)
+      if (Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2])) > 24) ++far;
+    return far / (a.length / 4);
+  }, readFileSync(rendered).toString("base64"));
+  check("the canvas is render's picture of the base", apart < 0.01, `${(100 * apart).toFixed(2)} % of the pixels differ`);
+
   await clickSpace([0.2, -0.1]);
   const state = await page.evaluate(() => window.__mm.state());
   const cli = cliBlend(state, names, "click");
@@ -130,6 +156,19 @@ try {
   const changed = await changedPixels();
   check("the click changes the picture", changed > 500, `${changed} pixels changed`);
   await screenshot("picked");
+
+  // The blend shades with its own crease-angle normals: those of `blend -o .obj` at every corner.
+  {
+    const out = join(work, "blend_normals.obj");
+    execFileSync(mm, ["blend", set, "--polygon", state.point.join(","), "--base", names[0], "-o", out], { encoding: "utf8" });
+    const lines = readFileSync(out, "utf8").split("\n");
+    const vn = lines.filter((l) => l.startsWith("vn ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
+    const corners = lines.filter((l) => l.startsWith("f ")).flatMap((l) => l.split(/\s+/).slice(1, 4).map((c) => vn[Number(c.split("//")[1]) - 1]));
+    const mine = await page.evaluate(() => Array.from(window.__mm.cornerNormals()));
+    let worst = corners.length * 3 === mine.length ? 0 : Infinity;
+    corners.forEach((n, c) => n.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - mine[3 * c + k])); }));
+    check("the blend's normals are blend's corner normals", worst < 1e-4, `max |Δ| ${worst.toExponential(2)} over ${corners.length} corners`);
+  }
 
   // The same point in every interpretation: the page's positions are blend's.
   const diag = diagonal(cli.positions);

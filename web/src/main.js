@@ -208,6 +208,7 @@ async function main() {
     settings,
     animation: anim,
     blendedPositions: () => Array.from(view.blendedPositions()),
+    cornerNormals: () => Array.from(view.cornerNormals()),
     //! Mean milliseconds per frame over `frames` frames, each with new weights (a drag).
     frameTime(frames) {
       const t0 = performance.now();

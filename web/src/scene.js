@@ -1,10 +1,69 @@
 // The canvas: the set loaded with three.js's GLTFLoader as one mesh whose morph targets the GPU
-// blends (morphTargetInfluences), an orbit camera, wireframe.
+// blends (morphTargetInfluences), shaded as `render` shades (render/render.h: its crease-angle
+// normals of the blended shape, normals.js; Lambert plus ambient and a Blinn–Phong highlight
+// from a light above the camera's left shoulder; its colour), framed as `render` frames the base
+// (azimuth 30°, elevation 20°, 30° field of view); an orbit camera, wireframe.
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+import { creaseNormals } from "./normals.js";
 
 const ZOOM_STEP = 1.2;
+// render.h's defaults: view, field of view, margin, colours, crease angle.
+const VIEW = { azimuthDeg: 30, elevationDeg: 20, fovDeg: 30, margin: 0.05 };
+const COLOR = [205, 170, 125], BACKGROUND = 0xffffff, CREASE_DEG = 30;
+
+// render.cpp's shading in view space (the camera looks along −z): no colour management, as
+// render writes its sums as bytes.
+const VERTEX_SHADER = /* glsl */ `
+#include <common>
+#include <morphtarget_pars_vertex>
+varying vec3 vNormal;
+varying vec3 vViewPosition;
+void main() {
+  #include <begin_vertex>
+  #include <morphtarget_vertex>
+  vec4 mvPosition = modelViewMatrix * vec4(transformed, 1.0);
+  vViewPosition = mvPosition.xyz;
+  vNormal = normalMatrix * normal;
+  gl_Position = projectionMatrix * mvPosition;
+}`;
+const FRAGMENT_SHADER = /* glsl */ `
+uniform vec3 albedo;
+varying vec3 vNormal;
+varying vec3 vViewPosition;
+void main() {
+  const vec3 light = normalize(vec3(-0.45, 0.6, 1.0));  // -forward + 0.6 up - 0.45 right
+  vec3 view = normalize(-vViewPosition);
+  vec3 n = normalize(vNormal);
+  if (dot(n, view) < 0.0) n = -n;  // seen from behind
+  float diffuse = max(0.0, dot(n, light));
+  float spec = pow(max(0.0, dot(n, normalize(light + view))), 40.0);
+  gl_FragColor = vec4(min(albedo * (0.22 + 0.78 * diffuse) + vec3(0.18 * spec), 1.0), 1.0);
+}`;
+
+// The set's geometry split at its creases (normals.js), with a normal attribute the CPU fills.
+function creaseGeometry(geometry) {
+  const base = geometry.attributes.position.array;
+  const vertexCount = base.length / 3;
+  const index = geometry.index ? geometry.index.array : Uint32Array.from({ length: vertexCount }, (_, i) => i);
+  const deltas = (geometry.morphAttributes.position ?? []).map((a) => a.array);
+  const crease = creaseNormals(base, deltas, index, CREASE_DEG);
+  const gather = (array) => {
+    const out = new Float32Array(3 * crease.vertexCount);
+    crease.source.forEach((v, g) => { out[3 * g] = array[3 * v]; out[3 * g + 1] = array[3 * v + 1]; out[3 * g + 2] = array[3 * v + 2]; });
+    return out;
+  };
+  const split = new THREE.BufferGeometry();
+  split.setIndex(new THREE.BufferAttribute(crease.index, 1));
+  split.setAttribute("position", new THREE.BufferAttribute(gather(base), 3));
+  const normal = new THREE.BufferAttribute(new Float32Array(3 * crease.vertexCount), 3);
+  normal.setUsage(THREE.DynamicDrawUsage);
+  split.setAttribute("normal", normal);
+  split.morphAttributes.position = deltas.map((d) => new THREE.BufferAttribute(gather(d), 3));
+  split.morphTargetsRelative = true;
+  return { split, crease, base, deltas, index, normal };
+}
 
 export async function createScene(canvas, url) {
   // Without WebGL the set still loads and the panel still works; `glError` says why nothing is drawn.
@@ -16,12 +75,8 @@ export async function createScene(canvas, url) {
     glError = e?.message || String(e);
   }
   const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xf4f4f0);
-  const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.2));
-  const sun = new THREE.DirectionalLight(0xffffff, 2.0);
-  sun.position.set(1, 2, 3);
-  camera.add(sun);
+  scene.background = new THREE.Color(BACKGROUND);
+  const camera = new THREE.PerspectiveCamera(VIEW.fovDeg, 1, 0.01, 100);
   scene.add(camera);
 
   const gltf = await new GLTFLoader().loadAsync(url);
@@ -30,17 +85,63 @@ export async function createScene(canvas, url) {
   if (!mesh) throw new Error(`${url}: no mesh`);
   const names = gltf.asset?.extras?.multimorph?.objects ??
     [mesh.name || "base", ...Object.keys(mesh.morphTargetDictionary ?? {})];
-  mesh.material = new THREE.MeshStandardMaterial({ color: 0xc8a27a, roughness: 0.6, metalness: 0.05, flatShading: true });
-  mesh.material.side = THREE.DoubleSide;
+  // The blend's positions on the CPU (the vertex shader's sum, in double), for the normals and the tests.
+  const { split, crease, base, deltas, normal } = creaseGeometry(mesh.geometry);
+  const blended = new Float64Array(base.length);
+  const blendedPositions = () => {
+    blended.set(base);
+    deltas.forEach((d, k) => {
+      const w = mesh.morphTargetInfluences[k];
+      if (w !== 0) for (let j = 0; j < blended.length; ++j) blended[j] += w * d[j];
+    });
+    return blended;
+  };
+  // Normals follow every frame while they cost little (100k vertices: about 20 ms in V8 on
+  // two cores); above NORMALS_BUDGET_MS at most every NORMALS_PERIOD_MS while the weights change,
+  // and once more when they rest. Returns whether it made new ones.
+  const NORMALS_BUDGET_MS = 8, NORMALS_PERIOD_MS = 100;
+  let normalsDirty = true, normalsCost = 0, normalsAt = -Infinity;
+  const updateNormals = (now = false) => {
+    if (!normalsDirty) return false;
+    const start = performance.now();
+    if (!now && normalsCost > NORMALS_BUDGET_MS && start - normalsAt < NORMALS_PERIOD_MS) return false;
+    normalsDirty = false;
+    crease.update(blendedPositions(), normal.array);
+    normal.needsUpdate = true;
+    normalsAt = performance.now();
+    normalsCost = normalsAt - start;
+    return true;
+  };
+  mesh.geometry.dispose();
+  mesh.geometry = split;
+  mesh.material = new THREE.ShaderMaterial({
+    vertexShader: VERTEX_SHADER,
+    fragmentShader: FRAGMENT_SHADER,
+    uniforms: { albedo: { value: new THREE.Vector3(...COLOR.map((c) => c / 255)) } },
+    side: THREE.DoubleSide,
+  });
   scene.add(mesh);
 
-  // Frame the base: camera on +z at a distance that shows the bounding sphere.
-  mesh.geometry.computeBoundingSphere();
-  const { center, radius } = mesh.geometry.boundingSphere;
+  // Frame the base as render.h's fit_camera does: the bounding box's sphere fills the smaller
+  // field of view with a margin, seen from the default azimuth and elevation.
+  const box = new THREE.Box3().setFromBufferAttribute(new THREE.BufferAttribute(base, 3));
+  const center = box.getCenter(new THREE.Vector3());
+  const radius = Math.max(0.5 * box.min.distanceTo(box.max), 1e-9);
   const controls = new OrbitControls(camera, canvas);
   controls.target.copy(center);
-  camera.position.copy(center).add(new THREE.Vector3(0.6, 0.5, 1).normalize().multiplyScalar(radius * 3));
-  controls.update();
+  const az = (VIEW.azimuthDeg * Math.PI) / 180, el = (VIEW.elevationDeg * Math.PI) / 180;
+  const towardsEye = new THREE.Vector3(Math.sin(az) * Math.cos(el), Math.sin(el), Math.cos(az) * Math.cos(el));
+  const frame = () => {
+    const { clientWidth: w, clientHeight: h } = canvas;
+    const halfVertical = (VIEW.fovDeg * Math.PI) / 360;
+    const half = Math.atan(Math.tan(halfVertical) * Math.min(1, Math.max(1, w) / Math.max(1, h)));
+    const distance = (radius * (1 + VIEW.margin)) / Math.sin(half);
+    camera.position.copy(center).addScaledVector(towardsEye, distance);
+    camera.near = distance / 100;
+    camera.far = distance * 100;
+    camera.updateProjectionMatrix();
+    controls.update();
+  };
   controls.listenToKeyEvents(window);  // arrows pan
   controls.keyPanSpeed = 20;
 
@@ -56,17 +157,18 @@ export async function createScene(canvas, url) {
   };
   new ResizeObserver(resize).observe(canvas);
   resize();
+  frame();
   renderer?.setAnimationLoop(() => {
+    if (updateNormals()) dirty = true;
     if (!dirty) return;
     dirty = false;
     renderer.render(scene, camera);
   });
 
-  const geometry = mesh.geometry;
   return {
     names,
     glError,
-    vertexCount: geometry.attributes.position.count,
+    vertexCount: base.length / 3,
     //! Adds an object to the scene (the overlay); it is drawn from the next frame.
     add(object) {
       scene.add(object);
@@ -76,6 +178,7 @@ export async function createScene(canvas, url) {
     redraw: render,
     setInfluences(a) {
       a.forEach((x, k) => { mesh.morphTargetInfluences[k] = x; });
+      normalsDirty = true;
       render();
     },
     toggleWireframe() {
@@ -91,19 +194,19 @@ export async function createScene(canvas, url) {
     //! Renders now and waits for the GPU (for frame times).
     renderNow() {
       if (!renderer) return;
+      updateNormals(true);
       renderer.render(scene, camera);
       renderer.getContext().readPixels(0, 0, 1, 1, WebGL2RenderingContext.RGBA, WebGL2RenderingContext.UNSIGNED_BYTE, new Uint8Array(4));
     },
     //! #V × 3 blended positions computed on the CPU the way the vertex shader does (base +
     //! Σ influence × delta), in double: the test compares them with `multimorph blend`.
-    blendedPositions() {
-      const base = geometry.attributes.position.array;
-      const out = Float64Array.from(base);
-      (geometry.morphAttributes.position ?? []).forEach((target, k) => {
-        const w = mesh.morphTargetInfluences[k];
-        if (w === 0) return;
-        for (let j = 0; j < out.length; ++j) out[j] += w * target.array[j];
-      });
+    blendedPositions: () => Float64Array.from(blendedPositions()),
+    //! 3F × 3 corner normals of the drawn shape (corner 3f+k of the set's triangles), as
+    //! core/normals.h's corner_normals: the test compares them with `blend -o .obj`'s.
+    cornerNormals() {
+      updateNormals(true);
+      const out = new Float64Array(3 * crease.index.length);
+      crease.index.forEach((g, c) => { for (let k = 0; k < 3; ++k) out[3 * c + k] = normal.array[3 * g + k]; });
       return out;
     },
   };
