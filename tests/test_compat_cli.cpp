@@ -305,7 +305,7 @@ TEST_F(CompatCli, VeryDifferentSizesAreNoted) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("sizes differ"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--normalize"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--frame each"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--frame common"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_NE(j["size_warning"].get<std::string>().find("tiny (diagonal"), std::string::npos);
 }

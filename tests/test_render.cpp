@@ -271,16 +271,21 @@ TEST(ContactSheet, PairsSheetHasARowPerPair) {
 }
 
 // A tiny object beside a large one: in one common frame it is a few pixels; framed on its own
-// (SheetFrame::each) it fills its tile like the large one does.
+// (SheetFrame::each, and automatic: sizes 50x apart) it fills its tile like the large one does.
 TEST(ContactSheet, EachTileFramedOnItsOwnShowsASmallObject) {
   const TriMesh s = sphere(12);
   std::vector<TriMesh> meshes(2, s);
   for (Vec3& p : meshes[1].positions) p *= 0.02;
   const CompatibleSet set = make_compatible_set(meshes, {"large", "tiny"});
   SheetOptions o{.tile = {.width = 40, .height = 40, .supersample = 1}, .grid = 3, .labels = false};
+  const Image automatic = pairs_sheet(set, o);
+  o.frame = SheetFrame::common;
   const Image common = pairs_sheet(set, o);
   o.frame = SheetFrame::each;
   const Image each = pairs_sheet(set, o);
+  EXPECT_EQ(automatic.pixels, each.pixels);
+  EXPECT_EQ(sheet_frame(set, SheetFrame::automatic), SheetFrame::each);
+  EXPECT_EQ(sheet_frame(three_spheres(), SheetFrame::automatic), SheetFrame::common);  // one size: one scale
   EXPECT_LT(tile_ink(common, o.tile, 2, 0), 10);
   EXPECT_GT(tile_ink(each, o.tile, 2, 0), 200);
   EXPECT_EQ(tile_ink(each, o.tile, 0, 0), tile_ink(common, o.tile, 0, 0));  // the large one frames both ways alike

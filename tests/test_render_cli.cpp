@@ -107,7 +107,9 @@ TEST(RenderCli, RendersASetBlendAndSheets) {
   EXPECT_TRUE(is_png(d.bytes("q.png")));
   r = run_cli("render " + d("set.glb") + " -o " + d("e.png") + " --sheet pairs --grid 4 --size 40x30 --frame each");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(d.bytes("e.png"), d.bytes("q.png"));  // the objects differ in size: each tile framed on its own
+  r = run_cli("render " + d("set.glb") + " -o " + d("c.png") + " --sheet pairs --grid 4 --size 40x30 --frame common");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("e.png"), d.bytes("c.png"));  // the objects differ in size: each tile framed on its own
   r = run_cli("render " + d("set.glb") + " -o " + d("x.png") + " --weights 0,1,0 --frame each");
   EXPECT_EQ(r.exit_code, 2) << "--frame needs --sheet";
 }

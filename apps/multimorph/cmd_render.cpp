@@ -70,9 +70,9 @@ void add_render_command(CLI::App& app, int& result) {
   cmd->add_option("--grid", opt->grid, "Sheet: polygon K x K cells, pairs K steps")->capture_default_str();
   cmd->add_flag("--no-labels", opt->no_labels, "Sheet: no weights printed on the tiles");
   cmd->add_option("--frame", opt->frame,
-                  "Sheet: common (one frame for every tile: sizes compare; the default) or each (every tile framed "
-                  "to its own shape)")
-      ->check(CLI::IsMember({"common", "each"}))
+                  "Sheet: auto (the default: common, or each where the objects' sizes differ more than 3x), common "
+                  "(one frame for every tile: sizes compare) or each (every tile framed to its own shape)")
+      ->check(CLI::IsMember({"auto", "common", "each"}))
       ->needs(s);
   cmd->add_flag("--timings", opt->timings, "Print the seconds of each stage (read, normals, BVH, rays, PNG)");
   for (auto* w : weight_choices) s->excludes(w);
@@ -112,6 +112,12 @@ void add_render_command(CLI::App& app, int& result) {
     if (sheet) {
       SheetOptions so{.tile = ro, .grid = opt->grid, .blend = bo, .labels = !opt->no_labels};
       if (opt->frame == "each") so.frame = SheetFrame::each;
+      if (opt->frame == "common") so.frame = SheetFrame::common;
+      if (opt->frame.empty() && sheet_frame(set, so.frame) == SheetFrame::each)
+        std::printf(
+            "frame: each tile on its own shape (the objects' sizes differ more than %gx; --frame common "
+            "shows them at one scale)\n",
+            kSizeRatioWarning);
       if (!opt->weights.coords.empty()) {
         if (opt->sheet != "polygon")
           throw InvalidInput("--coords applies to --polygon, --polyhedron and --sheet polygon");

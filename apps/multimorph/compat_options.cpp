@@ -127,8 +127,8 @@ CompatRun run_compat(const CompatArgs& a, const std::vector<std::filesystem::pat
   for (const std::string& w : made.report.landmark_warnings) std::cerr << "multimorph: note: " << w << "\n";
   if (!made.report.size_warning.empty())
     std::cerr << "multimorph: note: " << made.report.size_warning
-              << "; blends and contact sheets are dominated by the largest (--normalize scales every output to "
-                 "diagonal 1; render --sheet --frame each frames every tile on its own)\n";
+              << "; blends are dominated by the largest (--normalize scales every output to diagonal 1; render "
+                 "--sheet frames each tile on its own, --frame common at one scale)\n";
   run.set = std::move(made.set);
   run.report = std::move(made.report);
   return run;

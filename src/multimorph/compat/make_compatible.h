@@ -144,8 +144,6 @@ struct CompatReport {
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
-inline constexpr double kSizeRatioWarning = 3;
-
 //! A landmark warp that distorts a map triangle's shape more than this many times is reported.
 inline constexpr double kLandmarkDistortionWarning = 10;
 

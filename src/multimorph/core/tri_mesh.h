@@ -31,6 +31,10 @@ struct BoundingBox {
   [[nodiscard]] Vec3 center() const { return 0.5 * (min + max); }
 };
 
+//! Shapes whose bounding-box diagonals differ more than this many times: one frame (a blend, a
+//! contact sheet) shows the smaller as a dot beside the larger (compat warns, a sheet frames each).
+inline constexpr double kSizeRatioWarning = 3;
+
 //! Bounding box of the finite positions; an all-zero box when there are none.
 [[nodiscard]] BoundingBox bounding_box(const TriMesh& mesh);
 

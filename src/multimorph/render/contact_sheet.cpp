@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,21 @@ void check_sheet_size(double columns, double rows, const RenderOptions& tile) {
   throw InvalidInput(what);
 }
 
+}  // namespace
+
+SheetFrame sheet_frame(const CompatibleSet& set, SheetFrame frame) {
+  if (frame != SheetFrame::automatic) return frame;
+  double small = std::numeric_limits<double>::infinity(), large = 0;
+  for (int i = 0; i < set.num_objects(); ++i) {
+    const double d = bounding_box(set.mesh(i)).diagonal();
+    small = std::min(small, d);
+    large = std::max(large, d);
+  }
+  return large > kSizeRatioWarning * small ? SheetFrame::each : SheetFrame::common;
+}
+
+namespace {
+
 // Renders tiles one after another (each tile's pixels are parallel inside render()).
 class TileRenderer {
  public:
@@ -48,7 +64,7 @@ class TileRenderer {
     if (set.num_objects() < 2) throw InvalidInput("a contact sheet needs a set of at least 2 objects");
     tile_ = o.tile;
     tile_.frame.reset();  // SheetFrame::each: every tile frames its own shape
-    if (o.frame == SheetFrame::common) {
+    if (sheet_frame(set, o.frame) == SheetFrame::common) {
       BoundingBox box = bounding_box(set.mesh(0));
       for (int i = 1; i < set.num_objects(); ++i) box = union_box(box, bounding_box(set.mesh(i)));
       tile_.frame = box;

@@ -16,9 +16,13 @@ namespace mm {
 //! (PNG's readers' common limit).
 inline constexpr double kMaxSheetPixels = 1e8;
 
-//! How a sheet's tiles are framed: one box around every object (sizes compare), or each tile around
-//! its own shape (a small object among large ones stays visible).
-enum class SheetFrame { common, each };
+//! How a sheet's tiles are framed: one box around every object (sizes compare), each tile around
+//! its own shape (a small object among large ones stays visible), or automatic: common unless the
+//! objects' bounding-box diagonals differ more than kSizeRatioWarning times, then each.
+enum class SheetFrame { automatic, common, each };
+
+//! The frame `frame` gives the tiles of `set`'s sheet: common or each (automatic resolved).
+[[nodiscard]] SheetFrame sheet_frame(const CompatibleSet& set, SheetFrame frame);
 
 struct SheetOptions {
   RenderOptions tile{.width = 256, .height = 256};  //!< one tile (its frame is set by the sheet)
@@ -26,7 +30,7 @@ struct SheetOptions {
   BlendOptions blend;  //!< how weights become shapes (weights of a space sum to 1, so any mode)
   PolygonCoordinates coordinates = PolygonCoordinates::wachspress;
   bool labels = true;  //!< weights printed on each tile
-  SheetFrame frame = SheetFrame::common;
+  SheetFrame frame = SheetFrame::automatic;
   Color label_color{40, 40, 40};
 };
 
