@@ -18,8 +18,9 @@ TEST(Csv, QuotesLineEndsAndBlankLines) {
   ASSERT_EQ(t.columns, (std::vector<std::string>{"city", "income", "age, median", "flag"}));
   ASSERT_EQ(t.records.size(), 3u);
   EXPECT_EQ(t.records[1][3], "say \"hi\"");
-  EXPECT_EQ(t.records[2][0], "Ostrava,\nCZ");  // a quoted cell may hold a line end
-  EXPECT_EQ(t.records[2][3], "z");             // the last line needs no line end
+  EXPECT_EQ(t.records[2][0], "Ostrava,\nCZ");       // a quoted cell may hold a line end
+  EXPECT_EQ(t.records[2][3], "z");                  // the last line needs no line end
+  EXPECT_EQ(t.lines, (std::vector<int>{2, 3, 5}));  // where each record starts, for messages
 }
 
 TEST(Csv, ErrorsNameTheFileAndLine) {
@@ -33,6 +34,7 @@ TEST(Csv, ErrorsNameTheFileAndLine) {
   };
   EXPECT_EQ(message("a,b\n1,2\n1\n"), "bad.csv:3: 1 cells, the header has 2");
   EXPECT_EQ(message("a,b\n\"1,2\n"), "bad.csv:2: unterminated quoted cell");
+  EXPECT_EQ(message("a,b\n\"1\n\n2\"\n"), "bad.csv:2: 1 cells, the header has 2");  // where the record starts
   EXPECT_EQ(message(""), "bad.csv: empty table (no header line)");
   EXPECT_THROW((void)read_csv("/nonexistent/table.csv"), IoError);
 }

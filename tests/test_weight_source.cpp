@@ -49,7 +49,9 @@ TEST(WeightSource, TableRecordOnePerObjectOrPerTarget) {
   EXPECT_EQ(r.weights, (std::vector<double>{0, 1, 1}));  // min/max normalized, the base left out
   EXPECT_EQ(r.origin, "record 1 of t.csv, min/max normalized");
   const ResolvedWeights raw = resolve_weights(
-      TableRecord{.table = table, .record = 0, .columns = {"-", "a", "b"}, .options = {.normalize = false}}, set, {});
+      TableRecord{
+          .table = table, .record = 0, .columns = {"-", "a", "b"}, .options = {.normalization = Normalization::none}},
+      set, {});
   EXPECT_EQ(raw.weights, (std::vector<double>{0, 0, 10}));
   EXPECT_THROW((void)resolve_weights(TableRecord{.table = table, .record = 0, .columns = {"a"}}, set, {}),
                InvalidInput);

@@ -30,6 +30,7 @@ void add_distance_command(CLI::App& app, int& result);
 void add_blend_command(CLI::App& app, int& result);
 void add_animate_command(CLI::App& app, int& result);
 void add_render_command(CLI::App& app, int& result);
+void add_glyphs_command(CLI::App& app, int& result);
 void add_view_command(CLI::App& app, int& result);
 
 //! Maps the exception in flight to an exit code after printing "multimorph: <what>" on stderr.

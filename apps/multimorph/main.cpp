@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
   add_blend_command(app, result);
   add_animate_command(app, result);
   add_render_command(app, result);
+  add_glyphs_command(app, result);
   add_demo_command(app, result);
   add_view_command(app, result);
   // Every command that reads mesh files (animate reads only sets, demo only its own files).
-  for (const char* name : {"info", "param", "compat", "distance", "blend", "render", "view"}) {
+  for (const char* name : {"info", "param", "compat", "distance", "blend", "render", "glyphs", "view"}) {
     add_import_options(*app.get_subcommand(name));
   }
 

@@ -161,7 +161,8 @@ WeightSource weight_source(const WeightArgs& a, const CompatibleSet& set) {
     return p;
   }
   if (!a.csv.empty()) {
-    TableRecord r{.table = read_csv(a.csv), .record = a.row, .columns = {}, .options = {.normalize = !a.raw}};
+    TableRecord r{.table = read_csv(a.csv), .record = a.row, .columns = {}, .options = {}};
+    if (a.raw) r.options.normalization = Normalization::none;
     std::stringstream s(a.columns);
     for (std::string col; std::getline(s, col, ',');) r.columns.push_back(col);
     return r;

@@ -45,7 +45,8 @@ void bind_weights(py::module_& m) {
       "csv_weights",
       [](const std::filesystem::path& path, int record, const std::vector<std::string>& columns, bool normalize) {
         const DataTable table = read_csv(path);
-        return to_array(record_weights(table, record, columns, {.normalize = normalize}));
+        return to_array(record_weights(table, record, columns,
+                                       {.normalization = normalize ? Normalization::minmax : Normalization::none}));
       },
       py::arg("path"), py::arg("record"), py::arg("columns"), py::kw_only(), py::arg("normalize") = true,
       "One weight per entry of `columns` from record `record` (0-based after the header) of a CSV table, as `blend "

@@ -39,6 +39,19 @@ std::vector<double> per_object(const std::vector<double>& values, const Compatib
                      ")");
 }
 
+// How a record's values were read, for the origin line.
+std::string normalization_words(Normalization n) {
+  switch (n) {
+    case Normalization::minmax:
+      return "min/max normalized";
+    case Normalization::rank:
+      return "rank normalized";
+    case Normalization::none:
+      return "raw values";
+  }
+  return "?";
+}
+
 }  // namespace
 
 ResolvedWeights resolve_weights(const WeightSource& source, const CompatibleSet& set, const BlendOptions& blend) {
@@ -70,8 +83,7 @@ ResolvedWeights resolve_weights(const WeightSource& source, const CompatibleSet&
         } else {
           const auto values = record_weights(s.table, s.record, s.columns, s.options);
           return {per_object(values, set, blend), "record " + std::to_string(s.record) + " of " + s.table.source +
-                                                      ", " +
-                                                      (s.options.normalize ? "min/max normalized" : "raw values")};
+                                                      ", " + normalization_words(s.options.normalization)};
         }
       },
       source);

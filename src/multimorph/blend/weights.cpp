@@ -99,38 +99,100 @@ std::vector<double> weights_without_base(std::span<const double> values, int n, 
   return w;
 }
 
+std::string to_string(Normalization normalization) {
+  switch (normalization) {
+    case Normalization::minmax:
+      return "minmax";
+    case Normalization::rank:
+      return "rank";
+    case Normalization::none:
+      return "none";
+  }
+  return "?";
+}
+
+Normalization parse_normalization(std::string_view name) {
+  for (Normalization n : {Normalization::minmax, Normalization::rank, Normalization::none})
+    if (name == to_string(n)) return n;
+  throw InvalidInput("unknown normalization '" + std::string(name) + "' (minmax, rank or none)");
+}
+
+namespace {
+
+// Fractional ranks divided by R − 1: tied values share their mean rank, so equal values get equal
+// weights and the result does not depend on the records' order.
+std::vector<double> rank_fractions(const std::vector<double>& values) {
+  const size_t n = values.size();
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return values[a] < values[b]; });
+  std::vector<double> out(n, 0.0);
+  for (size_t first = 0; first < n;) {
+    size_t last = first;
+    while (last + 1 < n && values[order[last + 1]] == values[order[first]]) ++last;
+    const double mean_rank = 0.5 * static_cast<double>(first + last);
+    for (size_t k = first; k <= last; ++k) out[order[k]] = n > 1 ? mean_rank / static_cast<double>(n - 1) : 0.0;
+    first = last + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+TableWeights table_weights(const DataTable& table, const std::vector<std::string>& columns,
+                           const DataWeightOptions& options) {
+  const size_t nr = table.records.size();
+  TableWeights out;
+  out.weights.assign(nr, std::vector<double>(columns.size(), 0.0));
+  for (size_t k = 0; k < columns.size(); ++k) {
+    const std::string& name = columns[k];
+    out.min.push_back(0.0);
+    out.max.push_back(0.0);
+    if (name == "-") continue;
+    const auto it = std::find(table.columns.begin(), table.columns.end(), name);
+    if (it == table.columns.end())
+      throw InvalidInput(table.source + ": no column '" + name + "' (columns: " + join(table.columns) + ")");
+    const size_t c = static_cast<size_t>(it - table.columns.begin());
+    std::vector<double> values(nr);
+    for (size_t r = 0; r < nr; ++r) {
+      const std::string& cell = table.records[r][c];
+      if (!parse_double(cell, values[r])) {
+        std::string where = table.source;
+        if (r < table.lines.size()) where += ':' + std::to_string(table.lines[r]);
+        where += ": record " + std::to_string(r) + ", column '" + name + "': ";
+        throw InvalidInput(where + (trim(cell).empty() ? std::string("missing value (empty cell)")
+                                                       : "'" + cell + "' is not a finite number"));
+      }
+    }
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    if (nr > 0) out.min[k] = *lo, out.max[k] = *hi;
+    const std::vector<double> ranks =
+        options.normalization == Normalization::rank ? rank_fractions(values) : std::vector<double>{};
+    for (size_t r = 0; r < nr; ++r) {
+      double& w = out.weights[r][k];
+      switch (options.normalization) {
+        case Normalization::minmax:
+          w = out.max[k] > out.min[k] ? (values[r] - out.min[k]) / (out.max[k] - out.min[k]) : 0.0;
+          break;
+        case Normalization::rank:
+          w = out.max[k] > out.min[k] ? ranks[r] : 0.0;
+          break;
+        case Normalization::none:
+          w = values[r];
+          break;
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<double> record_weights(const DataTable& table, int record, const std::vector<std::string>& columns,
                                    const DataWeightOptions& options) {
   const int nr = static_cast<int>(table.records.size());
   if (record < 0 || record >= nr)
     throw InvalidInput(table.source + ": no record " + std::to_string(record) + " (records are numbered 0 to " +
                        std::to_string(nr - 1) + ", the header is not one)");
-  std::vector<double> w;
-  for (const std::string& name : columns) {
-    if (name == "-") {
-      w.push_back(0.0);
-      continue;
-    }
-    const auto it = std::find(table.columns.begin(), table.columns.end(), name);
-    if (it == table.columns.end())
-      throw InvalidInput(table.source + ": no column '" + name + "' (columns: " + join(table.columns) + ")");
-    const size_t c = static_cast<size_t>(it - table.columns.begin());
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo, value = 0.0;
-    for (int r = 0; r < nr; ++r) {
-      double x = 0.0;
-      if (!parse_double(table.records[r][c], x))
-        throw InvalidInput(table.source + ": record " + std::to_string(r) + ", column '" + name + "': '" +
-                           table.records[r][c] + "' is not a finite number");
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-      if (r == record) value = x;
-    }
-    if (!options.normalize)
-      w.push_back(value);
-    else
-      w.push_back(hi > lo ? (value - lo) / (hi - lo) : 0.0);
-  }
-  return w;
+  return table_weights(table, columns, options).weights[record];
 }
 
 }  // namespace mm

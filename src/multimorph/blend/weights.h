@@ -33,17 +33,40 @@ namespace mm {
 // ---------------------------------------------------------------------------------------------
 // Data-driven weights (REFERENCE §10: one glyph per data record)
 
+//! How a column's values become weights, per column over all records.
+enum class Normalization {
+  //! w = (v − min)/(max − min): the smallest value gets 0, the largest 1; a constant column 0.
+  minmax,
+  //! w = (rank of v)/(R − 1), ranks from 0, tied values sharing their mean rank: robust to
+  //! outliers, evenly spread; a constant column (or one record) 0.
+  rank,
+  //! The raw values.
+  none,
+};
+[[nodiscard]] std::string to_string(Normalization normalization);  //!< "minmax", "rank", "none"
+//! \throw InvalidInput for a name other than minmax, rank, none.
+[[nodiscard]] Normalization parse_normalization(std::string_view name);
+
 struct DataWeightOptions {
-  //! Min/max normalization per column over all records: w = (v − min)/(max − min), so the
-  //! record with the column's smallest value gets 0 and the largest 1; a constant column gives 0.
-  //! false: the raw values.
-  bool normalize = true;
+  Normalization normalization = Normalization::minmax;
 };
 
-//! One weight per entry of `columns` for record `record` (0-based, the header is not a record).
-//! An entry "-" stands for no column (weight 0, e.g. for the neutral base object).
-//! \throw InvalidInput for an unknown column (message lists them), a record out of range, a
-//! cell of a used column that is not a finite number (in any record, since min/max needs all).
+//! The numbers of some columns of a table: every record's weights and each column's raw range.
+struct TableWeights {
+  std::vector<std::vector<double>> weights;  //!< #R records of #columns weights, normalized
+  std::vector<double> min, max;              //!< #columns: the raw values' range (0, 0 for "-")
+};
+
+//! One weight per entry of `columns` for every record. An entry "-" stands for no column (weight 0,
+//! e.g. for the neutral base object).
+//! \throw InvalidInput "<source>:<line>: record R, column 'C': ..." for a cell of a used column that
+//! is empty (a missing value) or not a finite number (any record: normalizing needs all), or
+//! "<source>: no column 'C' (columns: ...)".
+[[nodiscard]] TableWeights table_weights(const DataTable& table, const std::vector<std::string>& columns,
+                                         const DataWeightOptions& options = {});
+
+//! One weight per entry of `columns` for record `record` (0-based, the header is not a record):
+//! row `record` of table_weights. \throw InvalidInput as table_weights, or for a record out of range.
 [[nodiscard]] std::vector<double> record_weights(const DataTable& table, int record,
                                                  const std::vector<std::string>& columns,
                                                  const DataWeightOptions& options = {});

@@ -17,17 +17,17 @@ DataTable parse_csv(std::string_view text, std::string_view source) {
   std::vector<std::string> row;
   std::string cell;
   bool quoted = false, cell_started = false, row_has_content = false;
-  int line = 1, quote_line = 0;
+  int line = 1, quote_line = 0, row_line = 1;  // row_line: where the current record starts
   auto end_cell = [&] {
     row.push_back(cell);
     cell.clear();
     cell_started = false;
   };
-  auto end_row = [&](int at_line) {
+  auto end_row = [&] {
     end_cell();
     if (row_has_content) {
       rows.push_back(std::move(row));
-      row_lines.push_back(at_line);
+      row_lines.push_back(row_line);
     }
     row.clear();
     row_has_content = false;
@@ -56,9 +56,9 @@ DataTable parse_csv(std::string_view text, std::string_view source) {
       end_cell();
       row_has_content = true;
     } else if (ch == '\n' || ch == '\r') {
-      end_row(line);
+      end_row();
       if (ch == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-      ++line;
+      row_line = ++line;
     } else {
       cell += ch;
       cell_started = true;
@@ -66,7 +66,7 @@ DataTable parse_csv(std::string_view text, std::string_view source) {
     }
   }
   if (quoted) throw IoError(table.source + ":" + std::to_string(quote_line) + ": unterminated quoted cell");
-  end_row(line);
+  end_row();
   if (rows.empty()) throw IoError(table.source + ": empty table (no header line)");
   for (auto& c : rows[0]) table.columns.emplace_back(trim(c));
   for (size_t r = 1; r < rows.size(); ++r) {
@@ -74,6 +74,7 @@ DataTable parse_csv(std::string_view text, std::string_view source) {
       throw IoError(table.source + ":" + std::to_string(row_lines[r]) + ": " + std::to_string(rows[r].size()) +
                     " cells, the header has " + std::to_string(table.columns.size()));
     table.records.push_back(std::move(rows[r]));
+    table.lines.push_back(row_lines[r]);
   }
   return table;
 }

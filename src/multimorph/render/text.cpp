@@ -161,6 +161,14 @@ int line_height(double pixels) {
   return static_cast<int>(std::ceil((f.ascent - f.descent + f.gap) * f.scale(pixels)));
 }
 
+FontMetrics font_metrics(double pixels) {
+  const Font& f = font();
+  if (!f.ok) return {static_cast<double>(8 * dot_size(pixels)), 9.0 * dot_size(pixels)};
+  const float scale = f.scale(pixels);
+  return {static_cast<double>(std::lround(f.ascent * scale)),
+          static_cast<double>(scale / stbtt_ScaleForMappingEmToPixels(&f.info, 1.0f))};
+}
+
 int text_width(std::string_view text, double pixels) {
   const std::vector<int> cps = code_points(text);
   const Font& f = font();

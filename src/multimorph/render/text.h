@@ -17,6 +17,14 @@ inline constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaV
 //! The height of a line of text at `pixels` (the font's ascent to descent, plus its line gap).
 [[nodiscard]] int line_height(double pixels);
 
+//! Where a line's baseline lies below its top (as draw_text puts it), and the font's em size at
+//! `pixels`: what an SVG `<text>` needs to set the same line (font-size = em, y = top + ascent).
+struct FontMetrics {
+  double ascent = 0.0;
+  double em = 0.0;
+};
+[[nodiscard]] FontMetrics font_metrics(double pixels);
+
 //! The width in pixels of one line of `text` (UTF-8) at `pixels`.
 [[nodiscard]] int text_width(std::string_view text, double pixels);
 
