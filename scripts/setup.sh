@@ -21,6 +21,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # real test data: CGAL's data meshes and Assimp's test models
   libcgal-demo assimp-testmodels
+  # the README's glyphs example: the iris table (sklearn/datasets/data/iris.csv; no test needs it)
+  python3-sklearn
   # real clients of our files (tests/clients) and video encoding
   blender python3-numpy ffmpeg  # Blender's glTF importer needs numpy (not a Depends)
   # the Python module (python/) and its tests
