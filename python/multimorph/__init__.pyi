@@ -202,3 +202,13 @@ def render(
 def write_image(path: Path, image: npt.NDArray[np.uint8]) -> None:
     """Writes PNG or JPEG by the extension."""
 def encode_png(image: npt.NDArray[np.uint8]) -> bytes: ...
+
+# glyphs
+def glyphs(
+    set: CompatibleSet, csv: Path, columns: Union[Mapping[str, str], str], *, format: str = "png", label: str = "",
+    layout: str = "grid", sort: str = "", grid_columns: int = 0, page: Optional[Tuple[int, int]] = None,
+    normalize: str = "minmax", mode: str = "relative", base: Union[int, str] = 0, method: str = "linear",
+    title: str = "", legend: bool = True, width: int = 128, height: int = 128, azimuth: float = 30.0,
+    elevation: float = 20.0,
+) -> bytes:
+    """A CSV table drawn as glyphs (png, svg or html bytes), as `multimorph glyphs`."""

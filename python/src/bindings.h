@@ -62,6 +62,7 @@ void bind_weights(py::module_& m);  // weights.cpp: polygon / tetra / polyhedron
 void bind_blend(py::module_& m);    // blend.cpp: blend, Blender
 void bind_anim(py::module_& m);     // anim.cpp: Animation, write_animation, settings files
 void bind_render(py::module_& m);   // render.cpp: render, write_image, encode_png
+void bind_glyphs(py::module_& m);   // glyphs.cpp: glyphs (a table drawn as blended shapes)
 void bind_bench(py::module_& m);    // bench.cpp: the C++ loop the Blender benchmark compares with
 
 // ---- blend.cpp: what blend, Blender and render(set, ...) share.

@@ -16,5 +16,6 @@ PYBIND11_MODULE(_multimorph, m) {
   mm::python::bind_blend(m);
   mm::python::bind_anim(m);
   mm::python::bind_render(m);
+  mm::python::bind_glyphs(m);
   mm::python::bind_bench(m);
 }
