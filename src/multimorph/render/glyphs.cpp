@@ -63,15 +63,6 @@ GlyphLayout parse_glyph_layout(std::string_view text) {
   throw InvalidInput("layout '" + std::string(text) + "' is not grid or xy:XCOL,YCOL");
 }
 
-GlyphFormat glyph_format_of(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".png") return GlyphFormat::png;
-  if (ext == ".svg") return GlyphFormat::svg;
-  if (ext == ".html" || ext == ".htm") return GlyphFormat::html;
-  throw InvalidInput(path.string() + ": unknown picture format '" + ext + "' (.png, .svg or .html)");
-}
-
 // ---------------------------------------------------------------------------------------------
 // Planning the page
 
@@ -162,357 +153,213 @@ void check_page_size(double width, double height) {
   throw InvalidInput(what);
 }
 
-}  // namespace
-
-GlyphPage plan_glyph_page(const CompatibleSet& set, const DataTable& table, const GlyphOptions& o) {
-  const int n = set.num_objects();
-  const int nr = static_cast<int>(table.records.size());
-  if (nr == 0) throw InvalidInput(table.source + ": no records (a header line alone)");
-  if (o.attributes.empty()) throw InvalidInput("no attributes: give COL=OBJECT,...");
-  if (o.blend.base < 0 || o.blend.base >= n) throw InvalidInput("the base object is out of range");
-  if (o.batch < 1) throw InvalidInput("glyph batch must be at least 1");
-  (void)fit_camera(BoundingBox{}, o.tile);  // tile options checked before any work
-
-  // Attributes: columns and objects, each object once, never the neutral base.
-  std::vector<std::string> columns;
-  std::vector<int> objects;
-  for (const GlyphAttribute& a : o.attributes) {
-    const int i = set.index_of(a.object);
-    if (i == o.blend.base)
-      throw InvalidInput("attribute " + a.column + "=" + a.object + ": '" + a.object +
-                         "' is the base, the neutral shape every glyph starts from (map columns to the other objects)");
-    if (std::find(objects.begin(), objects.end(), i) != objects.end())
-      throw InvalidInput("attribute " + a.column + "=" + a.object + ": object '" + a.object + "' has two columns");
-    (void)column_index(table, a.column, "--columns");
-    columns.push_back(a.column);
-    objects.push_back(i);
+// The page planned in steps, top to bottom: a cursor `y` moves down as each part is placed.
+class PagePlanner {
+ public:
+  PagePlanner(const CompatibleSet& set, const DataTable& table, const GlyphOptions& o)
+      : set_(set), table_(table), o_(o) {
+    const int nr = static_cast<int>(table.records.size());
+    if (nr == 0) throw InvalidInput(table.source + ": no records (a header line alone)");
+    if (o.attributes.empty()) throw InvalidInput("no attributes: give COL=OBJECT,...");
+    if (o.blend.base < 0 || o.blend.base >= set.num_objects()) throw InvalidInput("the base object is out of range");
+    if (o.batch < 1) throw InvalidInput("glyph batch must be at least 1");
+    (void)fit_camera(BoundingBox{}, o.tile);  // tile options checked before any work
+    resolve_attributes();
+    values_ = table_weights(table, columns_, o.weights);
+    page_.records = nr;
+    page_.tile = o.tile;
+    page_.caption_pixels = std::clamp(o.tile.width / 9.0, 10.0, 15.0);
+    page_.caption_gap = kCaptionGap;
+    caption_h_ = line_height(page_.caption_pixels);
   }
-  const TableWeights values = table_weights(table, columns, o.weights);
-  auto weights_of = [&](const std::vector<double>& attribute_values) {
-    std::vector<double> w(n, 0.0);
-    w[o.blend.base] = 1.0;
-    for (size_t k = 0; k < objects.size(); ++k) w[objects[k]] = attribute_values[k];
+
+  GlyphPage plan() && {
+    add_titles();
+    if (o_.legend) add_legend();
+    add_records();
+    if (const auto* grid = std::get_if<GridLayout>(&o_.layout))
+      place_grid(*grid);
+    else
+      place_scatter(std::get<ScatterLayout>(o_.layout));
+    page_.width = static_cast<int>(std::ceil(content_width_)) + 2 * kMargin;
+    page_.height = static_cast<int>(std::ceil(y_)) + kMargin;
+    check_page_size(page_.width, page_.height);
+    page_.tile.frame = common_frame(set_, page_.tiles, o_.blend);
+    return std::move(page_);
+  }
+
+ private:
+  static constexpr double kTitlePixels = 22.0, kSubtitlePixels = 13.0;
+
+  // Columns and objects, each object once, never the neutral base.
+  void resolve_attributes() {
+    for (const GlyphAttribute& a : o_.attributes) {
+      const int i = set_.index_of(a.object);
+      const std::string what = "attribute " + a.column + "=" + a.object + ": ";
+      if (i == o_.blend.base)
+        throw InvalidInput(
+            what + "'" + a.object +
+            "' is the base, the neutral shape every glyph starts from (map columns to the other objects)");
+      if (std::find(objects_.begin(), objects_.end(), i) != objects_.end())
+        throw InvalidInput(what + "object '" + a.object + "' has two columns");
+      (void)column_index(table_, a.column, "--columns");
+      columns_.push_back(a.column);
+      objects_.push_back(i);
+    }
+  }
+
+  // #N weights: the base 1, each attribute's object its value, the others 0.
+  [[nodiscard]] std::vector<double> weights_of(const std::vector<double>& attribute_values) const {
+    std::vector<double> w(set_.num_objects(), 0.0);
+    w[o_.blend.base] = 1.0;
+    for (size_t k = 0; k < objects_.size(); ++k) w[objects_[k]] = attribute_values[k];
     return w;
-  };
+  }
 
-  GlyphPage page;
-  page.records = nr;
-  page.tile = o.tile;
-  const double caption_px = std::clamp(o.tile.width / 9.0, 10.0, 15.0);
-  page.caption_pixels = caption_px;
-  const int caption_h = line_height(caption_px);
-  const double title_px = 22.0, subtitle_px = 13.0;
-  const int tw = o.tile.width, th = o.tile.height;
+  void add_text(double x, const std::string& text, double pixels, const char* role) {
+    page_.texts.push_back({.x = x, .y = y_, .text = text, .pixels = pixels, .role = role});
+    content_width_ = std::max(content_width_, x - kMargin + text_width(text, pixels));
+    y_ += line_height(pixels);
+  }
 
-  // Title and a line saying how the table became shapes.
-  double y = kMargin;
-  std::string title = o.title;
-  if (title.empty())
-    title = std::filesystem::path(table.source).filename().string() + ": " + std::to_string(nr) +
-            (nr == 1 ? " record" : " records");
-  page.texts.push_back({.x = kMargin, .y = y, .text = title, .pixels = title_px, .role = "title"});
-  y += line_height(title_px);
-  std::string how;
-  for (size_t k = 0; k < columns.size(); ++k) how += (k ? ", " : "") + columns[k] + " \u2192 " + set.names[objects[k]];
-  how += "; " + to_string(o.weights.normalization) + " normalized, " + to_string(o.blend.mode) + " to " +
-         set.names[o.blend.base];
-  if (o.weights.normalization == Normalization::none) how.replace(how.find("none normalized"), 15, "raw values");
-  page.texts.push_back({.x = kMargin, .y = y, .text = how, .pixels = subtitle_px, .role = "subtitle"});
-  y += line_height(subtitle_px) + kGap;
-  double content_width = std::max(text_width(title, title_px), text_width(how, subtitle_px));
+  // The title, and a line saying how the table became shapes.
+  void add_titles() {
+    std::string title = o_.title;
+    const int nr = page_.records;
+    if (title.empty())
+      title = std::filesystem::path(table_.source).filename().string() + ": " + std::to_string(nr) +
+              (nr == 1 ? " record" : " records");
+    add_text(kMargin, title, kTitlePixels, "title");
+    std::string how;
+    for (size_t k = 0; k < columns_.size(); ++k)
+      how += (k ? ", " : "") + columns_[k] + " \u2192 " + set_.names[objects_[k]];
+    how +=
+        "; " + (o_.weights.normalization == Normalization::none ? std::string("raw values")
+                                                                : to_string(o_.weights.normalization) + " normalized");
+    how += ", " + to_string(o_.blend.mode) + " to " + set_.names[o_.blend.base];
+    add_text(kMargin, how, kSubtitlePixels, "subtitle");
+    y_ += kGap;
+  }
 
-  // Legend: the base alone, then each attribute at its largest weight (1 when normalized).
-  if (o.legend) {
+  // The base alone, then each attribute at its largest weight (1 when normalized), in one row.
+  void add_legend() {
     std::vector<GlyphTile> legend;
-    legend.push_back({.weights = weights_of(std::vector<double>(columns.size(), 0.0)),
-                      .caption = {set.names[o.blend.base], "base"},
+    legend.push_back({.weights = weights_of(std::vector<double>(columns_.size(), 0.0)),
+                      .caption = {set_.names[o_.blend.base], "base"},
                       .values = {}});
-    for (size_t k = 0; k < columns.size(); ++k) {
-      std::vector<double> at_max(columns.size(), 0.0);
-      at_max[k] = values.weights[0][k];
-      for (const auto& record : values.weights) at_max[k] = std::max(at_max[k], record[k]);
+    for (size_t k = 0; k < columns_.size(); ++k) {
+      std::vector<double> at_max(columns_.size(), 0.0);
+      at_max[k] = values_.weights[0][k];
+      for (const auto& record : values_.weights) at_max[k] = std::max(at_max[k], record[k]);
       legend.push_back({.weights = weights_of(at_max),
-                        .caption = {columns[k], set.names[objects[k]],
-                                    number_text(values.min[k]) + " \u2013 " + number_text(values.max[k])},
+                        .caption = {columns_[k], set_.names[objects_[k]],
+                                    number_text(values_.min[k]) + " \u2013 " + number_text(values_.max[k])},
                         .values = {}});
     }
+    const int tw = o_.tile.width;
     int cell = tw;
     for (const GlyphTile& t : legend)
-      for (const std::string& line : t.caption) cell = std::max(cell, text_width(line, caption_px));
+      for (const std::string& line : t.caption) cell = std::max(cell, text_width(line, page_.caption_pixels));
     cell = std::min(cell, 2 * tw) + kGap;
     for (size_t i = 0; i < legend.size(); ++i) {
       legend[i].x = kMargin + static_cast<int>(i) * cell + (cell - kGap - tw) / 2;
-      legend[i].y = static_cast<int>(y);
-      for (std::string& line : legend[i].caption) line = fit_text(line, caption_px, cell - kGap);
-      page.tiles.push_back(std::move(legend[i]));
+      legend[i].y = static_cast<int>(y_);
+      for (std::string& line : legend[i].caption) line = fit_text(line, page_.caption_pixels, cell - kGap);
+      page_.tiles.push_back(std::move(legend[i]));
     }
-    content_width = std::max(content_width, static_cast<double>(legend.size() * cell - kGap));
-    y += th + kCaptionGap + 3 * caption_h + 2 * kGap;
+    content_width_ = std::max(content_width_, static_cast<double>(legend.size() * cell - kGap));
+    y_ += o_.tile.height + kCaptionGap + 3 * caption_h_ + 2 * kGap;
   }
 
-  // The records' tiles, in table order; labels and hover text.
-  const int label_column = o.label_column.empty() ? -1 : column_index(table, o.label_column, "--label");
-  const size_t first_record = page.tiles.size();
-  for (int r = 0; r < nr; ++r) {
-    GlyphTile t{.weights = weights_of(values.weights[r]), .record = r, .caption = {}, .values = {}};
-    t.caption = {label_column >= 0 ? std::string(trim(table.records[r][label_column])) : std::to_string(r)};
-    t.values = label_column >= 0 ? t.caption[0] + "\n" : "record " + std::to_string(r) + "\n";
-    for (size_t c = 0; c < table.columns.size(); ++c)
-      t.values +=
-          table.columns[c] + ": " + std::string(trim(table.records[r][c])) + (c + 1 < table.columns.size() ? "\n" : "");
-    page.tiles.push_back(std::move(t));
+  // The records' tiles in table order, with their labels and hover text (placed later).
+  void add_records() {
+    const int label = o_.label_column.empty() ? -1 : column_index(table_, o_.label_column, "--label");
+    first_record_ = page_.tiles.size();
+    for (int r = 0; r < page_.records; ++r) {
+      const auto& cells = table_.records[r];
+      GlyphTile t{.weights = weights_of(values_.weights[r]), .record = r, .caption = {}, .values = {}};
+      t.caption = {label >= 0 ? std::string(trim(cells[label])) : std::to_string(r)};
+      t.values = label >= 0 ? t.caption[0] : "record " + std::to_string(r);
+      for (size_t c = 0; c < table_.columns.size(); ++c)
+        t.values += "\n" + table_.columns[c] + ": " + std::string(trim(cells[c]));
+      page_.tiles.push_back(std::move(t));
+    }
   }
-  auto tile_of = [&](int record) -> GlyphTile& { return page.tiles[first_record + record]; };
+  GlyphTile& tile_of(int record) { return page_.tiles[first_record_ + record]; }
 
-  double area_bottom = y;
-  if (const auto* grid = std::get_if<GridLayout>(&o.layout)) {
-    int widest = tw;
-    for (int r = 0; r < nr; ++r) widest = std::max(widest, text_width(tile_of(r).caption[0], caption_px));
-    const int cell_w = std::min(widest, 2 * tw) + kGap, cell_h = th + kCaptionGap + caption_h + kGap;
-    if (grid->columns < 0) throw InvalidInput("grid columns must be >= 0 (0: chosen for the page)");
-    const int cols = grid->columns > 0 ? std::min(grid->columns, nr) : grid_columns(nr, cell_w, cell_h);
+  void place_grid(const GridLayout& grid) {
+    const int nr = page_.records, tw = o_.tile.width, th = o_.tile.height;
+    if (grid.columns < 0) throw InvalidInput("grid columns must be >= 0 (0: chosen for the page)");
+    int widest = tw;  // a cell is as wide as its longest label, up to two glyphs
+    for (int r = 0; r < nr; ++r) widest = std::max(widest, text_width(tile_of(r).caption[0], page_.caption_pixels));
+    const int cell_w = std::min(widest, 2 * tw) + kGap, cell_h = th + kCaptionGap + caption_h_ + kGap;
+    const int columns = grid.columns > 0 ? std::min(grid.columns, nr) : grid_columns(nr, cell_w, cell_h);
     std::vector<int> order(nr);
     std::iota(order.begin(), order.end(), 0);
-    if (!grid->sort_column.empty()) order = sorted_records(table, grid->sort_column);
-    const auto cells = grid_cells(nr, cols, cell_w, cell_h, {kMargin, y});
+    if (!grid.sort_column.empty()) order = sorted_records(table_, grid.sort_column);
+    const auto cells = grid_cells(nr, columns, cell_w, cell_h, {kMargin, y_});
     for (int i = 0; i < nr; ++i) {
       GlyphTile& t = tile_of(order[i]);
       t.x = static_cast<int>(cells[i].x()) + (cell_w - kGap - tw) / 2;
       t.y = static_cast<int>(cells[i].y());
-      t.caption[0] = fit_text(t.caption[0], caption_px, cell_w - kGap);
+      t.caption[0] = fit_text(t.caption[0], page_.caption_pixels, cell_w - kGap);
     }
-    content_width = std::max(content_width, static_cast<double>(cols * cell_w - kGap));
-    area_bottom = y + ((nr + cols - 1) / cols) * cell_h;
-  } else {
-    const auto& xy = std::get<ScatterLayout>(o.layout);
-    const std::vector<double> xs = raw_column(table, xy.x_column), ys = raw_column(table, xy.y_column);
-    page.footprint = {.half_width = 0.5 * (tw + kGap),
-                      .above = 0.5 * (th + kGap),
-                      .below = 0.5 * th + kCaptionGap + caption_h + 0.5 * kGap};
-    const Footprint& f = page.footprint;
-    const double cell = std::max(2 * f.half_width, f.above + f.below);
-    const double side = std::ceil(std::sqrt(2.0 * nr)) * cell;
+    content_width_ = std::max(content_width_, static_cast<double>(columns * cell_w - kGap));
+    y_ += ((nr + columns - 1) / columns) * cell_h;
+  }
+
+  void place_scatter(const ScatterLayout& xy) {
+    const int nr = page_.records, tw = o_.tile.width, th = o_.tile.height;
+    const std::vector<double> xs = raw_column(table_, xy.x_column), ys = raw_column(table_, xy.y_column);
+    page_.footprint = {.half_width = 0.5 * (tw + kGap),
+                       .above = 0.5 * (th + kGap),
+                       .below = 0.5 * th + kCaptionGap + caption_h_ + 0.5 * kGap};
+    const Footprint& f = page_.footprint;
     if (xy.width < 0 || xy.height < 0) throw InvalidInput("the plot area's size must be positive");
-    PageRect area{
-        .x = kMargin, .y = y, .width = xy.width > 0 ? xy.width : side, .height = xy.height > 0 ? xy.height : side};
-    area.width = std::max(area.width, 2 * f.half_width);
-    area.height = std::max(area.height, f.above + f.below);
-    check_page_size(area.width + 2 * kMargin, area.height + y);
+    // By default room for about twice the glyphs' cells, so that clusters can spread.
+    const double side = std::ceil(std::sqrt(2.0 * nr)) * std::max(2 * f.half_width, f.above + f.below);
+    PageRect area{.x = kMargin,
+                  .y = y_,
+                  .width = std::max(xy.width > 0 ? xy.width : side, 2 * f.half_width),
+                  .height = std::max(xy.height > 0 ? xy.height : side, f.above + f.below)};
+    check_page_size(area.width + 2 * kMargin, area.bottom());  // before the layout's work
     std::vector<Eigen::Vector2d> points = scatter_points(xs, ys, area, f);
-    page.overlaps = separate_footprints(points, f, area);
+    page_.overlaps = separate_footprints(points, f, area);
     for (int r = 0; r < nr; ++r) {
       GlyphTile& t = tile_of(r);
       t.x = static_cast<int>(std::lround(points[r].x() - 0.5 * tw));
       t.y = static_cast<int>(std::lround(points[r].y() - 0.5 * th));
-      t.caption[0] = fit_text(t.caption[0], caption_px, tw + kGap);
+      t.caption[0] = fit_text(t.caption[0], page_.caption_pixels, tw + kGap);
     }
-    page.plot_area = area;
-    page.outlines.push_back(area);
+    page_.plot_area = area;
+    page_.outlines.push_back(area);
+    content_width_ = std::max(content_width_, area.width);
     const auto [xlo, xhi] = std::minmax_element(xs.begin(), xs.end());
     const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
-    const std::string axes = "x: " + xy.x_column + " (" + number_text(*xlo) + " \u2013 " + number_text(*xhi) +
-                             ")    y: " + xy.y_column + " (" + number_text(*ylo) + " \u2013 " + number_text(*yhi) +
-                             ", up)";
-    page.texts.push_back(
-        {.x = kMargin, .y = area.bottom() + kCaptionGap, .text = axes, .pixels = subtitle_px, .role = "axis"});
-    content_width = std::max({content_width, area.width, static_cast<double>(text_width(axes, subtitle_px))});
-    area_bottom = area.bottom() + kCaptionGap + line_height(subtitle_px);
+    y_ = area.bottom() + kCaptionGap;
+    add_text(kMargin,
+             "x: " + xy.x_column + " (" + number_text(*xlo) + " \u2013 " + number_text(*xhi) +
+                 ")    y: " + xy.y_column + " (" + number_text(*ylo) + " \u2013 " + number_text(*yhi) + ", up)",
+             kSubtitlePixels, "axis");
   }
-  page.width = static_cast<int>(std::ceil(content_width)) + 2 * kMargin;
-  page.height = static_cast<int>(std::ceil(area_bottom)) + kMargin;
-  check_page_size(page.width, page.height);
 
-  page.tile.frame = common_frame(set, page.tiles, o.blend);
-  return page;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Rendering and writing
-
-void render_glyph_tiles(const CompatibleSet& set, const GlyphPage& page, const GlyphOptions& o,
-                        const std::function<void(size_t, const Image&)>& sink, const ProgressCallback& progress) {
-  const PreparedBlend blender(set, o.blend);
-  const size_t n = page.tiles.size(), batch = static_cast<size_t>(std::max(1, o.batch));
-  std::vector<Image> pictures(std::min(n, batch));
-  for (size_t first = 0; first < n; first += batch) {
-    const size_t last = std::min(n, first + batch);
-    // Each tile exactly as `render` draws that blend; rows inside a tile are parallel too.
-    tbb::parallel_for(first, last, [&](size_t i) {
-      pictures[i - first] =
-          MeshRenderer(blender.mesh(page.tiles[i].weights), nullptr, page.tile.crease_angle_deg).render(page.tile);
-    });
-    for (size_t i = first; i < last; ++i) sink(i, pictures[i - first]);
-    report_progress(progress, "rendering glyphs", static_cast<double>(last) / n);
-  }
-}
-
-namespace {
-
-constexpr Color kOutline{180, 180, 180};
-
-// Copies the picture's pixels that are not background, so that where crowded glyphs overlap the
-// later one does not cover the earlier one with its empty corners.
-void paste(Image& page, const Image& picture, int x0, int y0, Color background) {
-  for (int y = 0; y < picture.height; ++y)
-    for (int x = 0; x < picture.width; ++x) {
-      const int px = x0 + x, py = y0 + y;
-      if (px < 0 || py < 0 || px >= page.width || py >= page.height) continue;
-      const Color c = picture.at(x, y);
-      if (!(c == background)) page.set(px, py, c);
-    }
-}
-
-void outline(Image& image, const PageRect& r, Color c) {
-  const int x = static_cast<int>(r.x), y = static_cast<int>(r.y), w = static_cast<int>(r.width),
-            h = static_cast<int>(r.height);
-  fill_rect(image, x, y, w, 1, c);
-  fill_rect(image, x, y + h - 1, w, 1, c);
-  fill_rect(image, x, y, 1, h, c);
-  fill_rect(image, x + w - 1, y, 1, h, c);
-}
-
-void draw_captions(Image& image, const GlyphPage& page, const GlyphTile& t, Color color) {
-  int y = t.y + page.tile.height + kCaptionGap;
-  for (const std::string& line : t.caption) {
-    const int w = text_width(line, page.caption_pixels);
-    draw_text(image, t.x + (page.tile.width - w) / 2, y, line, color, page.caption_pixels);
-    y += line_height(page.caption_pixels);
-  }
-}
-
-std::string base64(std::string_view bytes) {
-  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const size_t k = std::min<size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (size_t j = 0; j < 3; ++j) v = (v << 8) | (j < k ? static_cast<unsigned char>(bytes[i + j]) : 0u);
-    for (size_t j = 0; j < 4; ++j) out += j <= k ? kDigits[(v >> (18 - 6 * j)) & 63] : '=';
-  }
-  return out;
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// A coordinate as SVG text: at most two decimals, no trailing zeros (locale-independent).
-std::string num(double v) {
-  char s[32];
-  const auto [end, ec] = std::to_chars(s, s + sizeof s, std::round(v * 100.0) / 100.0);
-  return std::string(s, ec == std::errc() ? end : s);
-}
-
-std::string hex(Color c) {
-  char s[8];
-  std::snprintf(s, sizeof s, "#%02x%02x%02x", c.r, c.g, c.b);
-  return s;
-}
-
-// One line of SVG text at the place draw_text puts it (its top at y).
-std::string svg_text(double x, double top, std::string_view text, double pixels, std::string_view role, bool centred) {
-  const FontMetrics m = font_metrics(pixels);
-  return "<text class=\"" + std::string(role) + "\" x=\"" + num(x) + "\" y=\"" + num(top + m.ascent) +
-         "\" font-size=\"" + num(m.em) + "\"" + (centred ? " text-anchor=\"middle\"" : "") + ">" + xml_escape(text) +
-         "</text>\n";
-}
-
-std::string encode_svg(const CompatibleSet& set, const GlyphPage& page, const GlyphOptions& o, bool html,
-                       const ProgressCallback& progress) {
-  std::string out;
-  const std::string w = std::to_string(page.width), h = std::to_string(page.height);
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" + w +
-         "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
-  out += "<rect width=\"" + w + "\" height=\"" + h + "\" fill=\"" + hex(page.tile.background) + "\"/>\n";
-  out += "<g font-family=\"DejaVu Sans, Verdana, sans-serif\" fill=\"" + hex(o.text_color) + "\">\n";
-  for (const PageRect& r : page.outlines)
-    out += "<rect x=\"" + num(r.x + 0.5) + "\" y=\"" + num(r.y + 0.5) + "\" width=\"" + num(r.width - 1) +
-           "\" height=\"" + num(r.height - 1) + "\" fill=\"none\" stroke=\"" + hex(kOutline) + "\"/>\n";
-  for (const PageText& t : page.texts) out += svg_text(t.x, t.y, t.text, t.pixels, t.role, false);
-  const double tw = page.tile.width, th = page.tile.height;
-  render_glyph_tiles(
-      set, page, o,
-      [&](size_t i, const Image& picture) {
-        const GlyphTile& t = page.tiles[i];
-        const bool legend = t.record < 0;
-        out += legend ? "<g class=\"legend\">\n"
-                      : "<g class=\"glyph\" data-record=\"" + std::to_string(t.record) + "\">\n";
-        if (!legend) out += "<title>" + xml_escape(t.values) + "</title>\n";
-        if (html && !legend)
-          out += "<rect class=\"hit\" x=\"" + num(t.x) + "\" y=\"" + num(t.y) + "\" width=\"" + num(tw) +
-                 "\" height=\"" + num(th) + "\" fill=\"none\"/>\n";
-        out += "<image x=\"" + num(t.x) + "\" y=\"" + num(t.y) + "\" width=\"" + num(tw) + "\" height=\"" + num(th) +
-               "\" xlink:href=\"data:image/png;base64," + base64(encode_png(picture)) + "\"/>\n";
-        double top = t.y + th + kCaptionGap;
-        for (const std::string& line : t.caption) {
-          out += svg_text(t.x + 0.5 * tw, top, line, page.caption_pixels, legend ? "legend" : "label", true);
-          top += line_height(page.caption_pixels);
-        }
-        out += "</g>\n";
-      },
-      progress);
-  out += "</g>\n</svg>\n";
-  if (!html) return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + out;
-  const std::string& title = page.texts.empty() ? std::string("glyphs") : page.texts[0].text;
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + xml_escape(title) +
-         "</title>\n<style>\nbody { margin: 0; font-family: 'DejaVu Sans', Verdana, sans-serif; }\n"
-         ".glyph .hit { pointer-events: all; }\n.glyph:hover .hit { stroke: #3070d0; stroke-width: 2; }\n"
-         "#values { position: fixed; right: 8px; top: 8px; margin: 0; padding: 6px 10px; background: #fffffff0; "
-         "border: 1px solid #888; font-size: 13px; white-space: pre; display: none; }\n</style>\n</head>\n<body>\n" +
-         out +
-         "<pre id=\"values\"></pre>\n<script>\n"
-         "// A record's values beside the page while the pointer is on its glyph.\n"
-         "const values = document.getElementById('values');\n"
-         "for (const g of document.querySelectorAll('g.glyph')) {\n"
-         "  g.addEventListener('mouseenter', () => {\n"
-         "    values.textContent = g.querySelector('title').textContent;\n"
-         "    values.style.display = 'block';\n  });\n"
-         "  g.addEventListener('mouseleave', () => { values.style.display = 'none'; });\n}\n"
-         "</script>\n</body>\n</html>\n";
-}
+  const CompatibleSet& set_;
+  const DataTable& table_;
+  const GlyphOptions& o_;
+  std::vector<std::string> columns_;
+  std::vector<int> objects_;
+  TableWeights values_;
+  GlyphPage page_;
+  int caption_h_ = 0;
+  size_t first_record_ = 0;
+  double y_ = kMargin;
+  double content_width_ = 0.0;
+};
 
 }  // namespace
 
-Image draw_glyph_page(const CompatibleSet& set, const GlyphPage& page, const GlyphOptions& o,
-                      const ProgressCallback& progress) {
-  Image image(page.width, page.height, page.tile.background);
-  for (const PageRect& r : page.outlines) outline(image, r, kOutline);
-  render_glyph_tiles(
-      set, page, o,
-      [&](size_t i, const Image& picture) {
-        paste(image, picture, page.tiles[i].x, page.tiles[i].y, page.tile.background);
-      },
-      progress);
-  for (const GlyphTile& t : page.tiles) draw_captions(image, page, t, o.text_color);  // over any overlap
-  for (const PageText& t : page.texts)
-    draw_text(image, static_cast<int>(t.x), static_cast<int>(t.y), t.text, o.text_color, t.pixels);
-  return image;
-}
-
-std::string encode_glyph_page(const CompatibleSet& set, const GlyphPage& page, const GlyphOptions& o,
-                              GlyphFormat format, const ProgressCallback& progress) {
-  if (format == GlyphFormat::png) return encode_png(draw_glyph_page(set, page, o, progress));
-  return encode_svg(set, page, o, format == GlyphFormat::html, progress);
+GlyphPage plan_glyph_page(const CompatibleSet& set, const DataTable& table, const GlyphOptions& options) {
+  return PagePlanner(set, table, options).plan();
 }
 
 GlyphPicture draw_glyphs(const CompatibleSet& set, const DataTable& table, const GlyphOptions& o, GlyphFormat format,

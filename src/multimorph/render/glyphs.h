@@ -97,6 +97,7 @@ struct GlyphPage {
   std::vector<GlyphTile> tiles;  //!< legend entries first, then the records in table order
   std::vector<PageText> texts;
   double caption_pixels = 12.0;       //!< font size of the captions
+  int caption_gap = 4;                //!< pixels between a picture and its caption
   std::vector<PageRect> outlines;     //!< thin frames: the scatter plot's area
   std::optional<PageRect> plot_area;  //!< scatter: the area the points are scaled into
   Footprint footprint;                //!< scatter: what one glyph covers around its point
