@@ -101,10 +101,10 @@ export async function createScene(canvas, url) {
   // and once more when they rest. Returns whether it made new ones.
   const NORMALS_BUDGET_MS = 8, NORMALS_PERIOD_MS = 100;
   let normalsDirty = true, normalsCost = 0, normalsAt = -Infinity;
-  const updateNormals = (now = false) => {
+  const updateNormals = (force = false) => {
     if (!normalsDirty) return false;
     const start = performance.now();
-    if (!now && normalsCost > NORMALS_BUDGET_MS && start - normalsAt < NORMALS_PERIOD_MS) return false;
+    if (!force && normalsCost > NORMALS_BUDGET_MS && start - normalsAt < NORMALS_PERIOD_MS) return false;
     normalsDirty = false;
     crease.update(blendedPositions(), normal.array);
     normal.needsUpdate = true;
