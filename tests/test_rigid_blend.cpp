@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "multimorph/blend/rigid_blend.h"
@@ -167,6 +169,51 @@ TEST(RigidBlend, ATwistPastAHalfTurnStaysWhole) {
   EXPECT_GT(h.volume_ratio, 0.97);
   EXPECT_LT(h.rms_of_length, 0.01);
   EXPECT_EQ(h.flipped, 0);
+}
+
+// The knight (REFERENCE §8): the tube's last third (its head) turned by `degrees` about z at the
+// neck, x = kLength / 6, the turn growing smoothly over the neck (a third of the length) so the
+// surface stays whole.
+TriMesh knight(TriMesh m, double degrees) {
+  const double neck = kLength / 6, width = kLength / 3;
+  for (Vec3& p : m.positions) {
+    const double s = std::clamp((p.x() - (neck - width / 2)) / width, 0.0, 1.0);
+    const double turn = degrees * kPi / 180 * s * s * (3 - 2 * s);  // smoothstep
+    p = Eigen::AngleAxisd(turn, Vec3::UnitZ()) * (p - Vec3(neck, 0, 0)) + Vec3(neck, 0, 0);
+  }
+  return m;
+}
+
+// The knight whose head turns 90°: half way the straight lines squash the head; an in-between
+// at 45° (3ds Max's progressive morph) makes the half-way shape the 45° knight exactly, and the
+// rigid blend turns the head without one.
+TEST(RigidBlend, TheKnightsHeadTurnsWithAnInbetweenOrRigidly) {
+  const TriMesh t = tube();
+  const TriMesh quarter = knight(t, 90), eighth = knight(t, 45);
+  const CompatibleSet set = set_of({t, quarter, eighth});
+  const BlendOptions with_inbetween{.inbetweens = {{.target = 1, .object = 2, .weight = 0.5}}};
+  const double rms_linear = rigid_rms(blend(set, std::vector<double>{0, 0.5, 0}).positions, eighth.positions) / kLength;
+  const double rms_inbetween =
+      rigid_rms(blend(set, std::vector<double>{0, 0.5, 0}, with_inbetween).positions, eighth.positions) / kLength;
+  EXPECT_GT(rms_linear, 0.02);      // the head's chord: about 1/4 of a head's length short of its arc
+  EXPECT_LT(rms_inbetween, 1e-12);  // the in-between itself
+  // A quarter of the way: the straight line to the in-between, much nearer the 22.5° knight.
+  const double quarter_linear =
+      rigid_rms(blend(set, std::vector<double>{0, 0.25, 0}).positions, knight(t, 22.5).positions) / kLength;
+  const double quarter_inbetween =
+      rigid_rms(blend(set, std::vector<double>{0, 0.25, 0}, with_inbetween).positions, knight(t, 22.5).positions) /
+      kLength;
+  EXPECT_LT(quarter_inbetween, 0.5 * quarter_linear);
+  const HalfWay h = measure(set_of({t, quarter}), {0, 0.5}, eighth);
+  EXPECT_GT(h.volume_ratio, 0.99);
+  EXPECT_LT(h.rms_of_length, 0.01);
+  EXPECT_EQ(h.flipped, 0);
+  const double linear_volume = signed_volume(blend(set, std::vector<double>{0, 0.5, 0})) / signed_volume(t);
+  std::printf(
+      "knight half way: linear volume %.4f, RMS %.3f %%; in-between RMS %.1e %%; rigid volume %.4f, RMS %.3f "
+      "%%; a quarter: linear %.3f %%, in-between %.3f %%\n",
+      linear_volume, 100 * rms_linear, 100 * rms_inbetween, h.volume_ratio, 100 * h.rms_of_length, 100 * quarter_linear,
+      100 * quarter_inbetween);
 }
 
 TEST(RigidBlend, BadCallsAreRefused) {
