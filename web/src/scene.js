@@ -62,7 +62,7 @@ function creaseGeometry(geometry) {
   split.setAttribute("normal", normal);
   split.morphAttributes.position = deltas.map((d) => new THREE.BufferAttribute(gather(d), 3));
   split.morphTargetsRelative = true;
-  return { split, crease, base, deltas, index, normal };
+  return { split, crease, base, deltas, normal };
 }
 
 export async function createScene(canvas, url) {

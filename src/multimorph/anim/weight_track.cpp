@@ -216,8 +216,7 @@ WeightTrack weight_track(const Animation& animation, double fps) {
         for (int i = 0; i < n; ++i) raw[k].dc[i] = i == bo.base ? 0.0 : tangents[k][i];
       } else if (bo.mode == BlendMode::average) {
         for (int i = 0; i < n; ++i) raw[k].dc[i] = tangents[k][i] / sum0;
-      }                                                                      // mean: constant
-      for (const Inbetween& ib : bo.inbetweens) raw[k].dc[ib.object] = 0.0;  // they take no weight
+      }  // mean: constant
     }
   }
   if (!bo.inbetweens.empty() && track.interpolation != Interpolation::step) {

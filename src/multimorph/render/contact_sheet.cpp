@@ -25,10 +25,6 @@ void draw_label(Image& tile, const std::vector<std::string>& lines, Color color)
   }
 }
 
-BoundingBox union_box(const BoundingBox& a, const BoundingBox& b) {
-  return {a.min.cwiseMin(b.min), a.max.cwiseMax(b.max)};
-}
-
 // \throw InvalidInput when `columns` × `rows` tiles make a sheet beyond kMaxSheetPixels.
 void check_sheet_size(double columns, double rows, const RenderOptions& tile) {
   const double width = columns * tile.width, height = rows * tile.height;

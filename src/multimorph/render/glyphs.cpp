@@ -117,29 +117,15 @@ std::vector<int> sorted_records(const DataTable& table, const std::string& colum
   return order;
 }
 
-void extend(BoundingBox& box, bool& empty, const std::vector<Vec3>& positions) {
-  for (const Vec3& p : positions) {
-    if (!p.allFinite()) continue;
-    if (empty) box = {p, p}, empty = false;
-    box.min = box.min.cwiseMin(p);
-    box.max = box.max.cwiseMax(p);
-  }
-}
-
 // The box around every tile's blend: one frame, so that every glyph is seen by the same camera.
 BoundingBox common_frame(const CompatibleSet& set, const std::vector<GlyphTile>& tiles, const BlendOptions& blend) {
   const PreparedBlend blender(set, blend);
   std::vector<BoundingBox> boxes(tiles.size());
-  std::vector<char> found(tiles.size(), 0);
   tbb::parallel_for(size_t{0}, tiles.size(), [&](size_t i) {
-    bool empty = true;
-    extend(boxes[i], empty, blender.positions(tiles[i].weights));
-    found[i] = !empty;
+    boxes[i] = bounding_box(TriMesh{blender.positions(tiles[i].weights), {}});
   });
-  BoundingBox box;
-  bool empty = true;
-  for (size_t i = 0; i < tiles.size(); ++i)  // min and max are exact: the order does not matter
-    if (found[i]) extend(box, empty, {boxes[i].min, boxes[i].max});
+  BoundingBox box = boxes.at(0);
+  for (const BoundingBox& b : boxes) box = union_box(box, b);  // min and max are exact: any order
   return box;
 }
 

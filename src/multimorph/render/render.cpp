@@ -26,6 +26,10 @@ Eigen::Vector2d Camera::project(const Vec3& p) const {
   return {0.5 * width + focal_px * q.dot(right) / z, 0.5 * height - focal_px * q.dot(up) / z};
 }
 
+BoundingBox union_box(const BoundingBox& a, const BoundingBox& b) {
+  return {a.min.cwiseMin(b.min), a.max.cwiseMax(b.max)};
+}
+
 Camera fit_camera(const BoundingBox& box, const RenderOptions& o) {
   if (o.width < 1 || o.height < 1 || o.width > 32768 || o.height > 32768)
     throw InvalidInput("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +

@@ -46,6 +46,10 @@ struct RenderOptions {
   int threads = 0;              //!< at most this many threads; 0: all (the bytes do not depend on it)
 };
 
+//! The box around two boxes: the frame of several renders that share one camera (a sheet's tiles,
+//! a video's frames, a page of glyphs).
+[[nodiscard]] BoundingBox union_box(const BoundingBox& a, const BoundingBox& b);
+
 //! A pinhole camera: eye position, unit axes (right, up, forward) and the focal length in pixels.
 struct Camera {
   Vec3 eye, right, up, forward;

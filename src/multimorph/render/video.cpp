@@ -289,7 +289,7 @@ VideoReport write_animation_video(const std::filesystem::path& path, const Compa
       boxes[f] = bounding_box(TriMesh{p, {}});
     });
     BoundingBox box = boxes[0];
-    for (const BoundingBox& b : boxes) box.min = box.min.cwiseMin(b.min), box.max = box.max.cwiseMax(b.max);
+    for (const BoundingBox& b : boxes) box = union_box(box, b);
     ro.frame = box;
   }
   report.box_seconds = watch.lap();
