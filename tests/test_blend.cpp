@@ -1,11 +1,14 @@
 // Weight interpretation (blend/blend.h): the relative form, the average and the mean, masks.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "blend_sets.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/blend/blender.h"
 #include "multimorph/blend/masks.h"
 #include "multimorph/core/errors.h"
+#include "rigid_shapes.h"
 
 namespace mm {
 namespace {
@@ -171,6 +174,121 @@ TEST(Inbetweens, TheTargetsDeltaFollowsThePathThroughThem) {
   const TriMesh mesh = blender.mesh();
   expect_near(
       mesh.positions, [&](int v) { return Vec3(0.5 * I[v] + 0.5 * J[v]); }, "the Blender (float)", 1e-6 * diag(set));
+}
+
+// The smooth path (InbetweenPath::smooth): through every in-between at its weight, bent between
+// them, the straight line without in-betweens, C1, straight beyond 0 and 1.
+TEST(Inbetweens, TheSmoothPathPassesThroughEveryInbetweenAndBendsBetweenThem) {
+  const CompatibleSet set = make_set(5);
+  const auto& B = set.shapes[0];
+  const auto& T = set.shapes[1];
+  const auto& I = set.shapes[2];  // T's shape at 0.3
+  const auto& J = set.shapes[3];  // T's shape at 0.8
+  const std::vector<Inbetween> two = {{.target = 1, .object = 3, .weight = 0.8},
+                                      {.target = 1, .object = 2, .weight = 0.3}};
+  const BlendOptions smooth{.inbetweens = two, .inbetween_path = InbetweenPath::smooth};
+  const BlendOptions linear{.inbetweens = two};
+  const auto at = [&](double x, const BlendOptions& o) {
+    return blend_positions(set, std::vector<double>{0, x, 0, 0, 0.25}, o);
+  };
+  const auto distance = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double worst = 0;
+    for (int v = 0; v < set.num_vertices(); ++v) worst = std::max(worst, (a[v] - b[v]).norm());
+    return worst / diag(set);
+  };
+  // Exact at 0, at every in-between and at 1 (object 4 has no in-betweens and moves the same in both).
+  const auto with4 = [&](const std::vector<Vec3>& shape) {
+    std::vector<Vec3> out = shape;
+    for (int v = 0; v < set.num_vertices(); ++v) out[v] += 0.25 * (set.shapes[4][v] - B[v]);
+    return out;
+  };
+  EXPECT_LT(distance(at(0.0, smooth), with4(B)), 1e-12);
+  EXPECT_LT(distance(at(0.3, smooth), with4(I)), 1e-12);
+  EXPECT_LT(distance(at(0.8, smooth), with4(J)), 1e-12);
+  EXPECT_LT(distance(at(1.0, smooth), with4(T)), 1e-12);
+  // Between them it bends away from the straight segments (these deltas are 0.2 of the diagonal or so).
+  for (double x : {0.15, 0.55, 0.9}) EXPECT_GT(distance(at(x, smooth), at(x, linear)), 1e-3) << x;
+  // C1 at the in-betweens and at the ends; straight beyond them, along the end tangents.
+  const double h = 1e-4;
+  for (double x : {0.3, 0.8, 0.0, 1.0}) {
+    const auto before = at(x - h, smooth), here = at(x, smooth), after = at(x + h, smooth);
+    double kink = 0;
+    for (int v = 0; v < set.num_vertices(); ++v) kink = std::max(kink, (after[v] - 2 * here[v] + before[v]).norm());
+    EXPECT_LT(kink / diag(set), 1e-6) << x;  // O(h²) where C1, O(h) at a corner
+  }
+  for (double x : {-0.5, 1.5}) {
+    const auto a = at(x, smooth), b = at(x + 0.1, smooth), c = at(x + 0.2, smooth);
+    double bend = 0;
+    for (int v = 0; v < set.num_vertices(); ++v) bend = std::max(bend, (a[v] - 2 * b[v] + c[v]).norm());
+    EXPECT_LT(bend / diag(set), 1e-12) << x;
+  }
+  // One in-between: the parabola through the base, it and the target (Lagrange at 0, w, 1).
+  const double w = 0.3;
+  const BlendOptions one{.inbetweens = {{.target = 1, .object = 2, .weight = w}},
+                         .inbetween_path = InbetweenPath::smooth};
+  for (double x : {0.1, 0.6, 0.95}) {
+    const auto got = blend_positions(set, std::vector<double>{0, x, 0, 0, 0}, one);
+    std::vector<Vec3> want(set.num_vertices());
+    for (int v = 0; v < set.num_vertices(); ++v)
+      want[v] = B[v] + x * (x - 1) / (w * (w - 1)) * (I[v] - B[v]) + x * (x - w) / (1 - w) * (T[v] - B[v]);
+    EXPECT_LT(distance(got, want), 1e-12) << x;
+  }
+  // No in-betweens: the straight line, bit for bit.
+  for (double x : {-0.3, 0.4, 1.7})
+    EXPECT_EQ(blend_positions(set, std::vector<double>{0, x, 0, 0, 0.5}, {.inbetween_path = InbetweenPath::smooth}),
+              blend_positions(set, std::vector<double>{0, x, 0, 0, 0.5}));
+  // The slope is the path's derivative: central differences between nodes; at a node (C1, not C2)
+  // the same on both sides, and the one-sided differences approach it.
+  const auto coefficients = [&](double x) {
+    return apply_inbetweens({0, x, 0, 0, 0.25}, 0, two, InbetweenPath::smooth);
+  };
+  const std::vector<double> dc = {0, 1, 0, 0, 0};
+  for (double x : {-0.2, 0.2, 0.5, 0.9, 1.2}) {
+    const std::vector<double> slope =
+        apply_inbetweens_slope(std::vector<double>{0, x, 0, 0, 0.25}, dc, 0, two, +1, InbetweenPath::smooth);
+    const std::vector<double> up = coefficients(x + h), down = coefficients(x - h);
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(slope[i], (up[i] - down[i]) / (2 * h), 1e-6) << x << " " << i;
+  }
+  for (double x : {0.0, 0.3, 0.8, 1.0}) {
+    const std::vector<double> after =
+        apply_inbetweens_slope(std::vector<double>{0, x, 0, 0, 0.25}, dc, 0, two, +1, InbetweenPath::smooth);
+    const std::vector<double> before =
+        apply_inbetweens_slope(std::vector<double>{0, x, 0, 0, 0.25}, dc, 0, two, -1, InbetweenPath::smooth);
+    const std::vector<double> up = coefficients(x + h), here = coefficients(x), down = coefficients(x - h);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_NEAR(before[i], after[i], 1e-12) << x << " " << i;
+      EXPECT_NEAR(after[i], (up[i] - here[i]) / h, 1e-2) << x << " " << i;
+      EXPECT_NEAR(before[i], (here[i] - down[i]) / h, 1e-2) << x << " " << i;
+    }
+  }
+  EXPECT_THROW((void)parse_inbetween_path("curvy"), InvalidInput);
+  EXPECT_EQ(parse_inbetween_path(to_string(InbetweenPath::smooth)), InbetweenPath::smooth);
+}
+
+// On a turning shape the smooth path through two in-betweens stays nearer the turn than the
+// straight segments: the knight's head turned 30° and 60° as in-betweens of the 90° knight.
+TEST(Inbetweens, TheSmoothPathFollowsTheKnightsTurnCloserThanStraightSegments) {
+  const TriMesh t = tube();
+  const CompatibleSet set = set_of({t, knight(t, 90), knight(t, 30), knight(t, 60)});
+  const std::vector<Inbetween> ib = {{.target = 1, .object = 2, .weight = 1.0 / 3},
+                                     {.target = 1, .object = 3, .weight = 2.0 / 3}};
+  double worst_linear = 0, worst_smooth = 0;
+  for (double x : {1.0 / 6, 0.5, 5.0 / 6}) {
+    const TriMesh want = knight(t, 90 * x);
+    const auto error = [&](InbetweenPath path) {
+      const auto got =
+          blend_positions(set, std::vector<double>{0, x, 0, 0}, {.inbetweens = ib, .inbetween_path = path});
+      double worst = 0;
+      for (int v = 0; v < set.num_vertices(); ++v) worst = std::max(worst, (got[v] - want.positions[v]).norm());
+      return worst / kLength;
+    };
+    worst_linear = std::max(worst_linear, error(InbetweenPath::linear));
+    worst_smooth = std::max(worst_smooth, error(InbetweenPath::smooth));
+  }
+  std::printf(
+      "knight 0-90 deg via 30 and 60: worst vertex off the turn, linear %.3f %%, smooth %.3f %% of its length\n",
+      100 * worst_linear, 100 * worst_smooth);
+  EXPECT_LT(worst_smooth, 0.4 * worst_linear);  // 0.31 % against 1.19 %
 }
 
 TEST(Inbetweens, MeanModeCountsOnlyTheObjectsThatAreNotInBetweens) {

@@ -108,6 +108,32 @@ TEST(Settings, InbetweensRoundTrip) {
       IoError);
 }
 
+// The path through the in-betweens: written only when smooth (XML inbetween-path, JSON
+// "inbetween_path"), read back, an unknown name refused; absent is linear.
+TEST(Settings, InbetweenPathRoundTrip) {
+  Animation a(3);
+  a.add_key(0.0, std::vector<double>{0, 0, 0});
+  a.add_key(1.0, std::vector<double>{0, 1, 0});
+  a.set_inbetweens({{.target = 1, .object = 2, .weight = 0.3}});
+  EXPECT_EQ(format_settings(a, SettingsFormat::xml).find("inbetween-path"), std::string::npos);
+  EXPECT_EQ(format_settings(a, SettingsFormat::json).find("inbetween_path"), std::string::npos);
+  a.set_inbetween_path(InbetweenPath::smooth);
+  for (SettingsFormat f : {SettingsFormat::xml, SettingsFormat::json}) {
+    const Animation back = parse_settings(format_settings(a, f), "mem");
+    EXPECT_EQ(back.options().inbetween_path, InbetweenPath::smooth);
+    EXPECT_EQ(back.blend_options().inbetween_path, InbetweenPath::smooth);
+    EXPECT_EQ(back.coefficients(0.5), a.coefficients(0.5));
+  }
+  EXPECT_THROW((void)parse_settings(R"(<multimorph-animation objects="3" inbetween-path="curvy">
+      <key time="0" weights="1,0,0"/><key time="1" weights="0,1,0"/></multimorph-animation>)",
+                                    "bad.xml"),
+               IoError);
+  EXPECT_THROW((void)parse_settings(R"({"multimorph_animation": 1, "objects": 3, "inbetween_path": "curvy",
+      "keys": [{"time": 0, "weights": [1, 0, 0]}, {"time": 1, "weights": [0, 1, 0]}]})",
+                                    "bad.json"),
+               IoError);
+}
+
 TEST(Settings, FilesByExtension) {
   const fs::path dir = mm::test::scratch_root("settings");
   fs::create_directories(dir);

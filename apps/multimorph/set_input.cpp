@@ -108,6 +108,11 @@ std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
                  "path through its in-betweens (repeatable)")
       ->expected(1)
       ->take_all();
+  cmd.add_option("--inbetween-path", a.inbetween_path,
+                 "The path through a target's in-betweens: linear (straight segments) or smooth (a Catmull-Rom "
+                 "curve through them)")
+      ->check(CLI::IsMember({"linear", "smooth"}))
+      ->capture_default_str();
   const std::vector<CLI::Option*> choices = {w, p, t, h, c};
   for (auto* x : choices)
     for (auto* y : choices)
@@ -135,6 +140,7 @@ BlendOptions blend_options(const WeightArgs& a, const CompatibleSet& set) {
   }
   for (const std::string& b : a.inbetweens) bo.inbetweens.push_back(parse_inbetween(b, set));
   check_inbetweens(set.num_objects(), bo.base, bo.inbetweens);
+  bo.inbetween_path = parse_inbetween_path(a.inbetween_path);
   return bo;
 }
 

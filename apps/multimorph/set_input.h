@@ -37,6 +37,7 @@ struct WeightArgs {
   bool raw = false;
   std::vector<std::string> masks;       //!< NAME=FILE
   std::vector<std::string> inbetweens;  //!< NAME=TARGET@W
+  std::string inbetween_path = "linear";
 
   //! Whether one of the ways of giving weights was used.
   [[nodiscard]] bool given() const;

@@ -67,10 +67,10 @@ void bind_bench(py::module_& m);    // bench.cpp: the C++ loop the Blender bench
 
 // ---- blend.cpp: what blend, Blender and render(set, ...) share.
 //! Blend options from the keyword arguments; `base` an index or a name, masks None or {name: (V,) array},
-//! inbetweens None or ["NAME=TARGET@W", ...] (mm::parse_inbetween).
+//! inbetweens None or ["NAME=TARGET@W", ...] (mm::parse_inbetween), inbetween_path "linear" or "smooth".
 BlendOptions blend_options_from(const CompatibleSet& set, const std::string& mode, py::handle base,
                                 bool base_weight_counts, const std::string& method, py::handle masks,
-                                py::handle inbetweens = py::none());
+                                py::handle inbetweens = py::none(), const std::string& inbetween_path = "linear");
 //! #N weights from N numbers (in relative mode also N - 1, the base left out), a dict {name: weight}
 //! (others 0), or a string as on the CLI ("0.25,0.75", "cube=0.25,G=0.5"); None: all 0 (the base).
 std::vector<double> weights_from(py::handle weights, const CompatibleSet& set, const BlendOptions& options);

@@ -28,13 +28,14 @@ int checked_object(const Blender& b, int i) {
 
 BlendOptions blend_options_from(const CompatibleSet& set, const std::string& mode, py::handle base,
                                 bool base_weight_counts, const std::string& method, py::handle masks,
-                                py::handle inbetweens) {
+                                py::handle inbetweens, const std::string& inbetween_path) {
   BlendOptions o{.mode = parse_blend_mode(mode),
                  .base = object_index(set, base, "base"),
                  .base_weight_counts = base_weight_counts,
                  .masks = {},
                  .method = parse_blend_method(method),
-                 .inbetweens = {}};
+                 .inbetweens = {},
+                 .inbetween_path = parse_inbetween_path(inbetween_path)};
   if (!inbetweens.is_none()) {
     if (py::isinstance<py::str>(inbetweens)) throw py::type_error("inbetweens: a list of \"NAME=TARGET@W\" strings");
     for (py::handle b : inbetweens) o.inbetweens.push_back(parse_inbetween(b.cast<std::string>(), set));
@@ -75,9 +76,9 @@ void bind_blend(py::module_& m) {
   m.def(
       "blend",
       [](const PySet& set, py::handle weights, const std::string& mode, py::handle base, bool base_weight_counts,
-         const std::string& method, py::handle masks, py::handle inbetweens) {
+         const std::string& method, py::handle masks, py::handle inbetweens, const std::string& inbetween_path) {
         const BlendOptions options =
-            blend_options_from(set.set, mode, base, base_weight_counts, method, masks, inbetweens);
+            blend_options_from(set.set, mode, base, base_weight_counts, method, masks, inbetweens, inbetween_path);
         const std::vector<double> w = weights_from(weights, set.set, options);
         std::vector<Vec3> positions;
         {
@@ -88,28 +89,32 @@ void bind_blend(py::module_& m) {
       },
       py::arg("set"), py::arg("weights") = py::none(), py::kw_only(), py::arg("mode") = "relative", py::arg("base") = 0,
       py::arg("base_weight_counts") = false, py::arg("method") = "linear", py::arg("masks") = py::none(),
-      py::arg("inbetweens") = py::none(),
+      py::arg("inbetweens") = py::none(), py::arg("inbetween_path") = "linear",
       "The blend of a CompatibleSet, float64 (V, 3), exact in double (mm::blend_positions): weight 1 on one target "
       "reproduces it bit for bit. weights: N numbers (relative mode: also N - 1, the base left out), a dict {name: "
       "weight} or a string as on the CLI (\"0.25,0.25,0.5\", \"cube=0.25,G=0.5\"); None: the base. mode: relative "
       "(B + sum w_i (T_i - B)), average (sum w_i T_i / sum w_i) or mean; base: index or name; method: linear or "
       "rigid (rotation-aware); masks: {name: (V,) values in [0, 1]} scaling a target per vertex; inbetweens: "
-      "[\"NAME=TARGET@W\", ...], object NAME is TARGET's shape at weight W (the CLI's --inbetween). Faces: set.faces.");
+      "[\"NAME=TARGET@W\", ...], object NAME is TARGET's shape at weight W (the CLI's --inbetween); inbetween_path: "
+      "linear or smooth (Catmull-Rom through "
+      "them, --inbetween-path). Faces: set.faces.");
 
   py::class_<Blender>(m, "Blender",
                       "Precomputed float32 blending of one set (mm::Blender) for many weight vectors: set_weights "
                       "updates `positions`, a live, read-only, zero-copy (V, 3) float32 view of the blend.")
       .def(py::init([](const PySet& set, const std::string& mode, py::handle base, bool base_weight_counts,
-                       const std::string& method, py::handle masks, py::handle inbetweens, double sparse_fraction) {
+                       const std::string& method, py::handle masks, py::handle inbetweens,
+                       const std::string& inbetween_path, double sparse_fraction) {
              const BlendOptions blend =
-                 blend_options_from(set.set, mode, base, base_weight_counts, method, masks, inbetweens);
+                 blend_options_from(set.set, mode, base, base_weight_counts, method, masks, inbetweens, inbetween_path);
              py::gil_scoped_release unlocked;
              return std::make_unique<Blender>(set.set,
                                               BlenderOptions{.blend = blend, .sparse_fraction = sparse_fraction});
            }),
            py::arg("set"), py::kw_only(), py::arg("mode") = "relative", py::arg("base") = 0,
            py::arg("base_weight_counts") = false, py::arg("method") = "linear", py::arg("masks") = py::none(),
-           py::arg("inbetweens") = py::none(), py::arg("sparse_fraction") = BlenderOptions{}.sparse_fraction,
+           py::arg("inbetweens") = py::none(), py::arg("inbetween_path") = "linear",
+           py::arg("sparse_fraction") = BlenderOptions{}.sparse_fraction,
            "Options as blend(); a target moving at most sparse_fraction of the vertices is stored sparse.")
       .def(
           "set_weights",

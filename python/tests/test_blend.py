@@ -49,6 +49,8 @@ def py_blend(s, tmp_path, *args, **kwargs):
         (["--weights", "0.25,0.5,0.25", "--method", "rigid"], [0.25, 0.5, 0.25], {"method": "rigid"}),
         (["--weights", "sphere=0.7", "--inbetween", "cylinder=sphere@0.4"], {"sphere": 0.7},
          {"inbetweens": ["cylinder=sphere@0.4"]}),
+        (["--weights", "sphere=0.7", "--inbetween", "cylinder=sphere@0.4", "--inbetween-path", "smooth"],
+         {"sphere": 0.7}, {"inbetweens": ["cylinder=sphere@0.4"], "inbetween_path": "smooth"}),
     ],
 )
 def test_blend_equals_the_cli_bit_for_bit(set_file, tmp_path, cli_args, weights, options):
@@ -164,3 +166,19 @@ def test_inbetweens(py_set):
             mm.blend(py_set, {target: 0.4}, inbetweens=bad)
     with pytest.raises(mm.InvalidInput):
         mm.blend(py_set, {target: 0.4, inbetween: 0.1}, inbetweens=[f"{inbetween}={target}@0.4"])
+
+
+def test_smooth_inbetween_path(py_set):
+    names = py_set.names
+    target, inbetween = names[1], names[2]
+    ib = [f"{inbetween}={target}@0.4"]
+    smooth = mm.blend(py_set, {target: 0.4}, inbetweens=ib, inbetween_path="smooth")
+    assert np.array_equal(smooth, py_set.positions[2])  # through the in-between at its weight
+    between = [mm.blend(py_set, {target: 0.7}, inbetweens=ib, inbetween_path=p) for p in ("linear", "smooth")]
+    assert np.abs(between[0] - between[1]).max() > 1e-3  # bent between them
+    b = mm.Blender(py_set, inbetweens=ib, inbetween_path="smooth")
+    b.set_weights([0, 0.7, 0])
+    assert np.abs(b.positions - between[1]).max() < 1e-5
+    assert np.array_equal(mm.blend(py_set, {target: 0.7}, inbetween_path="smooth"), mm.blend(py_set, {target: 0.7}))
+    with pytest.raises(mm.InvalidInput):
+        mm.blend(py_set, {target: 0.4}, inbetweens=ib, inbetween_path="curvy")

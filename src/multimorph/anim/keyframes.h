@@ -49,6 +49,7 @@ struct AnimationOptions {
   std::vector<std::string> names = {};                              //!< empty, or #N object names (informational)
   BlendMethod method = BlendMethod::linear;                         //!< how each frame blends (rigid: rigid_blend.h)
   std::vector<Inbetween> inbetweens = {};                           //!< in-between targets (blend.h)
+  InbetweenPath inbetween_path = InbetweenPath::linear;             //!< the path through them (blend.h)
 };
 
 //! Keys sorted by time, unique times. Evaluation needs at least two keys.
@@ -78,6 +79,7 @@ class Animation {
     o.base = options_.base;
     o.method = options_.method;
     o.inbetweens = options_.inbetweens;
+    o.inbetween_path = options_.inbetween_path;
     return o;
   }
 
@@ -94,6 +96,7 @@ class Animation {
   void set_interpolation(Interpolation kind) { options_.interpolation = kind; }
   void set_mode(BlendMode mode) { options_.mode = mode; }
   void set_method(BlendMethod method) { options_.method = method; }
+  void set_inbetween_path(InbetweenPath path) { options_.inbetween_path = path; }
   //! \throw InvalidInput as apply_inbetweens for in-betweens that do not fit this animation's objects and base.
   void set_inbetweens(std::vector<Inbetween> inbetweens);
   //! \throw InvalidInput for a base out of range.

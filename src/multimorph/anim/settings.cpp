@@ -119,6 +119,8 @@ Animation parse_xml(std::string_view text, std::string_view source) {
     p.options.mode = field(source, "mode", [&] { return parse_blend_mode(a.value()); });
   if (const auto a = root.attribute("method"))
     p.options.method = field(source, "method", [&] { return parse_blend_method(a.value()); });
+  if (const auto a = root.attribute("inbetween-path"))
+    p.options.inbetween_path = field(source, "inbetween-path", [&] { return parse_inbetween_path(a.value()); });
   if (const auto a = root.attribute("coordinates"))
     p.options.coordinates = field(source, "coordinates", [&] { return parse_polygon_coordinates(a.value()); });
   if (const auto a = root.attribute("base")) {
@@ -181,6 +183,9 @@ Animation parse_json(std::string_view text, std::string_view source) {
       p.options.mode = field(source, "mode", [&] { return parse_blend_mode(j.at("mode").get<std::string>()); });
     if (j.contains("method"))
       p.options.method = field(source, "method", [&] { return parse_blend_method(j.at("method").get<std::string>()); });
+    if (j.contains("inbetween_path"))
+      p.options.inbetween_path = field(source, "inbetween_path",
+                                       [&] { return parse_inbetween_path(j.at("inbetween_path").get<std::string>()); });
     if (j.contains("coordinates"))
       p.options.coordinates = field(source, "coordinates",
                                     [&] { return parse_polygon_coordinates(j.at("coordinates").get<std::string>()); });
@@ -232,6 +237,7 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
     if (!o.names.empty()) j["names"] = o.names;
     for (const Inbetween& b : o.inbetweens)
       j["inbetweens"].push_back({{"object", b.object}, {"target", b.target}, {"weight", b.weight}});
+    if (o.inbetween_path != InbetweenPath::linear) j["inbetween_path"] = to_string(o.inbetween_path);  // absent: linear
     j["keys"] = nlohmann::ordered_json::array();
     for (const Keyframe& k : a.keys()) {
       nlohmann::ordered_json key;
@@ -253,6 +259,8 @@ std::string format_settings(const Animation& a, SettingsFormat format) {
   if (o.method != BlendMethod::linear) root.append_attribute("method") = to_string(o.method).c_str();
   root.append_attribute("base") = o.base;
   root.append_attribute("coordinates") = to_string(o.coordinates).c_str();
+  if (o.inbetween_path != InbetweenPath::linear)
+    root.append_attribute("inbetween-path") = to_string(o.inbetween_path).c_str();  // absent: linear
   for (const std::string& name : o.names) root.append_child("object").append_attribute("name") = name.c_str();
   for (const Inbetween& b : o.inbetweens) {
     pugi::xml_node node = root.append_child("inbetween");

@@ -6,16 +6,20 @@
 //! XML schema (attributes; `names`, `coordinates` and `point` optional):
 //!   <multimorph-animation version="1" objects="N" interpolation="linear|step|cubic"
 //!                         mode="relative|average|mean" method="linear|rigid" base="B"
-//!                         coordinates="wachspress|mean-value|discrete-harmonic">
+//!                         coordinates="wachspress|mean-value|discrete-harmonic"
+//!                         inbetween-path="linear|smooth">
 //!     <object name="..."/>                       zero or N times, in object order
+//!     <inbetween object="I" target="T" weight="W"/>   zero or more (blend.h's Inbetween)
 //!     <key time="SECONDS" weights="w0,w1,...,wN-1"/>   or   <key time="SECONDS" point="X,Y"/>
 //!   </multimorph-animation>
 //! JSON schema (the same fields):
 //!   {"multimorph_animation": 1, "objects": N, "interpolation": "...", "mode": "...", "method": "...", "base": B,
-//!    "coordinates": "...", "names": ["...", ...],
+//!    "coordinates": "...", "names": ["...", ...], "inbetween_path": "linear|smooth",
+//!    "inbetweens": [{"object": I, "target": T, "weight": W}, ...],
 //!    "keys": [{"time": SECONDS, "weights": [w0, ...]}, {"time": SECONDS, "point": [X, Y]}]}
 //! Defaults when absent: interpolation linear, mode relative, method linear (written only when
-//! rigid), base 0, coordinates wachspress, no names. A key with a point gets the weights of that point of the 2D
+//! rigid), base 0, coordinates wachspress, no names, no in-betweens, in-between path linear (written only
+//! when smooth). A key with a point gets the weights of that point of the 2D
 //! morphing space of N objects. Numbers are written as shortest round-trip decimals, so write → read reproduces the
 //! animation. Settings files are read and written by io/settings_file.h.
 #include <string>

@@ -44,9 +44,19 @@ BlendMethod parse_blend_method(std::string_view name) {
   throw InvalidInput("unknown blend method '" + std::string(name) + "' (linear, rigid)");
 }
 
+std::string to_string(InbetweenPath path) { return path == InbetweenPath::smooth ? "smooth" : "linear"; }
+
+InbetweenPath parse_inbetween_path(std::string_view name) {
+  for (auto p : {InbetweenPath::linear, InbetweenPath::smooth})
+    if (name == to_string(p)) return p;
+  throw InvalidInput("unknown in-between path '" + std::string(name) + "' (linear, smooth)");
+}
+
 std::vector<double> relative_coefficients(std::span<const double> weights, const BlendOptions& options) {
   std::vector<double> c = coefficients_before_inbetweens(weights, options);
-  return options.inbetweens.empty() ? c : apply_inbetweens(std::move(c), options.base, options.inbetweens);
+  return options.inbetweens.empty()
+             ? c
+             : apply_inbetweens(std::move(c), options.base, options.inbetweens, options.inbetween_path);
 }
 
 std::vector<double> coefficients_before_inbetweens(std::span<const double> weights, const BlendOptions& options) {
@@ -131,9 +141,81 @@ void check_no_inbetween_coefficient(std::span<const double> c, const std::vector
                          std::to_string(c[b.object]) + "): its target's weight moves along it");
 }
 
+using NodeWeights = std::vector<double>;  // one per node of a path: D = Σ_j a_j D_j
+
+// The smooth path's tangent at node j as weights on the nodes (InbetweenPath::smooth): the slope
+// at w_j of the parabola through node j and its two neighbours (at an end, the two next to it).
+NodeWeights smooth_tangent(const std::vector<std::pair<double, int>>& path, std::size_t j) {
+  const std::size_t k = path.size() - 1;  // segments
+  NodeWeights m(path.size(), 0.0);
+  const auto h = [&](std::size_t i) { return path[i + 1].first - path[i].first; };
+  const auto add_slope = [&](std::size_t i, double f) {  // m += f s_i, s_i = (D_{i+1} − D_i) / h_i
+    m[i + 1] += f / h(i);
+    m[i] -= f / h(i);
+  };
+  if (k == 1) {
+    add_slope(0, 1.0);  // no in-between: the straight line
+  } else if (j == 0) {  // s_0 − h_0 (s_1 − s_0) / (h_0 + h_1)
+    const double r = h(0) / (h(0) + h(1));
+    add_slope(0, 1.0 + r);
+    add_slope(1, -r);
+  } else if (j == k) {  // s_{k−1} + h_{k−1} (s_{k−1} − s_{k−2}) / (h_{k−2} + h_{k−1})
+    const double r = h(k - 1) / (h(k - 2) + h(k - 1));
+    add_slope(k - 1, 1.0 + r);
+    add_slope(k - 2, -r);
+  } else {  // (h_j s_{j−1} + h_{j−1} s_j) / (h_{j−1} + h_j)
+    const double sum = h(j - 1) + h(j);
+    add_slope(j - 1, h(j) / sum);
+    add_slope(j, h(j - 1) / sum);
+  }
+  return m;
+}
+
+// The path's delta at x (derivative = false) or its derivative in x, as weights on its nodes.
+NodeWeights path_weights(const std::vector<std::pair<double, int>>& path, double x, int side, InbetweenPath kind,
+                         bool derivative) {
+  NodeWeights a(path.size(), 0.0);
+  const std::size_t k = path.size() - 1;
+  if (kind == InbetweenPath::linear) {
+    const std::size_t j = path_segment(path, x, side);
+    const double h = path[j + 1].first - path[j].first, t = (x - path[j].first) / h;
+    a[j] = derivative ? -1 / h : 1 - t;
+    a[j + 1] = derivative ? 1 / h : t;
+    return a;
+  }
+  const auto add = [&](const NodeWeights& m, double f) {
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] += f * m[i];
+  };
+  // Outside [0, 1]: the straight line along the end's tangent.
+  if (x < path.front().first || x > path.back().first) {
+    const std::size_t end = x < path.front().first ? 0 : k;
+    add(smooth_tangent(path, end), derivative ? 1.0 : x - path[end].first);
+    if (!derivative) a[end] += 1;
+    return a;
+  }
+  const std::size_t j = path_segment(path, x, side);
+  const double h = path[j + 1].first - path[j].first, t = (x - path[j].first) / h, t2 = t * t, t3 = t2 * t;
+  if (derivative) {
+    a[j] += (6 * t2 - 6 * t) / h;
+    a[j + 1] += (-6 * t2 + 6 * t) / h;
+    add(smooth_tangent(path, j), 3 * t2 - 4 * t + 1);
+    add(smooth_tangent(path, j + 1), 3 * t2 - 2 * t);
+  } else {
+    a[j] += 2 * t3 - 3 * t2 + 1;
+    a[j + 1] += -2 * t3 + 3 * t2;
+    // The tangents' terms vanish at t = 0 and t = 1 exactly, so a node is reproduced bit for bit.
+    if (t != 0 && t != 1) {
+      add(smooth_tangent(path, j), h * (t3 - 2 * t2 + t));
+      add(smooth_tangent(path, j + 1), h * (t3 - t2));
+    }
+  }
+  return a;
+}
+
 }  // namespace
 
-std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens) {
+std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std::vector<Inbetween>& inbetweens,
+                                     InbetweenPath kind) {
   const int n = static_cast<int>(c.size());
   check_inbetweens(n, base, inbetweens);
   check_no_inbetween_coefficient(c, inbetweens);
@@ -141,18 +223,15 @@ std::vector<double> apply_inbetweens(std::vector<double> c, int base, const std:
   for (int target = 0; target < n; ++target) {
     const auto path = inbetween_path(target, inbetweens);
     if (path.size() == 2) continue;
-    const double x = c[target];
-    const std::size_t j = path_segment(path, x, -1);
-    const double t = (x - path[j].first) / (path[j + 1].first - path[j].first);
+    const NodeWeights a = path_weights(path, c[target], -1, kind, false);
     out[target] = 0;
-    if (path[j].second >= 0) out[path[j].second] += 1 - t;
-    out[path[j + 1].second] += t;
+    for (std::size_t j = 1; j < path.size(); ++j) out[path[j].second] += a[j];  // node 0 is the base: D_0 = 0
   }
   return out;
 }
 
 std::vector<double> apply_inbetweens_slope(std::span<const double> c, std::span<const double> dc, int base,
-                                           const std::vector<Inbetween>& inbetweens, int side) {
+                                           const std::vector<Inbetween>& inbetweens, int side, InbetweenPath kind) {
   const int n = static_cast<int>(c.size());
   check_inbetweens(n, base, inbetweens);
   check_no_inbetween_coefficient(c, inbetweens);
@@ -166,11 +245,9 @@ std::vector<double> apply_inbetweens_slope(std::span<const double> c, std::span<
     if (path.size() == 2) continue;
     // The segment the coefficient comes from (side < 0) or goes to (side > 0) along dc.
     const int toward = dc[target] == 0 ? side : (dc[target] > 0) == (side > 0) ? 1 : -1;
-    const std::size_t j = path_segment(path, c[target], toward);
-    const double dt = dc[target] / (path[j + 1].first - path[j].first);
+    const NodeWeights a = path_weights(path, c[target], toward, kind, true);
     out[target] = 0;
-    if (path[j].second >= 0) out[path[j].second] -= dt;
-    out[path[j + 1].second] += dt;
+    for (std::size_t j = 1; j < path.size(); ++j) out[path[j].second] += a[j] * dc[target];
   }
   return out;
 }

@@ -45,6 +45,23 @@ struct Inbetween {
   double weight = 0.5;
 };
 
+//! The path a target's delta follows through its in-betweens, D_0 = 0 (the base) at weight 0, the
+//! in-betweens' deltas D_j at their weights w_j, the target's own D at 1.
+enum class InbetweenPath {
+  linear,  //!< straight segments between consecutive D_j (3ds Max's tension 0, Maya, USD)
+  //! A C1 cubic through every D_j at its w_j: Catmull-Rom with the weights as its knots (Barry &
+  //! Goldman's non-uniform form), tangent m_j = (h_j s_{j−1} + h_{j−1} s_j) / (h_{j−1} + h_j) at an
+  //! in-between (s_j the chord slopes, h_j = w_{j+1} − w_j: the slope at w_j of the parabola through
+  //! the three nodes around it), at 0 and 1 the slope of the parabola through the three end nodes;
+  //! Hermite between nodes. With one in-between it is that parabola; with none the straight line.
+  //! Below 0 and above 1 it extends along its end tangents. (Centripetal knots would put an
+  //! in-between at another weight than its own.)
+  smooth,
+};
+[[nodiscard]] std::string to_string(InbetweenPath path);  //!< "linear", "smooth"
+//! \throw InvalidInput for another name.
+[[nodiscard]] InbetweenPath parse_inbetween_path(std::string_view name);
+
 struct BlendOptions {
   BlendMode mode = BlendMode::relative;
   int base = 0;  //!< index of the base object b (relative mode; the other modes need none, but
@@ -62,6 +79,8 @@ struct BlendOptions {
   BlendMethod method = BlendMethod::linear;
   //! In-between targets (any number per target); applied to the coefficients (apply_inbetweens).
   std::vector<Inbetween> inbetweens;
+  //! The path through them: straight segments or a smooth curve (InbetweenPath).
+  InbetweenPath inbetween_path = InbetweenPath::linear;
 };
 
 //! #N coefficients c of the relative form (c_b = 0) for `weights` (#N, finite).
@@ -79,19 +98,24 @@ struct BlendOptions {
 
 //! The in-between paths on relative-form coefficients c (#N, c_b = 0): for a target T with
 //! in-betweens I_1..I_m at weights 0 < w_1 < ... < w_m < 1 (w_0 = 0 the base, w_{m+1} = 1 T itself),
-//! its delta at c_T = x in [w_j, w_{j+1}] is D(x) = D_j + (x − w_j)/(w_{j+1} − w_j) (D_{j+1} − D_j),
-//! D_0 = 0: the coefficient x moves to the segment's two ends, (1 − t) on I_j and t on I_{j+1}.
-//! Below 0 and above 1 the first and last segments extend. Linear in the deltas, so every blend
-//! (linear, rigid, an animation) follows the path.
+//! its delta at c_T = x follows `path`. linear: at x in [w_j, w_{j+1}],
+//! D(x) = D_j + (x − w_j)/(w_{j+1} − w_j) (D_{j+1} − D_j), D_0 = 0: the coefficient x moves to the
+//! segment's two ends, (1 − t) on I_j and t on I_{j+1}; below 0 and above 1 the first and last
+//! segments extend. smooth: the Hermite's four basis values on the segment's ends and the nodes
+//! their tangents are made of (InbetweenPath::smooth). At x = w_j exactly, 1 on I_j and 0 elsewhere
+//! either way. Linear in the deltas, so every blend (linear, rigid, an animation) follows the path.
 //! \throw InvalidInput as check_inbetweens, or for an in-between object with a coefficient of its own.
 [[nodiscard]] std::vector<double> apply_inbetweens(std::vector<double> c, int base,
-                                                   const std::vector<Inbetween>& inbetweens);
+                                                   const std::vector<Inbetween>& inbetweens,
+                                                   InbetweenPath path = InbetweenPath::linear);
 //! The one-sided derivative of apply_inbetweens at c along dc (#N each, dc of an in-between object
-//! 0): the paths are piecewise linear, so where a target's coefficient is exactly an in-between's
-//! weight, the slope of the segment it comes from (side < 0: c − ε dc) or goes to (side > 0: c + ε dc).
+//! 0): a linear path is piecewise linear, so where a target's coefficient is exactly an in-between's
+//! weight, the slope of the segment it comes from (side < 0: c − ε dc) or goes to (side > 0: c + ε dc);
+//! a smooth path is C1 and both sides agree.
 //! \throw InvalidInput as apply_inbetweens, or for dc of another size or on an in-between object.
 [[nodiscard]] std::vector<double> apply_inbetweens_slope(std::span<const double> c, std::span<const double> dc,
-                                                         int base, const std::vector<Inbetween>& inbetweens, int side);
+                                                         int base, const std::vector<Inbetween>& inbetweens, int side,
+                                                         InbetweenPath path = InbetweenPath::linear);
 
 //! Whether `inbetweens` fit a set of `objects` objects with base `base`, before any weights.
 //! \throw InvalidInput (naming the objects by index) for a target or object out of range or the
