@@ -6,12 +6,14 @@
 
 #include "cli_runner.h"
 #include "ffmpeg_tools.h"
+#include "glb_reader.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/settings_file.h"
 #include "multimorph/render/video.h"
+#include "rigid_shapes.h"
 #include "scratch_dir.h"
 #include "test_meshes.h"
 
@@ -101,11 +103,152 @@ TEST(AnimateCli, RigidFramesAreTheLibrarysRigidBlend) {
     apart = std::max(apart, (want[v] - linear[v]).norm());
   }
   EXPECT_GT(apart, 1e-4);
-  const CliResult glb =
-      run_cli("animate " + d.q("set.glb") + " --keys " + d.q("keys.xml") + " --method rigid -o " + d.q("a.glb"));
-  EXPECT_EQ(glb.exit_code, 2);
-  EXPECT_NE(glb.err.find("glTF morph targets play a linear blend"), std::string::npos) << glb.err;
-  EXPECT_FALSE(fs::exists(d.dir / "a.glb"));
+}
+
+// A set of `meshes` (one connectivity) written as DIR/set.glb.
+fs::path write_shapes(const std::string& name, const std::vector<TriMesh>& meshes,
+                      const std::vector<std::string>& names) {
+  const fs::path dir = mm::test::scratch_root("animate_cli") / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_set_glb(dir / "set.glb", make_compatible_set(meshes, names));
+  return dir;
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// The "at most X % of the diagonal" of animate's bake line, as a fraction; -1 when absent.
+double reported_distance(const std::string& out) {
+  const std::size_t at = out.find("; at most ");
+  return at == std::string::npos ? -1.0 : 0.01 * std::stod(out.substr(at + 10));
+}
+
+// The glTF played at t the way a client plays it (tests/glb_reader.h's sampler, then base +
+// Σ weight × delta) against the frame animate wrote for t: the largest vertex distance over the diagonal.
+double glb_vs_frame(const fs::path& glb, const fs::path& frame, double t) {
+  const CompatibleSet objects = read_set_glb(glb);
+  const std::vector<double> w = sample(read_glb(glb), t);
+  const TriMesh want = read_mesh(frame);
+  double worst = 0;
+  for (int v = 0; v < objects.num_vertices(); ++v) {
+    Vec3 x = objects.shapes[0][v];
+    for (std::size_t j = 0; j < w.size(); ++j) x += w[j] * (objects.shapes[j + 1][v] - objects.shapes[0][v]);
+    worst = std::max(worst, (x - want.positions[v]).norm());
+  }
+  return worst / bounding_box(want).diagonal();
+}
+
+const char* kTurnKeys = R"(<multimorph-animation version="1" objects="2" method="rigid">
+  <key time="0" weights="0,0"/><key time="1" weights="0,1"/><key time="2" weights="0,0.25"/></multimorph-animation>)";
+
+// -o of a rigid animation: baked into morph targets that a client plays within the distance the
+// command reports (≤ 0.1 % by default) of the frames it writes, exactly at the keys; --bake 1
+// (the keys alone) is far off.
+TEST(AnimateCli, RigidGlbIsBakedWithinTheReportedDistanceOfTheFrames) {
+  const TriMesh t = test::tube(21, 12);
+  const fs::path dir = write_shapes("rigid_bake", {t, test::turned(t, 90)}, {"straight", "turned"});
+  write_text(dir / "keys.xml", kTurnKeys);
+  const std::string base = "animate " + q(dir / "set.glb") + " --keys " + q(dir / "keys.xml") + " --fps 20 ";
+  const CliResult r = run_cli(base + "-o " + q(dir / "anim.glb") + " --frames " + q(dir / "frames"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("baked the rigid path: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("chosen to stay within 0.1 % of the diagonal"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("glTF LINEAR sampler"), std::string::npos) << r.out;
+  const double reported = reported_distance(r.out);
+  ASSERT_GT(reported, 0) << r.out;
+  EXPECT_LE(reported, 1e-3);
+  const CompatibleSet objects = read_set_glb(dir / "anim.glb");
+  EXPECT_GT(objects.num_objects(), 4);  // the base and more samples than keys
+  EXPECT_EQ(objects.names[0], "straight");
+  EXPECT_EQ(objects.names[1], "rigid_0000");
+  double worst = 0;
+  for (int f = 0; f <= 40; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.obj", f);
+    const double d = glb_vs_frame(dir / "anim.glb", dir / "frames" / name, f / 20.0);
+    worst = std::max(worst, d);
+    if (f % 20 == 0) EXPECT_LT(d, 1e-6) << f;  // the keys are samples: float32 positions only
+  }
+  EXPECT_LE(worst, 1.01 * reported + 1e-6) << r.out;
+  EXPECT_LE(worst, 1e-3);
+  // --bake 1: the keys alone, the straight lines between the key shapes.
+  const CliResult one = run_cli(base + "-o " + q(dir / "one.glb") + " --bake 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("3 samples (1 per key interval)"), std::string::npos) << one.out;
+  EXPECT_GT(reported_distance(one.out), 10 * reported) << one.out;
+  EXPECT_GT(glb_vs_frame(dir / "one.glb", dir / "frames" / "frame_0010.obj", 0.5), 1e-2);
+}
+
+// --inbetween-path smooth: frames pass through each in-between at its weight and bend between
+// them; -o bakes the curve (the set's own targets, one weight key per sample) within the report.
+TEST(AnimateCli, SmoothInbetweenPathIsBaked) {
+  const TriMesh t = test::tube(21, 12);
+  const fs::path dir = write_shapes("smooth_bake", {t, test::knight(t, 90), test::knight(t, 30), test::knight(t, 60)},
+                                    {"straight", "knight90", "knight30", "knight60"});
+  write_text(dir / "keys.xml", R"(<multimorph-animation version="1" objects="4" inbetween-path="smooth">
+  <inbetween object="2" target="1" weight="0.25"/>
+  <key time="0" weights="0,0,0,0"/><key time="1" weights="0,1,0,0"/></multimorph-animation>)");
+  const std::string base = "animate " + q(dir / "set.glb") + " --keys " + q(dir / "keys.xml") +
+                           " --inbetween knight60=knight90@0.75 --fps 20 ";
+  const CliResult r = run_cli(base + "-o " + q(dir / "anim.glb") + " --frames " + q(dir / "frames") +
+                              " --save-settings " + q(dir / "used.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 in-betweens (smooth path)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("baked the smooth in-between path: "), std::string::npos) << r.out;
+  EXPECT_NE(slurp(dir / "used.json").find("\"inbetween_path\": \"smooth\""), std::string::npos);
+  const CompatibleSet set = read_set_glb(dir / "set.glb");
+  const auto distance = [&](const TriMesh& m, int object) {
+    double worst = 0;
+    for (int v = 0; v < m.num_vertices(); ++v) worst = std::max(worst, (m.positions[v] - set.shapes[object][v]).norm());
+    return worst / bounding_box(set.mesh(0)).diagonal();
+  };
+  EXPECT_LT(distance(read_mesh(dir / "frames" / "frame_0005.obj"), 2), 1e-12);  // t = 0.25: knight30
+  EXPECT_LT(distance(read_mesh(dir / "frames" / "frame_0015.obj"), 3), 1e-12);  // t = 0.75: knight60
+  const CompatibleSet objects = read_set_glb(dir / "anim.glb");
+  EXPECT_EQ(objects.names, set.names);  // the set's own targets
+  const double reported = reported_distance(r.out);
+  ASSERT_GT(reported, 0) << r.out;
+  EXPECT_LE(reported, 1e-3);
+  double worst = 0;
+  for (int f = 0; f <= 20; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.obj", f);
+    worst = std::max(worst, glb_vs_frame(dir / "anim.glb", dir / "frames" / name, f / 20.0));
+  }
+  EXPECT_LE(worst, 1.01 * reported + 1e-6) << r.out;
+  // The linear path's frames differ between the in-betweens.
+  const CliResult lin = run_cli(base + "--inbetween-path linear --frames " + q(dir / "linear"));
+  ASSERT_EQ(lin.exit_code, 0) << lin.err;
+  const TriMesh a = read_mesh(dir / "frames" / "frame_0010.obj"), b = read_mesh(dir / "linear" / "frame_0010.obj");
+  double apart = 0;
+  for (int v = 0; v < a.num_vertices(); ++v) apart = std::max(apart, (a.positions[v] - b.positions[v]).norm());
+  EXPECT_GT(apart / bounding_box(a).diagonal(), 1e-3);
+}
+
+// --bake where it means nothing, or out of range: one line, exit 2, no file.
+TEST(AnimateCli, BakeErrorsExitTwoAndWriteNothing) {
+  const TriMesh t = test::tube(9, 6);
+  const fs::path dir = write_shapes("bake_errors", {t, test::turned(t, 90)}, {"straight", "turned"});
+  write_text(dir / "keys.xml", kTurnKeys);
+  const std::string base = "animate " + q(dir / "set.glb") + " --keys " + q(dir / "keys.xml") + " ";
+  const std::string out = " -o " + q(dir / "anim.glb");
+  for (const std::string& bad :
+       {std::string("--bake 0") + out, std::string("--bake -3") + out, std::string("--bake 4 --method linear") + out,
+        std::string("--bake 4 --interpolation step") + out, std::string("--bake 4000") + out,
+        std::string("--bake 4 --frames ") + q(dir / "frames"), std::string("--inbetween-path curvy") + out}) {
+    const CliResult r = run_cli(base + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "anim.glb")) << bad;
+    EXPECT_FALSE(fs::exists(dir / "frames")) << bad;
+  }
+  const CliResult linear = run_cli(base + "--bake 4 --method linear" + out);
+  EXPECT_NE(linear.err.find("plays exactly in glTF"), std::string::npos) << linear.err;
+  // A step rigid animation: its keys exactly.
+  const CliResult step = run_cli(base + "--interpolation step" + out);
+  ASSERT_EQ(step.exit_code, 0) << step.err;
+  EXPECT_NE(step.out.find("3 samples at the keys (step keys: exact)"), std::string::npos) << step.out;
+  EXPECT_NE(step.out.find("glTF STEP sampler"), std::string::npos) << step.out;
 }
 
 // --inbetween: every frame follows the target's path through its in-between (the frame at the

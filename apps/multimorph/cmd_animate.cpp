@@ -1,11 +1,13 @@
-// multimorph animate SET.glb --keys FILE [--fps 30] [--mode M] [--interpolation I] [--base NAME]
-//   [-o anim.glb] [--frames DIR [--format obj|ply]] [--video OUT.mp4] [--gif OUT.gif]
+// multimorph animate SET.glb --keys FILE [--fps 30] [--mode M] [--method linear|rigid] [--interpolation I]
+//   [--base NAME] [--inbetween NAME=TARGET@W ...] [--inbetween-path linear|smooth]
+//   [-o anim.glb [--bake K]] [--frames DIR [--format obj|ply]] [--video OUT.mp4] [--gif OUT.gif]
 //   [--size WxH] [--view AZ,EL] [--save-settings FILE]
 #include <algorithm>
 #include <cstdio>
 
 #include "cli.h"
 #include "image_options.h"
+#include "multimorph/anim/bake.h"
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/blend/blend.h"
@@ -25,6 +27,8 @@ void add_animate_command(CLI::App& app, int& result) {
   struct Options {
     std::string set, keys, mode, method, interpolation, base, output, frames, format = "obj", save, video, gif;
     std::vector<std::string> inbetweens;  // NAME=TARGET@W
+    std::string inbetween_path;
+    int bake = 0;  // 0: adaptive
     double fps = kDefaultFps;
     ImageArgs image;
   };
@@ -42,17 +46,26 @@ void add_animate_command(CLI::App& app, int& result) {
   cmd->add_option("--mode", opt->mode, "Override the settings' mode: relative, average or mean")
       ->check(CLI::IsMember({"relative", "average", "mean"}));
   cmd->add_option("--method", opt->method,
-                  "Override the settings' blend method: linear or rigid (rotation-aware; frames, video and GIF)")
+                  "Override the settings' blend method: linear or rigid (rotation-aware; -o bakes it)")
       ->check(CLI::IsMember({"linear", "rigid"}));
   cmd->add_option("--interpolation", opt->interpolation, "Override the settings' interpolation: linear, step or cubic")
       ->check(CLI::IsMember({"linear", "step", "cubic"}));
   cmd->add_option("--base", opt->base, "Override the settings' base object, by name (relative mode)");
   cmd->add_option("--inbetween", opt->inbetweens,
                   "NAME=TARGET@W: object NAME is TARGET's shape at weight W in (0, 1), added to the settings' "
-                  "in-betweens (repeatable; not with -o)")
+                  "in-betweens (repeatable)")
       ->expected(1)
       ->take_all();
-  cmd->add_option("-o,--output", opt->output, "Animated glTF binary to write (.glb)");
+  cmd->add_option("--inbetween-path", opt->inbetween_path,
+                  "Override the settings' path through the in-betweens: linear (straight segments) or smooth "
+                  "(Catmull-Rom; -o bakes it)")
+      ->check(CLI::IsMember({"linear", "smooth"}));
+  auto* output = cmd->add_option("-o,--output", opt->output, "Animated glTF binary to write (.glb)");
+  cmd->add_option("--bake", opt->bake,
+                  "-o of a rigid animation or a smooth in-between path: K samples per key interval (default: as "
+                  "many as keep the baked path within 0.1 % of the diagonal)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->needs(output);
   cmd->add_option("--frames", opt->frames, "Directory for one mesh per frame (frame_0000.obj, ...)");
   cmd->add_option("--format", opt->format, "Frame format")->check(CLI::IsMember({"obj", "ply"}))->capture_default_str();
   cmd->add_option("--save-settings", opt->save, "Also write the settings used (.xml or .json: converts between them)");
@@ -94,10 +107,6 @@ void add_animate_command(CLI::App& app, int& result) {
     check_applies_to(anim, set);
     if (!opt->mode.empty()) anim.set_mode(parse_blend_mode(opt->mode));
     if (!opt->method.empty()) anim.set_method(parse_blend_method(opt->method));
-    if (anim.options().method == BlendMethod::rigid && !opt->output.empty())
-      throw InvalidInput(
-          "-o: glTF morph targets play a linear blend; a rigid animation is written as --frames, "
-          "--video or --gif");
     if (!opt->interpolation.empty()) anim.set_interpolation(parse_interpolation(opt->interpolation));
     if (!opt->base.empty()) anim.set_base(set.index_of(opt->base));
     if (!opt->inbetweens.empty()) {
@@ -105,12 +114,15 @@ void add_animate_command(CLI::App& app, int& result) {
       for (const std::string& b : opt->inbetweens) all.push_back(parse_inbetween(b, set));
       anim.set_inbetweens(std::move(all));
     }
+    if (!opt->inbetween_path.empty()) anim.set_inbetween_path(parse_inbetween_path(opt->inbetween_path));
     require_playable(anim, opt->keys);
     const BlendOptions bo = anim.blend_options();
     std::printf("animation: %zu keys, %g s to %g s, %s interpolation, %s mode", anim.keys().size(), anim.start_time(),
                 anim.end_time(), to_string(anim.options().interpolation).c_str(), to_string(bo.mode).c_str());
     if (bo.mode == BlendMode::relative) std::printf(" (base %s)", set.names[bo.base].c_str());
     if (bo.method == BlendMethod::rigid) std::printf(", rigid");
+    if (!bo.inbetweens.empty())
+      std::printf(", %zu in-betweens (%s path)", bo.inbetweens.size(), to_string(bo.inbetween_path).c_str());
     std::printf(", %d objects\n", set.num_objects());
 
     if (!opt->save.empty()) {
@@ -118,16 +130,34 @@ void add_animate_command(CLI::App& app, int& result) {
       std::printf("wrote %s\n", opt->save.c_str());
     }
     if (!opt->output.empty()) {
-      const WeightTrack track = weight_track(anim, opt->fps);
-      write_animation_glb(opt->output, set, track);
+      const GltfAnimation g = gltf_animation(set, anim, {.fps = opt->fps, .bake = {.samples_per_interval = opt->bake}});
+      const WeightTrack& track = g.track;
+      write_animation_glb(opt->output, g.set ? *g.set : set, track);
       const char* kind = track.interpolation == Interpolation::step    ? "STEP"
                          : track.interpolation == Interpolation::cubic ? "CUBICSPLINE"
                                                                        : "LINEAR";
       const std::string corners =
           track.inbetween_keys ? ", " + std::to_string(track.inbetween_keys) + " at in-betweens' weights" : "";
+      std::string how = track.resampled ? ", resampled: average mode normalizes" : ", exact";
+      if (g.bake) {
+        const BakeReport& b = *g.bake;
+        const char* what = bo.method == BlendMethod::rigid ? "the rigid path" : "the smooth in-between path";
+        how = std::string(", baked: ") + what;
+        std::printf("baked %s: %zu samples", what, b.samples);
+        if (anim.options().interpolation == Interpolation::step) {
+          std::printf(" at the keys (step keys: exact)\n");
+        } else {
+          if (b.adaptive)
+            std::printf(" chosen to stay within %g %% of the diagonal", 100 * b.tolerance);
+          else
+            std::printf(" (%d per key interval)", opt->bake);
+          if (b.capped) std::printf(" (stopped at the cap of %zu samples short of it)", BakeOptions{}.max_samples);
+          std::printf("; at most %.4f %% of the diagonal from it (checked at %zu times, worst at t = %g s)\n",
+                      100 * b.distance, b.checked, b.distance_time);
+        }
+      }
       std::printf("wrote %s (%d vertices, %d morph targets, glTF %s sampler, %zu samples%s%s)\n", opt->output.c_str(),
-                  set.num_vertices(), set.num_objects() - 1, kind, track.times.size(), corners.c_str(),
-                  track.resampled ? ", resampled: average mode normalizes" : ", exact");
+                  set.num_vertices(), track.objects - 1, kind, track.times.size(), corners.c_str(), how.c_str());
     }
     if (!opt->frames.empty()) {
       const fs::path dir = opt->frames;

@@ -125,8 +125,10 @@ def blend(
     set: CompatibleSet, weights: Weights = None, *, mode: str = "relative", base: Union[int, str] = 0,
     base_weight_counts: bool = False, method: str = "linear",
     masks: Optional[Mapping[str, npt.ArrayLike]] = None, inbetweens: Optional[Sequence[str]] = None,
+    inbetween_path: str = "linear",
 ) -> Vertices:
-    """The blend's positions (V, 3) float64, exact in double; faces: set.faces. inbetweens: ["NAME=TARGET@W"]."""
+    """The blend's positions (V, 3) float64, exact in double; faces: set.faces. inbetweens: ["NAME=TARGET@W"];
+    inbetween_path: linear or smooth."""
 
 class Blender:
     """Precomputed float32 blending of one set; `positions` is a live zero-copy view."""
@@ -134,7 +136,7 @@ class Blender:
         self, set: CompatibleSet, *, mode: str = "relative", base: Union[int, str] = 0,
         base_weight_counts: bool = False, method: str = "linear",
         masks: Optional[Mapping[str, npt.ArrayLike]] = None, inbetweens: Optional[Sequence[str]] = None,
-        sparse_fraction: float = 0.25,
+        inbetween_path: str = "linear", sparse_fraction: float = 0.25,
     ) -> None: ...
     def set_weights(self, weights: Union[Sequence[float], npt.NDArray[np.float64]]) -> None: ...
     def set_coefficients(self, coefficients: Union[Sequence[float], npt.NDArray[np.float64]]) -> None: ...
@@ -175,6 +177,8 @@ class Animation:
     method: str
     base: int
     names: list[str]
+    inbetweens: list[Tuple[int, int, float]]  # (object, target, weight)
+    inbetween_path: str
     @property
     def coordinates(self) -> str: ...
 
@@ -183,10 +187,11 @@ def write_settings(path: Path, animation: Animation) -> None: ...
 def format_settings(animation: Animation, format: str = "json") -> str: ...
 def parse_settings(text: str, source: str = "<string>") -> Animation: ...
 def write_animation(
-    path: Path, set: CompatibleSet, animation: Animation, *, fps: float = 30.0, sparse_targets: bool = True,
-    normals: bool = True, name: str = "morph",
-) -> None:
-    """Writes the animated set as anim.glb, as `multimorph animate -o`."""
+    path: Path, set: CompatibleSet, animation: Animation, *, fps: float = 30.0, bake: Optional[int] = None,
+    sparse_targets: bool = True, normals: bool = True, name: str = "morph",
+) -> dict[str, Any]:
+    """Writes the animated set as anim.glb, as `multimorph animate -o` (a rigid animation or a smooth
+    in-between path baked); returns {samples, morph_targets, baked[, adaptive, capped, distance, ...]}."""
 
 # render
 def render(

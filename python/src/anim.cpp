@@ -1,5 +1,6 @@
 // Animation: keys and settings (anim/keyframes.h, anim/settings.h) and the animated glTF binary.
 #include "bindings.h"
+#include "multimorph/anim/bake.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/anim/weight_track.h"
 #include "multimorph/core/errors.h"
@@ -81,7 +82,25 @@ void bind_anim(py::module_& m) {
       .def_property(
           "method", [](const Animation& a) { return to_string(a.options().method); },
           [](Animation& a, const std::string& v) { a.set_method(parse_blend_method(v)); },
-          "\"linear\" or \"rigid\" (a rigid animation cannot be written as glTF morph targets).")
+          "\"linear\" or \"rigid\" (write_animation bakes a rigid animation into glTF morph targets).")
+      .def_property(
+          "inbetweens",
+          [](const Animation& a) {
+            py::list out;
+            for (const Inbetween& b : a.options().inbetweens) out.append(py::make_tuple(b.object, b.target, b.weight));
+            return out;
+          },
+          [](Animation& a, const std::vector<std::tuple<int, int, double>>& list) {
+            std::vector<Inbetween> inbetweens;
+            for (const auto& [object, target, weight] : list)
+              inbetweens.push_back({.target = target, .object = object, .weight = weight});
+            a.set_inbetweens(std::move(inbetweens));
+          },
+          "In-between objects as (object, target, weight) tuples: object is target's shape at that weight.")
+      .def_property(
+          "inbetween_path", [](const Animation& a) { return to_string(a.options().inbetween_path); },
+          [](Animation& a, const std::string& v) { a.set_inbetween_path(parse_inbetween_path(v)); },
+          "\"linear\" or \"smooth\" (Catmull-Rom through the in-betweens; write_animation bakes it).")
       .def_property(
           "base", [](const Animation& a) { return a.options().base; }, &Animation::set_base,
           "The base object's index (relative mode).")
@@ -105,21 +124,39 @@ void bind_anim(py::module_& m) {
   m.def(
       "write_animation",
       [](const std::filesystem::path& path, const PySet& set, const Animation& animation, double fps,
-         bool sparse_targets, bool normals, const std::string& name) {
+         std::optional<int> bake, bool sparse_targets, bool normals, const std::string& name) {
         check_applies_to(animation, set.set);
-        if (animation.options().method == BlendMethod::rigid)
-          throw InvalidInput("glTF morph targets play a linear blend; a rigid animation cannot be written as one");
-        py::gil_scoped_release unlocked;
-        const WeightTrack track = weight_track(animation, fps);
-        write_animation_glb(path, set.set, track, {.sparse_targets = sparse_targets, .normals = normals, .name = name});
+        if (bake && *bake < 1)
+          throw InvalidInput("bake: " + std::to_string(*bake) + " samples per key interval (at least 1)");
+        GltfAnimation g;
+        {
+          py::gil_scoped_release unlocked;
+          g = gltf_animation(set.set, animation, {.fps = fps, .bake = {.samples_per_interval = bake.value_or(0)}});
+          write_animation_glb(path, g.set ? *g.set : set.set, g.track,
+                              {.sparse_targets = sparse_targets, .normals = normals, .name = name});
+        }
+        py::dict report;
+        report["samples"] = g.track.times.size();
+        report["morph_targets"] = g.track.objects - 1;
+        report["baked"] = g.bake.has_value();
+        if (g.bake) {
+          report["adaptive"] = g.bake->adaptive;
+          report["capped"] = g.bake->capped;
+          report["distance"] = g.bake->distance;
+          report["distance_time"] = g.bake->distance_time;
+          report["checked"] = g.bake->checked;
+        }
+        return report;
       },
       py::arg("path"), py::arg("set"), py::arg("animation"), py::kw_only(), py::arg("fps") = 30.0,
-      py::arg("sparse_targets") = AnimationGlbOptions{}.sparse_targets,
+      py::arg("bake") = py::none(), py::arg("sparse_targets") = AnimationGlbOptions{}.sparse_targets,
       py::arg("normals") = AnimationGlbOptions{}.normals, py::arg("name") = AnimationGlbOptions{}.name,
       "Writes the set animated by `animation` as one glTF binary (anim.glb, as `multimorph animate -o`): morph "
-      "targets and one weight animation, resampled at fps where average mode needs it. Raises InvalidInput for "
-      "settings of another object count, fewer than two keys or the rigid method; IoError when it cannot be "
-      "written.");
+      "targets and one weight animation, resampled at fps where average mode needs it. A rigid animation or a "
+      "smooth in-between path is baked (anim/bake.h): samples chosen to stay within 0.1 % of the diagonal, or "
+      "`bake` samples per key interval. Returns {samples, morph_targets, baked} and for a bake {adaptive, capped, "
+      "distance (a fraction of the diagonal), distance_time, checked}. Raises InvalidInput for settings of another "
+      "object count, fewer than two keys, or `bake` where nothing is baked; IoError when it cannot be written.");
 }
 
 }  // namespace mm::python

@@ -81,6 +81,46 @@ def test_write_animation_refusals(py_set, tmp_path):
         a.add_key(0, [1, 0, 0, 0])
         a.add_key(1, [0, 1, 0, 0])
         mm.write_animation(tmp_path / "x.glb", py_set, a)
-    with pytest.raises(mm.InvalidInput, match="rigid"):
-        mm.write_animation(tmp_path / "x.glb", py_set, animation(method="rigid"))
+    with pytest.raises(mm.InvalidInput, match="plays exactly in glTF"):
+        mm.write_animation(tmp_path / "x.glb", py_set, animation(), bake=4)  # nothing to bake
+    with pytest.raises(mm.InvalidInput, match="at least 1"):
+        mm.write_animation(tmp_path / "x.glb", py_set, animation(method="rigid"), bake=0)
     assert not (tmp_path / "x.glb").exists()
+
+
+@pytest.mark.parametrize("bake", [None, 2])
+def test_a_rigid_animation_is_baked_as_the_cli_bakes_it(bake, cli_compat, tmp_path):
+    keys = tmp_path / "keys.json"
+    mm.write_settings(keys, animation(method="rigid"))
+    more = [] if bake is None else ["--bake", bake]
+    out = run_cli("animate", cli_compat / "set.glb", "--keys", keys, *more, "-o", tmp_path / "cli.glb")
+    s = mm.read_set(cli_compat / "set.glb")
+    report = mm.write_animation(tmp_path / "py.glb", s, mm.read_settings(keys), bake=bake)
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    assert report["baked"] and report["adaptive"] == (bake is None) and not report["capped"]
+    assert f"baked the rigid path: {report['samples']} samples" in out
+    assert f"at most {100 * report['distance']:.4f} % of the diagonal" in out
+    assert report["morph_targets"] == report["samples"]  # one per sample, the base as the mesh
+    if bake is None:
+        assert 0 < report["distance"] <= 1e-3
+    else:
+        assert report["samples"] == 2 * bake + 1  # two key intervals
+
+
+def test_a_smooth_inbetween_path_is_baked(cli_compat, tmp_path):
+    a = mm.Animation(3, names=NAMES)
+    a.add_key(0.0, [1, 0, 0])
+    a.add_key(1.0, [0, 0, 1])
+    a.inbetweens = [(1, 2, 0.4)]
+    assert a.inbetweens == [(1, 2, 0.4)] and a.inbetween_path == "linear"
+    assert not mm.write_animation(tmp_path / "exact.glb", mm.read_set(cli_compat / "set.glb"), a)["baked"]
+    a.inbetween_path = "smooth"
+    keys = tmp_path / "keys.json"
+    mm.write_settings(keys, a)
+    assert '"inbetween_path": "smooth"' in keys.read_text()
+    run_cli("animate", cli_compat / "set.glb", "--keys", keys, "-o", tmp_path / "cli.glb")
+    report = mm.write_animation(tmp_path / "py.glb", mm.read_set(cli_compat / "set.glb"), a)
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    assert report["baked"] and report["morph_targets"] == 2 and report["distance"] <= 1e-3
+    with pytest.raises(mm.InvalidInput):
+        a.inbetween_path = "curvy"

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "multimorph/anim/bake.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/anim_gltf.h"
@@ -60,8 +61,8 @@ std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleS
   api["/api/animation"] = [set](const ApiRequest& req) {
     const Animation animation = settings_for(req, *set);
     require_playable(animation, kSettingsSource);
-    return Resource{"model/gltf-binary", encode_animation_glb(*set, weight_track(animation, kDefaultFps)),
-                    "animation.glb"};
+    const GltfAnimation g = gltf_animation(*set, animation, {.fps = kDefaultFps});  // a rigid one baked
+    return Resource{"model/gltf-binary", encode_animation_glb(g.set ? *g.set : *set, g.track), "animation.glb"};
   };
 
   // The settings file `animate --save-settings animation.FORMAT` writes.

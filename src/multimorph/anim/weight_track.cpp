@@ -177,6 +177,11 @@ WeightTrack weight_track(const Animation& animation, double fps) {
   if (!(fps > 0.0 && fps <= 1000.0)) throw InvalidInput("frame rate " + std::to_string(fps) + " not in (0, 1000]");
   const auto& keys = animation.keys();
   const BlendOptions bo = animation.blend_options();
+  if (bo.method == BlendMethod::rigid)
+    throw InvalidInput("glTF morph targets play a linear blend; a rigid animation is baked (anim/bake.h)");
+  if (!bo.inbetweens.empty() && bo.inbetween_path == InbetweenPath::smooth &&
+      animation.options().interpolation != Interpolation::step)
+    throw InvalidInput("glTF morph weights cannot follow a smooth in-between path; it is baked (anim/bake.h)");
   WeightTrack track;
   track.objects = n;
   track.interpolation = track.key_interpolation = animation.options().interpolation;
@@ -229,7 +234,7 @@ WeightTrack weight_track(const Animation& animation, double fps) {
 
   const auto push = [&](const std::vector<double>& g) { track.values.insert(track.values.end(), g.begin(), g.end()); };
   const auto path = [&](const std::vector<double>& c) {
-    return bo.inbetweens.empty() ? c : apply_inbetweens(c, bo.base, bo.inbetweens);
+    return bo.inbetweens.empty() ? c : apply_inbetweens(c, bo.base, bo.inbetweens, bo.inbetween_path);
   };
   const std::vector<double> g0 = target_weights(std::vector<double>(n, 0.0), bo.base);
   const auto tangent = [&](const CoefficientKey& key, int side) {  // linear part of target_weights ∘ path

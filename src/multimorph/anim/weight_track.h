@@ -18,7 +18,9 @@
 //! In-betweens (blend.h) bend each target's path at their weights: the track gets a key wherever
 //! a target's coefficient crosses one of them between keys (linear: where the line does; cubic:
 //! the roots of the Hermite, with different in- and out-tangents there), so the paths stay exact
-//! in every mode above; glTF sees the in-between objects as plain morph targets.
+//! in every mode above; glTF sees the in-between objects as plain morph targets. A rigid animation
+//! and a smooth in-between path (between step keys) are curves no weight track plays: anim/bake.h
+//! samples them.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -60,7 +62,8 @@ struct WeightTrack {
 
 //! The track that reproduces `animation` (see the file comment); fps is used only to resample.
 //! \throw InvalidInput for fewer than two keys, fewer than 2 objects, fps not in (0, 1000], key
-//! times that coincide in float32, Σw = 0 at a sample in average mode.
+//! times that coincide in float32, Σw = 0 at a sample in average mode, the rigid method, a smooth
+//! in-between path with linear or cubic keys.
 [[nodiscard]] WeightTrack weight_track(const Animation& animation, double fps = 30.0);
 
 }  // namespace mm
