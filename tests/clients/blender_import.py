@@ -1,6 +1,8 @@
 # Blender's own glTF importer on the animated files of make_files.sh: one shape key per morph
 # target, named after the input, and at three times the evaluated vertex positions match the
-# frames `animate --frames` wrote, within 1e-5 of the bounding-box diagonal.
+# frames `animate --frames` wrote, within 1e-5 of the bounding-box diagonal (the baked rigid
+# animation: one shape key per sample, rigid_0000, ...; exact at its first and last keys, within
+# its bake's 0.1 % between samples).
 # Usage: blender --background --factory-startup --python blender_import.py -- DIR
 import sys
 
@@ -11,9 +13,11 @@ numpy.bool = bool  # Debian's Blender 3.4 importer still uses numpy.bool, gone i
 import bpy
 
 TOLERANCE = 1e-5  # of the bounding-box diagonal
+BAKE_TOLERANCE = 1e-3  # animate -o's default bake of a rigid path
 FRAMES_FPS = 4    # make_files.sh writes frames at 4 fps
 SET = ["letter_g", "cylinder"]
-# name: morph target names, sampled times (s). Between keys for LINEAR and STEP; at the keys for
+# name: morph target names (or the prefix of a bake's numbered samples), sampled times (s) or
+# (time, tolerance) pairs. Between keys for LINEAR and STEP; at the keys for
 # CUBICSPLINE, since Blender 3.4 imports it as Bézier keys with automatic handles (it drops the
 # file's tangents), which agree with the file only at the keys.
 CASES = {
@@ -25,6 +29,7 @@ CASES = {
     "sparse": (["stretched", "lifted"], [0.5, 1.0, 2.0]),
     "inbetween": (SET, [0.25, 0.75, 1.5]),
     "inbetween_cubic": (SET, [1.0, 2.0]),
+    "rigid": ("rigid_", [0.0, 2.0, (0.25, BAKE_TOLERANCE), (0.75, BAKE_TOLERANCE), (1.5, BAKE_TOLERANCE)]),
 }
 
 
@@ -42,6 +47,8 @@ def check(directory, name, targets, times):
     obj = meshes[0]
     keys = obj.data.shape_keys
     names = [k.name for k in keys.key_blocks] if keys else []
+    if isinstance(targets, str):  # a bake's samples: PREFIX0000, PREFIX0001, ...
+        targets = [f"{targets}{i:04d}" for i in range(max(len(names) - 1, 0))]
     if names != ["Basis"] + targets:
         return [f"shape keys {names}, expected {['Basis'] + targets}"]
     action = keys.animation_data.action if keys.animation_data else None
@@ -57,6 +64,7 @@ def check(directory, name, targets, times):
     problems = []
     fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
     for t in times:
+        t, tolerance = t if isinstance(t, tuple) else (t, TOLERANCE)
         frame = t * fps
         if abs(frame - round(frame)) > 1e-9:
             return [f"time {t} s is not a whole frame at {fps} fps"]
@@ -75,8 +83,8 @@ def check(directory, name, targets, times):
         diagonal = numpy.linalg.norm(ours.max(axis=0) - ours.min(axis=0))
         error = numpy.abs(gltf - ours).max() / diagonal
         print(f"  {name} t={t}: max |Blender - ours| = {error:.2e} of the diagonal")
-        if not error <= TOLERANCE:
-            problems.append(f"t={t}: positions differ by {error:.3g} of the diagonal (tolerance {TOLERANCE})")
+        if not error <= tolerance:
+            problems.append(f"t={t}: positions differ by {error:.3g} of the diagonal (tolerance {tolerance})")
     return problems
 
 

@@ -5,8 +5,8 @@
 #   partial.glb (a set whose targets move part of the base, written here), and anim_NAME.glb
 #   with frames_NAME/ at 4 fps (t = 0, 0.25, ..., 2 s) for NAME in linear, step, cubic
 #   (relative mode), average (key sums differ: resampled), average_cubic (equal sums:
-#   CUBICSPLINE), sparse (partial.glb, cubic) and inbetween, inbetween_cubic (letter_g an
-#   in-between of the cylinder).
+#   CUBICSPLINE), sparse (partial.glb, cubic), inbetween, inbetween_cubic (letter_g an
+#   in-between of the cylinder) and rigid (--method rigid, baked: one morph target per sample).
 # Usage: make_files.sh MULTIMORPH DIR
 set -euo pipefail
 mm=$(realpath "$1") dir=$2
@@ -61,6 +61,12 @@ cat >keys_inbetween.xml <<'EOF'
 EOF
 anim inbetween set.glb keys_inbetween.xml --inbetween letter_g=cylinder@0.4
 anim inbetween_cubic set.glb keys_inbetween.xml --inbetween letter_g=cylinder@0.4 --interpolation cubic
+# The rigid path, baked by default (within 0.1 % of the diagonal, exact at its samples, the keys
+# among them). The default halves key intervals, so the keys move to 0.6 and 1.3 s to keep the
+# sampled times 0.25, 0.75 and 1.5 s between samples.
+sed -e 's/time="0.5"/time="0.6"/' -e 's/time="1"/time="1.3"/' keys.xml >keys_rigid.xml
+anim rigid set.glb keys_rigid.xml --method rigid
+grep -q "baked the rigid path: .* chosen to stay within 0.1 %" <(grep -B1 anim_rigid.glb make_files.log) || { echo "make_files.sh: the rigid animation was not baked" >&2; exit 1; }
 grep -q "at in-betweens' weights" <(grep anim_inbetween.glb make_files.log) || { echo "make_files.sh: no key at the in-between" >&2; exit 1; }
 grep -q 'resampled' <(grep anim_average.glb make_files.log) || { echo "make_files.sh: average mode was not resampled" >&2; exit 1; }
 grep -q 'CUBICSPLINE' <(grep anim_average_cubic.glb make_files.log) || { echo "make_files.sh: average cubic is not CUBICSPLINE" >&2; exit 1; }

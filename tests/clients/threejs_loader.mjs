@@ -2,7 +2,9 @@
 // make_files.sh: set.glb and partial.glb have their morph targets; every anim_NAME.glb has them,
 // one clip of the keys' duration with one morph-weight track, and at three times the mixer's
 // positions (base + Σ influence × target, as the vertex shader blends them) match the frames
-// `animate --frames` wrote within 1e-5 of the bounding-box diagonal.
+// `animate --frames` wrote within 1e-5 of the bounding-box diagonal. The baked rigid animation has
+// one morph target per sample (rigid_0000, ...): exact at its first key (a sample; not at the clip's
+// end, where the mixer loops back to its start), within the bake's 0.1 % between samples.
 // Usage: node threejs_loader.mjs DIR
 import { readFileSync } from "node:fs";
 import { clientImport } from "./clients.mjs";
@@ -16,6 +18,7 @@ const DURATION = 2;      // its keys run from 0 to 2 s
 const SET = ["letter_g", "cylinder"];
 const PARTIAL = ["stretched", "lifted"];
 const TIMES = [0.25, 0.75, 1.5];
+const BAKE_TOLERANCE = 1e-3;  // animate -o's default bake of a rigid path
 const CASES = [
   { file: "set.glb", targets: SET },
   { file: "partial.glb", targets: PARTIAL },
@@ -23,6 +26,8 @@ const CASES = [
     ["inbetween_cubic", "cubic"]].map(
     ([n, interpolation]) => ({ file: `anim_${n}.glb`, frames: `frames_${n}`, targets: SET, interpolation })),
   { file: "anim_sparse.glb", frames: "frames_sparse", targets: PARTIAL, interpolation: "cubic" },
+  { file: "anim_rigid.glb", frames: "frames_rigid", targets: "rigid_", interpolation: "linear",
+    times: [[0, TOLERANCE], [0.25, BAKE_TOLERANCE], [0.75, BAKE_TOLERANCE], [1.5, BAKE_TOLERANCE]] },
 ];
 const INTERPOLANT = { linear: THREE.InterpolateLinear, step: THREE.InterpolateDiscrete };
 
@@ -42,7 +47,7 @@ function readObj(path) {
   return v;
 }
 
-async function check({ file, frames, targets, interpolation }) {
+async function check({ file, frames, targets, interpolation, times }) {
   const gltf = await load(`${dir}/${file}`);
   const meshes = [];
   gltf.scene.traverse((o) => o.isMesh && meshes.push(o));
@@ -52,6 +57,8 @@ async function check({ file, frames, targets, interpolation }) {
   const morphs = geometry.morphAttributes.position ?? [];
   const names = Object.keys(mesh.morphTargetDictionary ?? {}).sort((a, b) => mesh.morphTargetDictionary[a] - mesh.morphTargetDictionary[b]);
   const problems = [];
+  if (typeof targets === "string")  // a bake's samples: PREFIX0000, PREFIX0001, ...
+    targets = names.map((_, i) => `${targets}${String(i).padStart(4, "0")}`);
   if (morphs.length !== targets.length || JSON.stringify(names) !== JSON.stringify(targets))
     return [`morph targets ${JSON.stringify(names)} (${morphs.length} position attributes), expected ${JSON.stringify(targets)}`];
   if (!geometry.morphTargetsRelative) problems.push("morph targets are not relative");
@@ -73,7 +80,7 @@ async function check({ file, frames, targets, interpolation }) {
   const mixer = new THREE.AnimationMixer(gltf.scene);
   mixer.clipAction(clip).play();
   const base = geometry.attributes.position;
-  for (const t of TIMES) {
+  for (const [t, tolerance] of times ?? TIMES.map((t) => [t, TOLERANCE])) {
     mixer.setTime(t);
     const w = mesh.morphTargetInfluences;
     const ours = readObj(`${dir}/${frames}/frame_${String(Math.round(t * FRAMES_FPS)).padStart(4, "0")}.obj`);
@@ -93,7 +100,7 @@ async function check({ file, frames, targets, interpolation }) {
       }
     const diagonal = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
     console.log(`  ${file} t=${t}: max |three.js - ours| = ${(error / diagonal).toExponential(2)} of the diagonal`);
-    if (!(error <= TOLERANCE * diagonal)) problems.push(`t=${t}: positions differ by ${(error / diagonal).toPrecision(3)} of the diagonal`);
+    if (!(error <= tolerance * diagonal)) problems.push(`t=${t}: positions differ by ${(error / diagonal).toPrecision(3)} of the diagonal (tolerance ${tolerance})`);
   }
   return problems;
 }
