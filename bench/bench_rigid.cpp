@@ -1,6 +1,8 @@
 // Rotation-aware blending at 100k vertices × 8 targets (issue goal: ≤ 16 ms per weight vector
 // after a preparation of ≤ 2 s on this 2-core machine), with the linear float32 Blender on the same
-// set in the same run as the yardstick.
+// set in the same run as the yardstick. Then the glTF bake of a rigid animation on the same set
+// (anim/bake.h, preparation included), with the 31 rigid frames of the same second (what
+// `animate --frames` computes at 30 fps, preparation included) as its yardstick.
 //
 // The set: octa:316 (99,858 vertices) stretched into an ellipsoid, and 8 copies turned, bent and
 // twisted by different amounts, so every triangle's rotation differs.
@@ -9,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "multimorph/anim/bake.h"
 #include "multimorph/blend/blender.h"
 #include "multimorph/blend/rigid_blend.h"
 #include "multimorph/compat/sphere_grid.h"
@@ -29,7 +32,7 @@ const mm::CompatibleSet& set() {
       std::vector<mm::Vec3> shape = base;
       const double a = 0.25 * i;  // radians: up to 2 (115°)
       for (mm::Vec3& p : shape) {
-        const double along = p.x() / 3;  // -1..1
+        const double along = p.x() / 3;                                 // -1..1
         p = Eigen::AngleAxisd(a * along, mm::Vec3::UnitX()) * p;        // twist
         p = Eigen::AngleAxisd(0.5 * a * along, mm::Vec3::UnitZ()) * p;  // bend-like turn along the length
       }
@@ -66,9 +69,38 @@ void BM_LinearBlender(benchmark::State& state) {
   }
 }
 
+// One second from object 0 to object 8 (a 115° twist and a 57° turn), rigid.
+mm::Animation rigid_animation() {
+  mm::Animation a(kTargets + 1, {.method = mm::BlendMethod::rigid});
+  std::vector<double> w(kTargets + 1, 0.0);
+  a.add_key(0, w);
+  w[kTargets] = 1;
+  a.add_key(1, w);
+  return a;
+}
+
+void BM_RigidBake(benchmark::State& state) {
+  const mm::Animation a = rigid_animation();
+  mm::BakeReport report;
+  for (auto _ : state) report = *mm::gltf_animation(set(), a).bake;
+  state.counters["samples"] = static_cast<double>(report.samples);
+  state.counters["distance_percent"] = 100 * report.distance;
+  state.counters["checked"] = static_cast<double>(report.checked);
+}
+
+void BM_RigidFrames(benchmark::State& state) {
+  const mm::Animation a = rigid_animation();
+  for (auto _ : state) {
+    const mm::PreparedBlend blend(set(), a.blend_options());
+    for (int f = 0; f <= 30; ++f) benchmark::DoNotOptimize(blend.positions(a.evaluate(f / 30.0)).data());
+  }
+}
+
 BENCHMARK(BM_RigidPrepare)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_RigidBlend)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LinearBlender)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RigidBake)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_RigidFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 
