@@ -1,6 +1,7 @@
 // End-to-end tests of `multimorph render`: a mesh, a blend of a set, sheets, exit codes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -64,6 +65,38 @@ TEST(RenderCli, RendersAMeshDeterministically) {
   r = run_cli("render " + d("g.obj") + " -o " + d("o.png") + " --size 160x120 --overlay " + d("g.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("overlay"), std::string::npos);
+}
+
+// --frame-box frames a given box: the shape's own bounding box gives the default picture, a
+// larger one another; a box that is not one, or a sheet, is refused.
+TEST(RenderCli, FrameBoxFramesTheGivenBox) {
+  const Dir d("frame_box");
+  const TriMesh g = make_shape("letter_g", {.resolution = 12});
+  write_mesh(d.dir / "g.obj", g);
+  const BoundingBox b = bounding_box(g);
+  const auto box = [](const Vec3& lo, const Vec3& hi) {
+    char text[256];
+    std::snprintf(text, sizeof text, " --frame-box %.17g,%.17g,%.17g,%.17g,%.17g,%.17g", lo.x(), lo.y(), lo.z(), hi.x(),
+                  hi.y(), hi.z());
+    return std::string(text);
+  };
+  const std::string render = "render " + d("g.obj") + " --size 120x90 -o ";
+  ASSERT_EQ(run_cli(render + d("own.png")).exit_code, 0);
+  CliResult r = run_cli(render + d("box.png") + box(b.min, b.max));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(d.bytes("own.png"), d.bytes("box.png"));
+  r = run_cli(render + d("big.png") + box(b.min - b.max, 2 * b.max));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(d.bytes("own.png"), d.bytes("big.png"));
+  for (const std::string& bad :
+       {box(b.max, b.min), std::string(" --frame-box 0,0,0,1,1"), std::string(" --frame-box 0,0,0,0,0,0")}) {
+    r = run_cli(render + d("bad.png") + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << r.err;
+  }
+  write_set(d);
+  r = run_cli("render " + d("set.glb") + " --sheet pairs -o " + d("s.png") + " --frame-box 0,0,0,1,1,1");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(d.dir / "bad.png"));
 }
 
 // The extension names the format: .jpg/.jpeg are JPEG, .png PNG, anything else refused before work.

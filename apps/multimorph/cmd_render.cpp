@@ -1,5 +1,6 @@
 // multimorph render IN... -o OUT.png [--size WxH] [--view AZ,EL] [--wireframe] [--color C]
-//   [--background C] [--overlay MESH] [WEIGHTS as blend] [--sheet polygon|pairs --grid K] [--timings]
+//   [--background C] [--overlay MESH] [--frame-box X0,Y0,Z0,X1,Y1,Z1] [WEIGHTS as blend]
+//   [--sheet polygon|pairs --grid K] [--timings]
 #include <cstdio>
 
 #include "cli.h"
@@ -48,7 +49,7 @@ void add_render_command(CLI::App& app, int& result) {
     ImageArgs image;
     WeightArgs weights;
     std::string sheet;
-    std::string frame;
+    std::string frame, frame_box;
     int grid = 5;
     bool no_labels = false;
     bool timings = false;
@@ -74,6 +75,10 @@ void add_render_command(CLI::App& app, int& result) {
                   "(one frame for every tile: sizes compare) or each (every tile framed to its own shape)")
       ->check(CLI::IsMember({"auto", "common", "each"}))
       ->needs(s);
+  cmd->add_option("--frame-box", opt->frame_box,
+                  "Frame this box MIN_X,MIN_Y,MIN_Z,MAX_X,MAX_Y,MAX_Z instead of the shape's own bounding box "
+                  "(pictures of different shapes at one scale)")
+      ->excludes(s);
   cmd->add_flag("--timings", opt->timings, "Print the seconds of each stage (read, normals, BVH, rays, PNG)");
   for (auto* w : weight_choices) s->excludes(w);
 
@@ -87,6 +92,12 @@ void add_render_command(CLI::App& app, int& result) {
     const bool sheet = !opt->sheet.empty();
     RenderOptions ro = sheet ? render_options(opt->image, 256, 256) : render_options(opt->image, 800, 600);
     if (!opt->overlay_color.empty()) ro.overlay_color = parse_color(opt->overlay_color);
+    if (!opt->frame_box.empty()) {
+      const std::vector<double> b = parse_point(opt->frame_box, 6, "--frame-box");
+      ro.frame = BoundingBox{.min = Vec3(b[0], b[1], b[2]), .max = Vec3(b[3], b[4], b[5])};
+      if (!(ro.frame->min.array() <= ro.frame->max.array()).all() || !(ro.frame->diagonal() > 0))
+        throw InvalidInput("--frame-box: '" + opt->frame_box + "' is not a box (MIN_X,MIN_Y,MIN_Z,MAX_X,MAX_Y,MAX_Z)");
+    }
 
     const bool is_set = opt->inputs.size() > 1 || is_set_file(opt->inputs[0]);
     if (!is_set && (opt->weights.given() || sheet || !opt->weights.masks.empty()))
