@@ -58,7 +58,8 @@
 #include "multimorph/blend/polyhedron_space.h"
 #include "multimorph/blend/weight_source.h"
 #include "multimorph/blend/weights.h"
-// anim: keyframes, settings, the glTF weight track
+// anim: keyframes, settings, the glTF weight track and the bake of what it cannot play
+#include "multimorph/anim/bake.h"
 #include "multimorph/anim/keyframes.h"
 #include "multimorph/anim/settings.h"
 #include "multimorph/anim/weight_track.h"
