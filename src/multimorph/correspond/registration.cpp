@@ -449,7 +449,11 @@ std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
       r.seconds = watch.lap();
       return;
     }
-    const std::vector<Vec3> fitted = fit_surface(meshes[i], placed, meshes[ref], reference.query);
+    // One surface after the similarity (a re-triangulated or moved copy): closest points are the
+    // correspondence as they stand. Otherwise the shape is first bent onto the reference.
+    const std::vector<Vec3> fitted = a.score <= options.one_surface_residual
+                                         ? placed
+                                         : fit_surface(meshes[i], placed, meshes[ref], reference.query);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);

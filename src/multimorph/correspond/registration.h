@@ -26,6 +26,12 @@ struct RegistrationOptions {
   //! bent, twisted and stretched copies 0.06-2.1 %; a cow and a bull 4.2 %; the thesis's objects
   //! 4.2-13 %. Different shapes keep their own maps, each aligned to its shape as it stands.
   double max_shape_residual = 0.03;
+  //! Inputs at most this far from the reference after the best similarity (RMS, a fraction of its
+  //! diagonal) are taken for one surface: their closest points are the correspondence, without the
+  //! non-rigid fit (fit_surface) that bent, twisted or stretched copies need. Measured on the
+  //! correspondence benchmark's copies: re-triangulated and turned ones 0.03-0.11 % (the man turned
+  //! 137°: 0.39 %, the fit runs), bent, twisted and stretched ones 1.2-2.9 %.
+  double one_surface_residual = 0.0025;
   //! The non-rigid stage: each input's map remade with a data term. Without it, maps are only turned.
   bool warp = true;
   //! The warp is kept only where the correspondence is consistent: at most this share of the input's
