@@ -1,6 +1,8 @@
-// multimorph view SET.glb | MESH... [--port P] [the options of compat_options.h]
-// Serves the browser viewer (web/, embedded at build time), the set and the API of
-// view/view_api.h on 127.0.0.1 until SIGINT or SIGTERM; prints the URL and opens no browser.
+// multimorph view SET.glb | MESH... [--port P] [--blend-method linear|rigid] [--inbetween NAME=TARGET@W ...]
+//   [--inbetween-path linear|smooth] [the options of compat_options.h]
+// Serves the browser viewer (web/, embedded at build time), the set, the settings the page starts
+// with (/settings.json) and the API of view/view_api.h on 127.0.0.1 until SIGINT or SIGTERM;
+// prints the URL and opens no browser.
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 
 #include "cli.h"
 #include "compat_options.h"
+#include "multimorph/anim/settings.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
 #include "multimorph/io/write_mesh.h"
@@ -83,12 +86,23 @@ Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat,
   return served;
 }
 
+// The settings the page starts with: the settings JSON (anim/settings.h) of an animation without
+// keys and with the command line's method, in-betweens and path; the page reads it as it reads a
+// settings file it loads.
+std::string start_settings(const CompatibleSet& set, const BlendOptions& bo) {
+  const Animation animation(
+      set.num_objects(),
+      {.base = bo.base, .method = bo.method, .inbetweens = bo.inbetweens, .inbetween_path = bo.inbetween_path});
+  return format_settings(animation, SettingsFormat::json);
+}
+
 }  // namespace
 
 void add_view_command(CLI::App& app, int& result) {
   struct Options {
     std::vector<std::string> inputs;
     int port = 0;
+    WeightArgs blend;  // the path options only: the page gives the weights, mode and base
     CompatArgs compat;
   };
   auto opt = std::make_shared<Options>();
@@ -99,6 +113,7 @@ void add_view_command(CLI::App& app, int& result) {
                   "compatible first (as 'compat' does, with its options)")
       ->required();
   cmd->add_option("--port", opt->port, "TCP port (0: a free one)")->check(CLI::Range(0, 65535))->capture_default_str();
+  add_path_options(*cmd, opt->blend, "--blend-method");  // -m/--method is compat's (remesh, overlay)
   const std::vector<CLI::Option*> compat_options = add_compat_options(*cmd, opt->compat);
 
   cmd->callback([opt, compat_options, &result] {
@@ -145,7 +160,10 @@ void add_view_command(CLI::App& app, int& result) {
     std::optional<view::ViewServer> server;  // outlives the stopper, which may be calling stop()
     try {
       Served served = prepare(opt->inputs, opt->compat, compat_given);
+      // Checked as `blend` checks them (its default base, the first object: the page's at the start).
+      const BlendOptions bo = blend_options(opt->blend, *served.set);
       std::map<std::string, view::Resource> resources;
+      resources["/settings.json"] = {"application/json", start_settings(*served.set, bo)};
       for (const view::WebAsset& a : view::web_assets())
         resources[std::string(a.path)] = {std::string(a.content_type), std::string(a.bytes)};
       resources["/set.glb"] = {"model/gltf-binary", std::move(served.set_glb)};

@@ -73,15 +73,28 @@ std::vector<fs::path> WeightArgs::files() const {
   return out;
 }
 
+void add_path_options(CLI::App& cmd, WeightArgs& a, const std::string& method_option) {
+  cmd.add_option(method_option, a.method,
+                 "linear: each vertex on a straight line (blend shapes); rigid: each triangle's rotation blended, "
+                 "then one Poisson solve (turns and bends keep their volume)")
+      ->check(CLI::IsMember({"linear", "rigid"}))
+      ->capture_default_str();
+  cmd.add_option("--inbetween", a.inbetweens,
+                 "NAME=TARGET@W: object NAME is TARGET's shape at weight W in (0, 1); TARGET's delta follows the "
+                 "path through its in-betweens (repeatable)")
+      ->expected(1)
+      ->take_all();
+  cmd.add_option("--inbetween-path", a.inbetween_path,
+                 "The path through a target's in-betweens: linear (straight segments) or smooth (a Catmull-Rom "
+                 "curve through them)")
+      ->check(CLI::IsMember({"linear", "smooth"}))
+      ->capture_default_str();
+}
+
 std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
   cmd.add_option("--mode", a.mode,
                  "relative: base + sum w_i (T_i - base); average: sum w_i T_i / sum w_i; mean: weights ignored")
       ->check(CLI::IsMember({"relative", "average", "mean"}))
-      ->capture_default_str();
-  cmd.add_option("--method", a.method,
-                 "linear: each vertex on a straight line (blend shapes); rigid: each triangle's rotation blended, "
-                 "then one Poisson solve (turns and bends keep their volume)")
-      ->check(CLI::IsMember({"linear", "rigid"}))
       ->capture_default_str();
   cmd.add_option("--base", a.base, "Base object by name (relative mode; default: the first)");
   cmd.add_flag("--base-weight-counts", a.base_weight_counts,
@@ -103,16 +116,7 @@ std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& a) {
   cmd.add_option("--mask", a.masks, "NAME=FILE: limit a target to the vertices of a mask file (repeatable)")
       ->expected(1)
       ->take_all();
-  cmd.add_option("--inbetween", a.inbetweens,
-                 "NAME=TARGET@W: object NAME is TARGET's shape at weight W in (0, 1); TARGET's delta follows the "
-                 "path through its in-betweens (repeatable)")
-      ->expected(1)
-      ->take_all();
-  cmd.add_option("--inbetween-path", a.inbetween_path,
-                 "The path through a target's in-betweens: linear (straight segments) or smooth (a Catmull-Rom "
-                 "curve through them)")
-      ->check(CLI::IsMember({"linear", "smooth"}))
-      ->capture_default_str();
+  add_path_options(cmd, a);
   const std::vector<CLI::Option*> choices = {w, p, t, h, c};
   for (auto* x : choices)
     for (auto* y : choices)
@@ -203,11 +207,15 @@ TriMesh write_blend(const fs::path& output, const CompatibleSet& set, std::span<
 
 std::string encode_blend(const CompatibleSet& set, std::span<const double> weights, const BlendOptions& options,
                          std::optional<double> crease_deg, const std::string& format) {
+  return encode_blended(blend(set, weights, options), crease_deg, format);
+}
+
+std::string encode_blended(const TriMesh& mesh, std::optional<double> crease_deg, const std::string& format) {
   WriteOptions write;
   write.format = format;
   write.crease_angle_deg = crease_deg;
   write.name = "blend";  // as write_blend names it after blend.FORMAT
-  return encode_mesh(blend(set, weights, options), write);
+  return encode_mesh(mesh, write);
 }
 
 void require_playable(const Animation& animation, const std::string& source) {

@@ -48,6 +48,10 @@ struct WeightArgs {
 //! Registers the WeightArgs options on `cmd`, the weight choices mutually exclusive.
 //! Returns the options that give weights (for a command's own excludes()).
 std::vector<CLI::Option*> add_weight_options(CLI::App& cmd, WeightArgs& args);
+//! Registers the path options alone: --method (named `method_option`), --inbetween,
+//! --inbetween-path. add_weight_options includes them; `view`, whose weights come from the page,
+//! takes only these, its blend method as --blend-method (its --method is compat's).
+void add_path_options(CLI::App& cmd, WeightArgs& args, const std::string& method_option = "--method");
 
 //! Mode, base, base-weight-counts and masks (mask files read) for `set`.
 //! \throw InvalidInput for an unknown base, a mask option that is not NAME=FILE, two masks for one
@@ -78,6 +82,9 @@ TriMesh write_blend(const std::filesystem::path& output, const CompatibleSet& se
 //! The bytes write_blend writes to blend.FORMAT. \throw as blend and encode_mesh.
 std::string encode_blend(const CompatibleSet& set, std::span<const double> weights, const BlendOptions& options,
                          std::optional<double> crease_deg, const std::string& format);
+//! The same bytes for a blend already made (`view` keeps the rigid method's preparation between
+//! requests). \throw as encode_mesh.
+std::string encode_blended(const TriMesh& mesh, std::optional<double> crease_deg, const std::string& format);
 
 //! animate's --fps default (also the rate an animated glTF is resampled at where it must be).
 inline constexpr double kDefaultFps = 30.0;

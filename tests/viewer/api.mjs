@@ -1,6 +1,7 @@
 // The viewer's HTTP API (issue 9): every export equals, byte for byte, what the CLI writes for
-// the same set and settings (blend, animate -o, animate --save-settings); bad requests are 400
-// with a one-line message, a foreign Origin is 403, a large body 413; /originals.glb exists only
+// the same set and settings (blend, animate -o, animate --save-settings), in-betweens and the rigid
+// method included; /api/positions gives blend's positions as float32 (issue 18); bad requests are
+// 400 with a one-line message, a foreign Origin is 403, a large body 413; /originals.glb exists only
 // when `view` made plain meshes compatible itself, with one node per input.
 // Usage: node api.mjs MULTIMORPH SET.glb WORK_DIR (WORK_DIR/shapes holds the set's input meshes)
 import http from "node:http";
@@ -85,6 +86,71 @@ for (const [what, path, body, pattern] of [
 const notJson = await request(server, { path: "/api/blend?format=obj", body: "{weights" });
 check("blend with a body that is not JSON is 400", badRequest(notJson, /not valid JSON/), `${notJson.status} ${notJson.body.toString().trim()}`);
 
+// ---- in-betweens and the rigid method: blend's bytes; /api/positions: blend's positions as float32
+const ib = [{ object: 1, target: 2, weight: 0.4 }];
+const paths = [
+  { format: "obj", body: { weights: [0, 0, 0.7], inbetweens: ib }, args: ["--inbetween", "sphere=cone@0.4"] },
+  { format: "obj", body: { weights: [0, 0, 1.2], inbetweens: ib, inbetween_path: "smooth" },
+    args: ["--inbetween", "sphere=cone@0.4", "--inbetween-path", "smooth"] },
+  { format: "glb", body: { weights: [0.2, 0, 0.5], mode: "average", inbetweens: ib, inbetween_path: "smooth" },
+    args: ["--mode", "average", "--inbetween", "sphere=cone@0.4", "--inbetween-path", "smooth"] },
+  { format: "obj", body: { weights: [0, 0.3, 0.6], method: "rigid" }, args: ["--method", "rigid"] },
+  { format: "obj", body: { weights: [0.5, 0, 0.6], base: 1, method: "rigid" }, args: ["--method", "rigid", "--base", "sphere"] },
+  { format: "obj", body: { weights: [0, 0, 0.7], method: "rigid", inbetweens: ib }, args: ["--method", "rigid", "--inbetween", "sphere=cone@0.4"] },
+];
+const floats = (bytes) => new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.length));
+const objPositions = (file) => readFileSync(file, "utf8").split("\n").filter((l) => l.startsWith("v "))
+  .flatMap((l) => l.split(/\s+/).slice(1, 4).map(Number));
+for (const [i, b] of paths.entries()) {
+  const dir = `${cli}/paths${i}`;
+  mkdirSync(dir, { recursive: true });
+  run("blend", set, "--weights", b.body.weights.join(","), ...b.args, "-o", `${dir}/blend.${b.format}`);
+  const r = await request(server, { path: `/api/blend?format=${b.format}`, body: JSON.stringify(b.body) });
+  check(`blend ${b.format} ${JSON.stringify(b.body)} equals the CLI's file`,
+        r.status === 200 && r.body.equals(readFileSync(`${dir}/blend.${b.format}`)), `${r.status} ${r.body.toString().slice(0, 200).trim()}`);
+  if (b.format !== "obj") continue;
+  // The CLI's positions are the double blend in shortest decimals; the server's their float32.
+  run("blend", set, "--weights", b.body.weights.join(","), ...b.args, "--no-normals", "-o", `${dir}/positions.obj`);
+  const ref = objPositions(`${dir}/positions.obj`);
+  const p = await request(server, { path: "/api/positions", body: JSON.stringify(b.body) });
+  const mine = p.status === 200 ? floats(p.body) : new Float32Array();
+  const exact = mine.length === ref.length && ref.every((x, k) => Math.fround(x) === mine[k]);
+  check(`positions ${JSON.stringify(b.body)} are blend's, rounded to float32`, p.status === 200 && exact &&
+        p.headers["content-type"] === "application/octet-stream" && /^app;dur=[0-9.]+$/.test(p.headers["server-timing"] ?? ""),
+        `${p.status} ${mine.length}/${ref.length} values ${p.headers["server-timing"]}`);
+}
+for (const [what, body, pattern] of [
+  ["a wrong weight count", { weights: [1, 0] }, /weights: 2 values for 3 objects/],
+  ["NaN (not JSON)", '{"weights": [NaN, 0, 0]}', /not valid JSON/],
+  ["a weight that overflows to infinity", '{"weights": [1e999, 0, 0], "method": "rigid"}', /weight 0 is not finite|not valid JSON/],
+  ["a weight that is null", { weights: [null, 0, 0] }, /weights: expected a list of numbers/],
+  ["a weight that is a string", { weights: ["1", 0, 0] }, /weights: expected a list of numbers/],
+  ["an unknown base", { weights: [1, 0, 0], base: 3, method: "rigid" }, /base: expected an object index from 0 to 2/],
+  ["a base by name", { weights: [1, 0, 0], base: "cube" }, /base: expected an object index/],
+  ["an unknown method", { weights: [1, 0, 0], method: "curvy" }, /unknown blend method 'curvy'/],
+  ["a method that is not a string", { weights: [1, 0, 0], method: 1 }, /method: expected linear or rigid/],
+  ["an unknown in-between path", { weights: [1, 0, 0], inbetweens: ib, inbetween_path: "wiggly" }, /unknown in-between path 'wiggly'/],
+  ["in-betweens that are not a list", { weights: [1, 0, 0], inbetweens: { object: 1 } }, /inbetweens: expected a list/],
+  ["an in-between without a weight", { weights: [1, 0, 0], inbetweens: [{ object: 1, target: 2 }] }, /inbetweens\[0\]\.weight: expected a number/],
+  ["an in-between of an unknown object", { weights: [1, 0, 0], inbetweens: [{ object: 7, target: 2, weight: 0.5 }] },
+    /inbetweens\[0\]\.object: expected an object index from 0 to 2/],
+  ["an in-between at weight 1", { weights: [1, 0, 0], inbetweens: [{ object: 1, target: 2, weight: 1 }] }, /not strictly between 0 and 1/],
+  ["an in-between at weight 0", { weights: [1, 0, 0], inbetweens: [{ object: 1, target: 2, weight: 0 }] }, /not strictly between 0 and 1/],
+  ["the base as an in-between", { weights: [1, 0, 0], inbetweens: [{ object: 0, target: 2, weight: 0.5 }] }, /the base \(object 0\)/],
+  ["the base as a target", { weights: [1, 0, 0], method: "rigid", inbetweens: [{ object: 1, target: 0, weight: 0.5 }] }, /the base \(object 0\)/],
+  ["an in-between given twice", { weights: [1, 0, 0], inbetweens: [ib[0], { ...ib[0], weight: 0.6 }] }, /object 1 is given twice/],
+  ["a weight on an in-between", { weights: [0, 0.5, 0.5], inbetweens: ib }, /takes no weight of its own/],
+  ["average weights summing to 0", { weights: [1, 0, -1], mode: "average", method: "rigid" }, /sum/],
+]) {
+  const r = await request(server, { path: "/api/positions", body: typeof body === "string" ? body : JSON.stringify(body) });
+  check(`positions with ${what} is 400`, badRequest(r, pattern), `${r.status} ${r.body.toString().trim()}`);
+}
+const startSettings = await request(server, { path: "/settings.json", method: "GET" });
+const start = startSettings.status === 200 ? JSON.parse(startSettings.body) : {};
+check("/settings.json: settings without keys, method linear, no in-betweens (view without options)",
+      startSettings.headers["content-type"]?.startsWith("application/json") && start.objects === 3 && start.keys?.length === 0 &&
+      start.method === undefined && start.inbetweens === undefined, `${startSettings.status} ${startSettings.body.toString().trim()}`);
+
 // ---- animation and settings: the same bytes as `animate -o` and `animate --save-settings`
 const keys = {
   multimorph_animation: 1, objects: 3, interpolation: "cubic", mode: "relative", base: 0,
@@ -141,6 +207,17 @@ const originals = await request(server, { path: "/originals.glb", method: "GET" 
 check("/originals.glb is 404 for a set file", originals.status === 404, String(originals.status));
 const { code } = await server.stop();
 check("view on the set stops with exit code 0", code === 0, `exit ${code}`);
+
+// ---- view's --blend-method, --inbetween and --inbetween-path: the settings the page starts with
+{
+  const v = await startView(mm, [set, "--blend-method", "rigid", "--inbetween", "sphere=cone@0.4", "--inbetween-path", "smooth"]);
+  const r = await request(v, { path: "/settings.json", method: "GET" });
+  const j = r.status === 200 ? JSON.parse(r.body) : {};
+  check("view --blend-method rigid --inbetween sphere=cone@0.4 --inbetween-path smooth: /settings.json holds them",
+        j.method === "rigid" && j.inbetween_path === "smooth" && JSON.stringify(j.inbetweens) === '[{"object":1,"target":2,"weight":0.4}]',
+        r.body.toString().trim());
+  await v.stop();
+}
 
 // ---- view on plain meshes: made compatible as `compat` makes them, originals served
 const meshes = [`${work}/shapes/cube.obj`, `${work}/shapes/sphere.obj`];

@@ -35,6 +35,9 @@ for (const [path, type] of [["/", "text/html"], ["/index.html", "text/html"], ["
   const r = await request({ path });
   check(`GET ${path} is served`, r.status === 200 && r.headers["content-type"].startsWith(type), `${r.status} ${r.headers["content-type"]}`);
 }
+const start = await request({ path: "/settings.json" });
+check("GET /settings.json is served (the page's start settings)", start.status === 200 &&
+      start.headers["content-type"].startsWith("application/json") && JSON.parse(start.body).objects > 0, String(start.status));
 const glb = await request({ path: "/set.glb" });
 check("GET /set.glb is the given file byte for byte", glb.status === 200 && glb.body.equals(readFileSync(set)));
 
@@ -59,6 +62,17 @@ for (const chunked of [false, true]) {
   const big = await request({ method: "POST", body: Buffer.alloc((1 << 20) + 1), chunked });
   check(`a request body over 1 MiB${chunked ? " sent chunked" : ""} is refused with 413`, big.status === 413, String(big.status));
 }
+for (const path of ["/api/positions", "/api/blend"]) {
+  const r = await request({ path });
+  check(`GET ${path} is not an asset (404)`, r.status === 404, String(r.status));
+}
+const positions = JSON.stringify({ weights: [1, 0, 0], method: "rigid" });
+for (const origin of ["http://evil.example", "null"]) {
+  const r = await request({ path: "/api/positions", method: "POST", headers: { Origin: origin }, body: positions });
+  check(`POST /api/positions from Origin '${origin}' is refused`, r.status === 403, String(r.status));
+}
+const bigWeights = await request({ path: "/api/positions", method: "POST", body: `{"weights": [${"0,".repeat(600000)}0]}` });
+check("a weight list over 1 MiB is refused with 413", bigWeights.status === 413, String(bigWeights.status));
 const post = await request({ method: "POST", body: "x" });
 check("POST outside the API is not served (405)", post.status === 405, String(post.status));
 check("responses carry nosniff and a same-origin CSP",

@@ -1,6 +1,7 @@
 #include "view/api_requests.h"
 
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "multimorph/core/errors.h"
 
@@ -39,6 +40,32 @@ BlendRequest blend_request(const std::string& body, int objects) {
     if (!j.contains(name)) continue;
     if (!j[name].is_boolean()) throw InvalidInput(std::string(name) + ": expected true or false");
     *field = j[name].get<bool>();
+  }
+  for (auto [name, field, choices] : {std::tuple{"method", &r.method, "linear or rigid"},
+                                      {"inbetween_path", &r.inbetween_path, "linear or smooth"}}) {
+    if (!j.contains(name)) continue;
+    if (!j[name].is_string()) throw InvalidInput(std::string(name) + ": expected " + choices);
+    *field = j[name].get<std::string>();
+  }
+  if (j.contains("inbetweens")) {
+    // The settings files' form (anim/settings.h): {"object": I, "target": T, "weight": W}.
+    const json& list = j["inbetweens"];
+    if (!list.is_array()) throw InvalidInput("inbetweens: expected a list of {\"object\", \"target\", \"weight\"}");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const json& b = list[k];
+      const std::string where = "inbetweens[" + std::to_string(k) + "]";
+      if (!b.is_object()) throw InvalidInput(where + ": expected {\"object\", \"target\", \"weight\"}");
+      const auto index = [&](const char* field) {
+        if (!b.contains(field) || !b[field].is_number_integer() || b[field].get<long long>() < 0 ||
+            b[field].get<long long>() >= objects)
+          throw InvalidInput(where + "." + field + ": expected an object index from 0 to " +
+                             std::to_string(objects - 1));
+        return b[field].get<int>();
+      };
+      if (!b.contains("weight") || !b["weight"].is_number()) throw InvalidInput(where + ".weight: expected a number");
+      r.inbetweens.push_back(
+          {.target = index("target"), .object = index("object"), .weight = b["weight"].get<double>()});
+    }
   }
   return r;
 }

@@ -6,7 +6,9 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <set>
 
 #include "multimorph/core/errors.h"
@@ -66,7 +68,14 @@ struct ViewServer::Impl {
     for (const auto& [key, value] : req.params) request.query.try_emplace(key, value);
     request.body = req.body;
     try {
-      send(res, it->second(request));
+      const auto start = std::chrono::steady_clock::now();
+      const Resource answer = it->second(request);
+      // The handler's own time (the page reports it beside the round trip).
+      const std::chrono::duration<double, std::milli> took = std::chrono::steady_clock::now() - start;
+      send(res, answer);
+      char timing[64];
+      std::snprintf(timing, sizeof timing, "app;dur=%.3f", took.count());
+      res.set_header("Server-Timing", timing);
     } catch (...) {
       std::string message;
       const int code = classify_exception(message);

@@ -27,7 +27,8 @@ struct ApiRequest {
   std::string body;
 };
 //! Answers an API request. A bad request throws (InvalidInput, IoError, TopologyError): 400 with
-//! the message as one line of text; any other exception is 500.
+//! the message as one line of text; any other exception is 500. An answer carries the handler's
+//! time as `Server-Timing: app;dur=MILLISECONDS`.
 using ApiHandler = std::function<Resource(const ApiRequest&)>;
 
 struct ServerOptions {

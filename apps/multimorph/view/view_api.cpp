@@ -1,9 +1,13 @@
 #include "view/view_api.h"
 
+#include <bit>
+#include <cstring>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "multimorph/anim/bake.h"
 #include "multimorph/anim/settings.h"
+#include "multimorph/blend/rigid_blend.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/anim_gltf.h"
 #include "set_input.h"
@@ -33,28 +37,86 @@ Animation settings_for(const ApiRequest& req, const CompatibleSet& set) {
   return animation;
 }
 
+// The blend options of a request, as `blend --mode M --base NAME [--base-weight-counts] --method X
+// --inbetween ... --inbetween-path P` reads them. \throw InvalidInput as blend_options and check_inbetweens.
+BlendOptions options_for(const BlendRequest& r, const CompatibleSet& set) {
+  WeightArgs args;
+  args.mode = r.mode;
+  args.base_weight_counts = r.base_weight_counts;
+  args.method = r.method;
+  args.inbetween_path = r.inbetween_path;
+  BlendOptions options = blend_options(args, set);
+  options.base = r.base;  // by index: a set read from a foreign file may repeat a name
+  options.inbetweens = r.inbetweens;
+  check_inbetweens(set.num_objects(), options.base, options.inbetweens);
+  return options;
+}
+
+// The rigid method's preparation (every triangle's rotations and stretches, the factored Poisson
+// system: about 2 s at 100k vertices) is made once and kept for the requests that follow, for one
+// base at a time (its memory is several times the set's). Requests for the kept base share it;
+// RigidBlender's back-substitutions take turns.
+class RigidCache {
+ public:
+  explicit RigidCache(std::shared_ptr<const CompatibleSet> set) : set_(std::move(set)) {}
+
+  std::shared_ptr<const RigidBlender> blender(int base) {
+    const std::lock_guard lock(mutex_);  // one preparation at a time; the others wait for it
+    if (!blender_ || blender_->base() != base) {
+      blender_.reset();  // freed before the next is made (unless a request still uses it)
+      blender_ = std::make_shared<const RigidBlender>(*set_, base);
+    }
+    return blender_;
+  }
+
+ private:
+  std::shared_ptr<const CompatibleSet> set_;
+  std::mutex mutex_;
+  std::shared_ptr<const RigidBlender> blender_;
+};
+
+// blend_positions(set, weights, options), the rigid ones from the kept preparation.
+std::vector<Vec3> positions(const CompatibleSet& set, const BlendRequest& r, const BlendOptions& options,
+                            RigidCache& rigid) {
+  if (options.method == BlendMethod::rigid) return rigid.blender(options.base)->positions(r.weights, options);
+  return blend_positions(set, r.weights, options);
+}
+
 }  // namespace
 
 std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleSet> set) {
   std::map<std::string, ApiHandler> api;
+  auto rigid = std::make_shared<RigidCache>(set);
 
-  // What `blend SET --weights ... --mode M --base NAME [--base-weight-counts] [--no-normals]
-  // -o blend.FORMAT` writes, through the same functions.
-  api["/api/blend"] = [set](const ApiRequest& req) {
+  // What `blend SET --weights ... --mode M --base NAME [--base-weight-counts] [--method X]
+  // [--inbetween ...] [--inbetween-path P] [--no-normals] -o blend.FORMAT` writes, through the
+  // same functions.
+  api["/api/blend"] = [set, rigid](const ApiRequest& req) {
     const std::string format = query_value(req, "format", {"obj", "glb", "ply", "stl"});
     const BlendRequest r = blend_request(req.body, set->num_objects());
-    WeightArgs args;
-    args.mode = r.mode;
-    args.base_weight_counts = r.base_weight_counts;
-    BlendOptions options = blend_options(args, *set);
-    options.base = r.base;  // by index: a set read from a foreign file may repeat a name
-    const std::string bytes =
-        encode_blend(*set, r.weights, options, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt, format);
+    const BlendOptions options = options_for(r, *set);
+    const TriMesh mesh{positions(*set, r, options, *rigid), set->triangles};
+    const std::string bytes = encode_blended(mesh, r.normals ? std::optional(kDefaultCreaseDeg) : std::nullopt, format);
     const char* type = format == "obj"   ? "model/obj"
                        : format == "glb" ? "model/gltf-binary"
                        : format == "stl" ? "model/stl"
                                          : "application/octet-stream";
     return Resource{type, bytes, "blend." + format};
+  };
+
+  // The blended positions alone, for the page to draw (the rigid method's are computed here, with
+  // the library's RigidBlender): #V × 3 float32, little-endian, x y z per vertex.
+  api["/api/positions"] = [set, rigid](const ApiRequest& req) {
+    const BlendRequest r = blend_request(req.body, set->num_objects());
+    const std::vector<Vec3> p = positions(*set, r, options_for(r, *set), *rigid);
+    static_assert(std::endian::native == std::endian::little, "the answer is little-endian float32");
+    std::string bytes(p.size() * 3 * sizeof(float), '\0');
+    for (std::size_t v = 0; v < p.size(); ++v)
+      for (int k = 0; k < 3; ++k) {
+        const float x = static_cast<float>(p[v][k]);
+        std::memcpy(bytes.data() + (3 * v + k) * sizeof x, &x, sizeof x);
+      }
+    return Resource{"application/octet-stream", std::move(bytes), ""};
   };
 
   // What `animate SET --keys settings -o anim.glb` writes (its default frame rate).
