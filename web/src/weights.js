@@ -1,6 +1,8 @@
 // Weight definition and interpretation, mirroring the library so that the page shows what
 // `multimorph blend` computes: src/multimorph/blend/weights.cpp (the morphing polygon and its
-// Wachspress coordinates) and blend.cpp (relative_coefficients).
+// Wachspress coordinates) and blend.cpp (relative_coefficients, with inbetweens.js's paths).
+
+import { applyInbetweens } from "./inbetweens.js";
 
 const BOUNDARY_TOLERANCE = 1e-12;  // relative to the space's diameter, as in weights.cpp
 
@@ -89,18 +91,28 @@ export function spaceWeights(n, p) {
 }
 
 //! Coefficients c of the relative form M = B + Σ c_i (T_i − B) (c_base = 0), as
-//! relative_coefficients() in blend.cpp. Throws where the mode divides by Σ w = 0.
-export function relativeCoefficients(weights, { mode = "relative", base = 0, baseWeightCounts = false } = {}) {
+//! relative_coefficients() in blend.cpp: the mode's coefficients, then the in-betweens' paths
+//! (inbetweens.js). Throws where the library does: a weight that is not finite, a base out of
+//! range, Σ w = 0 where the mode divides by it, bad in-betweens or a weight on one (objects named
+//! by `name(i)`).
+export function relativeCoefficients(weights, { mode = "relative", base = 0, baseWeightCounts = false, inbetweens = [],
+                                                inbetweenPath = "linear" } = {}, name = undefined) {
   const n = weights.length;
+  weights.forEach((w, i) => { if (!Number.isFinite(w)) throw new Error(`weight ${i} is not finite`); });
+  if (!Number.isInteger(base) || base < 0 || base >= n) throw new Error(`base object ${base} is out of range (${n} objects)`);
   let c;
-  if (mode === "mean") c = weights.map(() => 1 / n);
-  else if (mode === "average" || (mode === "relative" && baseWeightCounts)) {
+  if (mode === "mean") {  // the in-between objects are not counted: they are points of their targets' paths
+    const inbetween = new Array(n).fill(false);
+    for (const b of inbetweens) if (b.object >= 0 && b.object < n) inbetween[b.object] = true;
+    const count = n - inbetween.filter(Boolean).length;
+    c = inbetween.map((x) => (x ? 0 : 1 / count));
+  } else if (mode === "average" || (mode === "relative" && baseWeightCounts)) {
     const sum = weights.reduce((s, w) => s + w, 0);
     if (sum === 0 || !Number.isFinite(sum)) throw new Error(`${mode} mode divides by the sum of the weights, which is 0`);
     c = weights.map((w) => w / sum);
   } else c = weights.slice();
   c[base] = 0;
-  return c;
+  return inbetweens.length ? applyInbetweens(c, base, inbetweens, inbetweenPath, name) : c;
 }
 
 //! The morph target influences of a set file (object 0 is the base mesh, object i ≥ 1 target
