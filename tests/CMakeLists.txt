@@ -66,10 +66,11 @@ endforeach()
 #
 # multimorph view (tests/viewer, label `viewer`): its server's security checks, its HTTP API
 # (the exports equal the CLI's files), its answers under load, and the page in
-# headless Chromium (Debian's chromium and tools/viewer's playwright-core, from scripts/setup.sh).
+# headless Chromium (ViewerPaths: its in-between table and rigid method against `blend`) (Debian's chromium and tools/viewer's playwright-core, from scripts/setup.sh).
 # Each entry: test name, folder (its run.sh, and the label), what run.sh checks.
 set(MM_SCRIPT_TESTS GltfValidator clients validator ThreeJsLoader clients threejs BlenderImport clients blender)
-list(APPEND MM_SCRIPT_TESTS ViewerSecurity viewer security ViewerApi viewer api ViewerLoad viewer load ViewerBrowser viewer browser)
+list(APPEND MM_SCRIPT_TESTS ViewerSecurity viewer security ViewerApi viewer api ViewerLoad viewer load ViewerBrowser viewer browser
+     ViewerPaths viewer paths)
 while(MM_SCRIPT_TESTS)
   list(POP_FRONT MM_SCRIPT_TESTS test_name folder check)
   add_test(NAME ${test_name}

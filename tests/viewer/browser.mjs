@@ -60,8 +60,10 @@ const changedPixels = () => page.evaluate(async () => {
     if (now[i] !== before[i] || now[i + 1] !== before[i + 1] || now[i + 2] !== before[i + 2]) ++n;
   return n;
 });
-// Clicks the polygon (or another picker's SVG) at the space point p ([x, y], y up).
+// Clicks the polygon (or another picker's SVG) at the space point p ([x, y], y up), scrolled into
+// the panel's view first (the panel scrolls to whatever a check used last).
 const clickSpace = async ([x, y], id = "space") => {
+  await page.locator(`#${id}`).scrollIntoViewIfNeeded();
   const at = await page.evaluate(([x, y, id]) => {
     const svg = document.getElementById(id);
     const s = new DOMPoint(x, -y).matrixTransform(svg.getScreenCTM());

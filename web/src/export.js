@@ -29,9 +29,8 @@ export function download(blob, name) {
 
 //! The current shape as `multimorph blend ... -o blend.FORMAT` writes it (a glTF's mesh is
 //! named after the file: "blend"); format obj, glb, ply or stl.
-//! blend: { weights, mode, base, baseWeightCounts, normals }.
-export async function exportShape(format, { weights, mode, base, baseWeightCounts, normals }) {
-  const body = { weights, mode, base, base_weight_counts: baseWeightCounts, normals };
+//! body: /api/blend's { weights, mode, base, base_weight_counts, normals, method, inbetweens, inbetween_path }.
+export async function exportShape(format, body) {
   download(await post(`api/blend?format=${format}`, body), `blend.${format}`);
 }
 

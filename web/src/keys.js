@@ -47,16 +47,20 @@ export function evaluate(keys, interpolation, t) {
 
 //! The settings JSON of settings.h (what `multimorph animate --keys` reads): a key made from a
 //! point of the n-gon is written as that point (the CLI writes keys back as given), any other
-//! key as its weights.
-export function settingsJson(keys, { interpolation, mode, base, names }) {
+//! key as its weights; the method, the in-betweens ({ object, target, weight }) and their path.
+export function settingsJson(keys, { interpolation, mode, base, names, method = "linear", inbetweens = [],
+                                     inbetweenPath = "linear" }) {
   return {
     multimorph_animation: 1,
     objects: names.length,
     interpolation,
     mode,
+    method,
     base,
     coordinates: "wachspress",
     names,
+    inbetweens: inbetweens.map(({ object, target, weight }) => ({ object, target, weight })),
+    inbetween_path: inbetweenPath,
     keys: keys.map((k) => (k.point ? { time: k.time, point: k.point } : { time: k.time, weights: k.weights })),
   };
 }

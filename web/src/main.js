@@ -1,9 +1,13 @@
 // multimorph view: the page. Wires the morphing space (n-gon, or tetrahedron for four objects),
-// the sliders, the interpretation, the animation and the exports to the canvas; window.__mm is
-// the hook the end-to-end tests read (tests/viewer).
+// the sliders, the in-between table, the interpretation, the method (linear on the GPU, rigid
+// from the server), the animation and the exports to the canvas; window.__mm is the hook the
+// end-to-end tests read (tests/viewer).
 import { createScene } from "./scene.js";
 import { createPicker } from "./picker.js";
 import { createSliders, showWeights, createInterpretation } from "./ui.js";
+import { createInbetweenTable } from "./inbetween_table.js";
+import { checkInbetweens } from "./inbetweens.js";
+import { createRigidClient } from "./rigid.js";
 import { spaceWeights, relativeCoefficients, influences } from "./weights.js";
 import { slicePoint, tetraWeights, SLICE_RANGE } from "./tetra.js";
 import { settingsJson } from "./keys.js";
@@ -26,26 +30,53 @@ async function main() {
     $("gl-error").hidden = false;
   }
   const n = names.length;
+  const objectName = (i) => names[i] ?? `object ${i}`;
   document.title = `multimorph view: ${names.join(", ")}`;
   // weights: #N shown; point: the n-gon point they came from (or null); tetra: the slice
   // { z, uv, point } they came from (or null); animated: they are the animation's (its
-  // interpretation ignores "the base's weight counts", as settings files have no such field).
+  // interpretation ignores "the base's weight counts", as settings files have no such field);
+  // method: linear or rigid; inbetweens: the in-between table as last checked right, and its path;
+  // coefficients: the relative-form coefficients of the shape shown.
   const state = { weights: names.map((_, i) => (i === 0 ? 1 : 0)), point: null, tetra: null, interpretation: null,
-                  animated: false };
+                  animated: false, method: "linear", inbetweens: [], inbetweenPath: "linear", coefficients: null };
   let originals = null, overlayOn = false;
 
+  // How the shape is blended now: the interpretation, the in-betweens and their path.
+  const blendOptions = () => ({ ...state.interpretation, ...(state.animated ? { baseWeightCounts: false } : {}),
+                                inbetweens: state.inbetweens, inbetweenPath: state.inbetweenPath });
+  // The body of /api/blend and /api/positions for the shape shown (the server's names).
+  const requestBody = () => {
+    const o = blendOptions();
+    return { weights: state.weights, mode: o.mode, base: o.base, base_weight_counts: o.baseWeightCounts,
+             method: state.method, inbetweens: o.inbetweens, inbetween_path: o.inbetweenPath };
+  };
+  const rigid = createRigidClient({
+    onPositions: (p, { serverMs, roundTripMs }) => {
+      if (state.method !== "rigid") return;
+      view.setPositions(p);
+      $("rigid-status").textContent = `rigid: ${serverMs.toFixed(1)} ms on the server, ${roundTripMs.toFixed(1)} ms round trip`;
+    },
+    onError: status,
+  });
+
   const update = () => {
-    const interpretation = state.animated ? { ...state.interpretation, baseWeightCounts: false } : state.interpretation;
+    const options = blendOptions();
     let c;
     try {
-      c = relativeCoefficients(state.weights, interpretation);
+      c = relativeCoefficients(state.weights, options, objectName);
       status("");
     } catch (e) {
       status(e.message);  // keeps the last shape
       return;
     }
-    const a = influences(c, interpretation.base);
-    view.setInfluences(a);
+    state.coefficients = c;
+    const a = influences(c, options.base);
+    if (state.method === "rigid") {
+      rigid.request(requestBody());  // shown when the server answers (the last shape until then)
+    } else {
+      rigid.cancel();
+      view.setInfluences(a);
+    }
     showWeights($("weights"), names, state.weights);
     sliders.show(state.weights);
     picker.show(state.point);
@@ -92,8 +123,13 @@ async function main() {
   }
   const showSpace = (space) => {
     if (n !== 4) space = "polygon";
-    $("polygon").hidden = space !== "polygon";  // (an SVG element has no hidden attribute)
-    $("tetra").hidden = space !== "tetra";
+    // A point of the space gives every object a weight, and an in-between takes none: with
+    // in-betweens the weights come from the sliders (as `blend --inbetween` takes --weights).
+    const none = state.inbetweens.length > 0;
+    $("space-note").hidden = !none;
+    $("space-choice").hidden = n !== 4 || none;
+    $("polygon").hidden = none || space !== "polygon";  // (an SVG element has no hidden attribute)
+    $("tetra").hidden = none || space !== "tetra";
     document.querySelector(`input[name="space"][value="${space}"]`).checked = true;
   };
   const sliders = createSliders($("sliders"), $("allow-more"), names, (i, w) => {
@@ -103,8 +139,51 @@ async function main() {
   });
   const readInterpretation = createInterpretation(
     { mode: $("mode"), base: $("base"), baseWeightCounts: $("base-weight-counts") }, names,
-    (interpretation) => { state.interpretation = interpretation; update(); });
+    (interpretation) => { state.interpretation = interpretation; readTable(); });  // the base decides what the table may hold
   state.interpretation = readInterpretation();
+
+  // The in-between table: checked on every edit; a table that is wrong is shown with its message
+  // and the shape keeps the last one that was right.
+  const table = createInbetweenTable({ tbody: document.querySelector("#inbetweens tbody"), add: $("add-inbetween"),
+                                       path: $("inbetween-path"), error: $("inbetween-error") },
+                                     names, () => state.interpretation.base, () => readTable());
+  function readTable() {
+    const rows = table.rows();
+    state.inbetweenPath = table.path();
+    try {
+      checkInbetweens(n, state.interpretation.base, rows, objectName);
+      state.inbetweens = rows;
+      table.showError("");
+    } catch (e) {
+      table.showError(`${e.message}. The shape keeps the last table that was right.`);
+    }
+    // An in-between takes no weight of its own: its target's weight moves along it.
+    if (state.inbetweens.some((b) => state.weights[b.object] !== 0)) {
+      const weights = state.weights.map((w, i) => (state.inbetweens.some((b) => b.object === i) ? 0 : w));
+      Object.assign(state, { weights, point: null, tetra: null });
+    }
+    sliders.markInbetweens(state.inbetweens);
+    showSpace(document.querySelector('input[name="space"]:checked')?.value ?? "polygon");
+    update();
+  }
+  const setMethod = (method, show = true) => {
+    state.method = method;
+    document.querySelector(`input[name="method"][value="${method}"]`).checked = true;
+    $("rigid-status").textContent = method === "rigid" ? "rigid: asking the server…" : "";
+    if (show) update();
+  };
+  for (const radio of document.querySelectorAll('input[name="method"]'))
+    radio.addEventListener("change", () => setMethod(radio.value));
+  // Settings (a file loaded, or the ones `view` was started with): mode, base, method, in-betweens.
+  const applySettings = (s) => {
+    $("mode").value = s.mode ?? "relative";
+    $("base").value = String(s.base ?? 0);
+    $("base-weight-counts").checked = false;
+    state.interpretation = readInterpretation();
+    table.load(s.inbetweens ?? [], s.inbetween_path ?? "linear");
+    setMethod(s.method ?? "linear", false);
+    $("mode").dispatchEvent(new Event("change"));  // the interpretation panel reads them, then the table
+  };
 
   const anim = createAnimation(
     { time: $("key-time"), add: $("add-key"), tbody: document.querySelector("#keys tbody"),
@@ -123,7 +202,8 @@ async function main() {
     });
   // The animation settings as settings.h's JSON: the key table, the interpolation, mode and base.
   const settings = () => settingsJson(anim.keys(), { interpolation: anim.interpolation(), mode: state.interpretation.mode,
-                                                     base: state.interpretation.base, names });
+                                                     base: state.interpretation.base, names, method: state.method,
+                                                     inbetweens: state.inbetweens, inbetweenPath: state.inbetweenPath });
 
   // Exports: a failure (the server's one-line message) goes to the status line, after what failed.
   const guarded = (what, action) => async () => {
@@ -134,10 +214,7 @@ async function main() {
       status(`${what}: ${e.message}`);
     }
   };
-  const blendRequest = () => {
-    const i = state.animated ? { ...state.interpretation, baseWeightCounts: false } : state.interpretation;
-    return { weights: state.weights, mode: i.mode, base: i.base, baseWeightCounts: i.baseWeightCounts, normals: $("export-normals").checked };
-  };
+  const blendRequest = () => ({ ...requestBody(), normals: $("export-normals").checked });
   const needKeys = () => { if (anim.keys().length < 2) throw new Error("the animation needs at least two keys"); };
   $("export-obj").addEventListener("click", guarded("OBJ export", () => exportShape("obj", blendRequest())));
   $("export-glb").addEventListener("click", guarded("GLB export", () => exportShape("glb", blendRequest())));
@@ -152,10 +229,7 @@ async function main() {
     const s = await parseSettings(await file.text());
     if (s.objects !== n) throw new Error(`${file.name}: settings for ${s.objects} objects, the set has ${n}`);
     if (!s.keys.length) throw new Error(`${file.name}: no keys`);
-    $("mode").value = s.mode;
-    $("base").value = String(s.base);
-    $("base-weight-counts").checked = false;
-    $("mode").dispatchEvent(new Event("change"));  // the interpretation panel reads them
+    applySettings(s);
     anim.load(s.keys.map((k) => ({ time: k.time, weights: k.weights, point: k.point ?? null, tetra: null })), s.interpolation);
   }));
 
@@ -183,7 +257,12 @@ async function main() {
     action();
   });
   showSpace("polygon");
-  update();
+  try {  // the method and in-betweens of view's command line, as settings without keys
+    applySettings(await (await fetch("settings.json")).json());
+  } catch (e) {
+    status(`no start settings: ${e.message}`);
+    update();
+  }
 
   try {
     originals = await loadOriginals("originals.glb", names);
@@ -207,6 +286,13 @@ async function main() {
     showSpace,
     settings,
     animation: anim,
+    inbetweenTable: table,
+    setMethod,
+    //! The relative-form coefficients of the shape shown (#N, 0 at the base).
+    coefficients: () => state.coefficients?.slice() ?? null,
+    //! Resolves when the rigid blend asked for last is shown (at once for linear).
+    rigidIdle: () => rigid.idle(),
+    rigidTimes: () => rigid.times(),
     blendedPositions: () => Array.from(view.blendedPositions()),
     cornerNormals: () => Array.from(view.cornerNormals()),
     //! Mean milliseconds per frame over `frames` frames, each with new weights (a drag).

@@ -87,20 +87,23 @@ function cornerPairs(index, vertexCount) {
 //! `source[g]`, a vertex of the set) and `update(positions)`, which writes the blended shape's
 //! crease-angle normals (3G) for blended positions (3V).
 //! base: 3V positions; deltas: N−1 arrays of 3V (relative morph targets); index: 3F.
-export function creaseNormals(base, deltas, index, creaseDeg = 30) {
+//! splitAll: every corner its own GPU vertex (G = 3F), joined per frame where the shape is smooth,
+//! for shapes that are no blend of the objects and may crease where none does (the rigid method's).
+export function creaseNormals(base, deltas, index, creaseDeg = 30, { splitAll = false } = {}) {
   const vertexCount = base.length / 3, f3 = index.length;
   const cosCrease = Math.cos((creaseDeg * Math.PI) / 180);
   const pairs = cornerPairs(index, vertexCount);
   // Corners joined in every object are one GPU vertex; the other pairs are decided per frame.
   const parent = Int32Array.from({ length: f3 }, (_, c) => c);
-  const smooth = new Uint8Array(pairs.length / 2).fill(1);
+  const smooth = new Uint8Array(pairs.length / 2).fill(splitAll ? 0 : 1);
   const shape = new Float64Array(base.length), fn = new Float64Array(f3);
-  for (let s = 0; s <= deltas.length; ++s) {
-    for (let j = 0; j < base.length; ++j) shape[j] = base[j] + (s > 0 ? deltas[s - 1][j] : 0);
-    faceGeometry(shape, index, fn, null);
-    for (let p = 0; p < pairs.length; p += 2)
-      if (dot(fn, (pairs[p] / 3) | 0, (pairs[p + 1] / 3) | 0) < cosCrease) smooth[p / 2] = 0;
-  }
+  if (!splitAll)
+    for (let s = 0; s <= deltas.length; ++s) {
+      for (let j = 0; j < base.length; ++j) shape[j] = base[j] + (s > 0 ? deltas[s - 1][j] : 0);
+      faceGeometry(shape, index, fn, null);
+      for (let p = 0; p < pairs.length; p += 2)
+        if (dot(fn, (pairs[p] / 3) | 0, (pairs[p + 1] / 3) | 0) < cosCrease) smooth[p / 2] = 0;
+    }
   const split = [];
   for (let p = 0; p < pairs.length; p += 2) {
     if (smooth[p / 2]) unite(parent, pairs[p], pairs[p + 1]);

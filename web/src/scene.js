@@ -62,7 +62,22 @@ function creaseGeometry(geometry) {
   split.setAttribute("normal", normal);
   split.morphAttributes.position = deltas.map((d) => new THREE.BufferAttribute(gather(d), 3));
   split.morphTargetsRelative = true;
-  return { split, crease, base, deltas, normal };
+  return { split, crease, base, deltas, normal, index };
+}
+
+// The set's triangles with every corner its own vertex (normals.js's splitAll), for positions
+// given whole: they may crease where no object does, and each frame joins the corners where the
+// shape is smooth, so any shape gets its own crease-angle normals.
+function cornerGeometry(base, index) {
+  const crease = creaseNormals(base, [], index, CREASE_DEG, { splitAll: true });
+  const geometry = new THREE.BufferGeometry();
+  geometry.setIndex(new THREE.BufferAttribute(crease.index, 1));
+  const position = new THREE.BufferAttribute(new Float32Array(3 * crease.vertexCount), 3);
+  const normal = new THREE.BufferAttribute(new Float32Array(3 * crease.vertexCount), 3);
+  for (const a of [position, normal]) a.setUsage(THREE.DynamicDrawUsage);
+  geometry.setAttribute("position", position);
+  geometry.setAttribute("normal", normal);
+  return { geometry, crease, position, normal };
 }
 
 export async function createScene(canvas, url) {
@@ -86,9 +101,13 @@ export async function createScene(canvas, url) {
   const names = gltf.asset?.extras?.multimorph?.objects ??
     [mesh.name || "base", ...Object.keys(mesh.morphTargetDictionary ?? {})];
   // The blend's positions on the CPU (the vertex shader's sum, in double), for the normals and the tests.
-  const { split, crease, base, deltas, normal } = creaseGeometry(mesh.geometry);
+  const { split, crease, base, deltas, normal, index } = creaseGeometry(mesh.geometry);
   const blended = new Float64Array(base.length);
+  // Positions given whole (the server's rigid blend), drawn instead of the morph targets' sum by a
+  // mesh of their own (`corners`, made on the first); null: none.
+  let given = null, corners = null;
   const blendedPositions = () => {
+    if (given) return given;
     blended.set(base);
     deltas.forEach((d, k) => {
       const w = mesh.morphTargetInfluences[k];
@@ -101,13 +120,16 @@ export async function createScene(canvas, url) {
   // and once more when they rest. Returns whether it made new ones.
   const NORMALS_BUDGET_MS = 8, NORMALS_PERIOD_MS = 100;
   let normalsDirty = true, normalsCost = 0, normalsAt = -Infinity;
+  // The mesh drawn now: the morph targets' split geometry, or the corners' of given positions.
+  const shown = () => (given ? corners : { crease, normal });
   const updateNormals = (force = false) => {
     if (!normalsDirty) return false;
     const start = performance.now();
     if (!force && normalsCost > NORMALS_BUDGET_MS && start - normalsAt < NORMALS_PERIOD_MS) return false;
     normalsDirty = false;
-    crease.update(blendedPositions(), normal.array);
-    normal.needsUpdate = true;
+    const s = shown();
+    s.crease.update(blendedPositions(), s.normal.array);
+    s.normal.needsUpdate = true;
     normalsAt = performance.now();
     normalsCost = normalsAt - start;
     return true;
@@ -176,8 +198,34 @@ export async function createScene(canvas, url) {
     },
     //! Draws the scene again on the next frame (after changing an added object).
     redraw: render,
+    //! Shows the linear blend of the morph targets with influences a (#targets).
     setInfluences(a) {
+      if (given) {  // back from given positions: the morph targets' mesh again
+        given = null;
+        corners.mesh.visible = false;
+        mesh.visible = true;
+      }
       a.forEach((x, k) => { mesh.morphTargetInfluences[k] = x; });
+      normalsDirty = true;
+      render();
+    },
+    //! Shows positions p (3V, the set's vertices) as they are, with their own crease-angle normals.
+    setPositions(p) {
+      if (!corners) {
+        const c = cornerGeometry(base, index);
+        corners = { ...c, mesh: new THREE.Mesh(c.geometry, mesh.material) };
+        mesh.updateMatrix();
+        corners.mesh.matrixAutoUpdate = false;
+        corners.mesh.matrix.copy(mesh.matrix);  // where the set's mesh is drawn (a child of the scene)
+        scene.add(corners.mesh);
+      }
+      given = Float64Array.from(p);
+      const out = corners.position.array;
+      corners.crease.source.forEach((v, g) => { out[3 * g] = p[3 * v]; out[3 * g + 1] = p[3 * v + 1]; out[3 * g + 2] = p[3 * v + 2]; });
+      corners.position.needsUpdate = true;
+      corners.geometry.computeBoundingSphere();
+      corners.mesh.visible = true;
+      mesh.visible = false;
       normalsDirty = true;
       render();
     },
@@ -199,14 +247,16 @@ export async function createScene(canvas, url) {
       renderer.getContext().readPixels(0, 0, 1, 1, WebGL2RenderingContext.RGBA, WebGL2RenderingContext.UNSIGNED_BYTE, new Uint8Array(4));
     },
     //! #V × 3 blended positions computed on the CPU the way the vertex shader does (base +
-    //! Σ influence × delta), in double: the test compares them with `multimorph blend`.
+    //! Σ influence × delta), in double, or those given to setPositions: the tests compare them
+    //! with `multimorph blend`.
     blendedPositions: () => Float64Array.from(blendedPositions()),
     //! 3F × 3 corner normals of the drawn shape (corner 3f+k of the set's triangles), as
     //! core/normals.h's corner_normals: the test compares them with `blend -o .obj`'s.
     cornerNormals() {
       updateNormals(true);
-      const out = new Float64Array(3 * crease.index.length);
-      crease.index.forEach((g, c) => { for (let k = 0; k < 3; ++k) out[3 * c + k] = normal.array[3 * g + k]; });
+      const s = shown();
+      const out = new Float64Array(3 * s.crease.index.length);
+      s.crease.index.forEach((g, c) => { for (let k = 0; k < 3; ++k) out[3 * c + k] = s.normal.array[3 * g + k]; });
       return out;
     },
   };

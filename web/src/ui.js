@@ -4,6 +4,7 @@ const percent = (w) => `${(100 * w).toFixed(1)} %`;
 
 //! One slider per object (0–100 %, or −100–200 % with "allow more"); onSlide(i, weight).
 export function createSliders(container, allowMore, names, onSlide) {
+  const notes = [];
   const inputs = names.map((name, i) => {
     const label = document.createElement("label");
     label.className = "slider";
@@ -13,7 +14,11 @@ export function createSliders(container, allowMore, names, onSlide) {
     Object.assign(input, { type: "range", min: 0, max: 100, step: 0.1, value: 0 });
     input.dataset.object = i;
     input.addEventListener("input", () => onSlide(i, Number(input.value) / 100));
-    label.append(text, input);
+    const note = document.createElement("span");  // in place of the slider of an in-between
+    note.className = "inbetween-note";
+    note.hidden = true;
+    notes.push(note);
+    label.append(text, input, note);
     container.append(label);
     return input;
   });
@@ -23,6 +28,15 @@ export function createSliders(container, allowMore, names, onSlide) {
   allowMore.addEventListener("change", setRange);
   return {
     show(weights) { weights.forEach((w, i) => { inputs[i].value = 100 * w; }); },
+    //! An object used as an in-between has no slider of its own: its target's weight moves along it.
+    markInbetweens(inbetweens) {
+      inputs.forEach((input, i) => {
+        const b = inbetweens.find((x) => x.object === i);
+        input.hidden = Boolean(b);
+        notes[i].hidden = !b;
+        if (b) notes[i].textContent = `in-between of ${names[b.target]} at ${b.weight}`;
+      });
+    },
   };
 }
 
