@@ -11,7 +11,7 @@
 // the switch back restores the linear blend.
 // Usage: node paths.mjs MULTIMORPH SET.glb WORK_DIR
 import { execFileSync, spawnSync } from "node:child_process";
-import { readFileSync, readdirSync, writeFileSync } from "node:fs";
+import { copyFileSync, readFileSync, readdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { startView, openPage, checklist } from "./view_server.mjs";
 
@@ -85,6 +85,12 @@ const relativeGap = (a, b) => {
 
 const server = await startView(mm, [set, "--inbetween", "sphere=cone@0.4"]);
 const { browser, page, errors } = await openPage(server.url);
+// A screenshot to WORK_DIR (and to MM_VIEW_SCREENSHOTS when set, e.g. docs/).
+const screenshot = async (name) => {
+  const file = join(work, `view_${name}.png`);
+  await page.screenshot({ path: file });
+  if (process.env.MM_VIEW_SCREENSHOTS) copyFileSync(file, join(process.env.MM_VIEW_SCREENSHOTS, `view_${name}.png`));
+};
 const mmState = () => page.evaluate(() => window.__mm.state());
 const rows = () => page.evaluate(() => window.__mm.inbetweenTable.rows());
 // Sets every slider's weight (the in-betweens' stay 0) through the page's inputs.
@@ -172,6 +178,8 @@ try {
   check("an object that is its own target is refused inline", /cone is its own target/.test(own), own);
   await editRow(1, { object: 3 });
   check("a right table clears the message", await inlineError() === "", await inlineError());
+  await page.locator("#inbetweens").scrollIntoViewIfNeeded();
+  await screenshot("inbetweens");
   const two = (await mmState()).inbetweens;
   check("the new in-between has no slider", two.length === 2 && !(await page.locator('#sliders input[data-object="3"]').isVisible()));
   for (const path of ["linear", "smooth"]) {
@@ -275,7 +283,9 @@ try {
   }
   await page.selectOption("#mode", "relative");
   await page.selectOption("#base", "0");
-  // A drag: twenty new weights at once; at most one request in flight, the last weights shown.
+  // A drag: twenty new weights at once; at most one request in flight, the last weights shown:
+  // the first is sent, the other nineteen wait and only the last of them is sent.
+  await page.evaluate(() => window.__mm.rigidIdle());
   const answered = (await page.evaluate(() => window.__mm.rigidTimes())).length;
   await page.evaluate(() => {
     const slider = document.querySelector('#sliders input[data-object="2"]');
@@ -289,7 +299,7 @@ try {
   const last = await mmState();
   const lastCli = cliBlend(last.weights, ["--method", "rigid"]);
   const lastWorst = worstDifference(lastCli.positions, await page.evaluate(() => window.__mm.blendedPositions()));
-  check("a drag is coalesced: few requests, the last weights shown", dragged >= 1 && dragged <= 3 &&
+  check("a drag is coalesced: two requests, the last weights shown", dragged === 2 &&
         Math.abs(last.weights[2] - 0.4) < 1e-12 && lastWorst <= RIGID_TOLERANCE * diag,
         `${dragged} answers for 20 changes, max |Δ| ${(lastWorst / diag).toExponential(2)} × diagonal`);
   const times = await page.evaluate(() => window.__mm.rigidTimes());
