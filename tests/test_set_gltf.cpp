@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "glb_reader.h"
 #include "multimorph/blend/blend.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/io/set_gltf.h"
@@ -38,41 +39,17 @@ CompatibleSet make_set() {
   return make_compatible_set(meshes, {"ring", "noisy", "bump", "big"});
 }
 
-// What a glTF viewer does: parse the GLB, read accessors (dense or sparse) as float32.
-struct Glb {
-  nlohmann::json json;
-  std::string bin;
-};
-
-Glb parse_glb(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto u32 = [&](size_t at) {
-    std::uint32_t x;
-    std::memcpy(&x, bytes.data() + at, 4);
-    return x;
-  };
-  EXPECT_EQ(bytes.substr(0, 4), "glTF");
-  EXPECT_EQ(u32(4), 2u);
-  EXPECT_EQ(u32(8), bytes.size());
-  const std::uint32_t json_len = u32(12);
-  EXPECT_EQ(u32(16), 0x4E4F534Au);  // JSON
-  Glb g;
-  g.json = nlohmann::json::parse(bytes.substr(20, json_len));
-  const size_t bin_at = 20 + json_len;
-  EXPECT_EQ(u32(bin_at + 4), 0x004E4942u);  // BIN
-  g.bin = bytes.substr(bin_at + 8, u32(bin_at));
-  return g;
-}
+// What a glTF viewer does: parse the GLB (glb_reader.h), read accessors (dense or sparse) as float32.
+using test::Glb;
 
 std::vector<float> read_accessor(const Glb& g, int index) {
-  const auto& a = g.json["accessors"][index];
+  const auto& a = g.doc["accessors"][index];
   EXPECT_EQ(a["componentType"], 5126);
   EXPECT_EQ(a["type"], "VEC3");
   const size_t count = a["count"];
   std::vector<float> out(3 * count, 0.0f);
   auto view_at = [&](const nlohmann::json& view_index, size_t extra) {
-    const auto& v = g.json["bufferViews"][view_index.get<int>()];
+    const auto& v = g.doc["bufferViews"][view_index.get<int>()];
     return g.bin.data() + v.value("byteOffset", 0) + extra;
   };
   if (a.contains("bufferView"))
@@ -142,16 +119,16 @@ TEST(SetGlb, RelativeBlendEqualsWhatAViewerComputes) {
   const CompatibleSet set = make_set();
   const fs::path path = scratch("viewer.glb");
   write_set_glb(path, set);
-  const Glb g = parse_glb(path);
-  EXPECT_EQ(g.json["asset"]["version"], "2.0");
-  const auto& mesh = g.json["meshes"][0];
+  const Glb g = test::read_glb(path);
+  EXPECT_EQ(g.doc["asset"]["version"], "2.0");
+  const auto& mesh = g.doc["meshes"][0];
   EXPECT_EQ(mesh["extras"]["targetNames"], nlohmann::json({"noisy", "bump", "big"}));
-  EXPECT_EQ(g.json["nodes"][0]["name"], "ring");
+  EXPECT_EQ(g.doc["nodes"][0]["name"], "ring");
   EXPECT_EQ(mesh["weights"].size(), 3u);
   const auto& prim = mesh["primitives"][0];
   ASSERT_EQ(prim["targets"].size(), 3u);
-  EXPECT_TRUE(g.json["accessors"][prim["targets"][1]["POSITION"].get<int>()].contains("sparse"));
-  EXPECT_FALSE(g.json["accessors"][prim["targets"][0]["POSITION"].get<int>()].contains("sparse"));
+  EXPECT_TRUE(g.doc["accessors"][prim["targets"][1]["POSITION"].get<int>()].contains("sparse"));
+  EXPECT_FALSE(g.doc["accessors"][prim["targets"][0]["POSITION"].get<int>()].contains("sparse"));
 
   const std::vector<float> base = read_accessor(g, prim["attributes"]["POSITION"]);
   std::vector<std::vector<float>> deltas;
