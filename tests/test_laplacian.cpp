@@ -1,13 +1,13 @@
 // Tests of param/laplacian.h: cotangent weights and Laplacian, weight clamping, sparse Cholesky.
-#include "multimorph/param/laplacian.h"
-
 #include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <random>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/param/laplacian.h"
 #include "test_meshes.h"
 
 namespace mm {
@@ -119,6 +119,53 @@ TEST(SparseCholesky, ANewPatternIsAnalyzedAgain) {
   EXPECT_LT((A * chol.solve(b) - b).norm(), 1e-10);
   chol.factorize(B);
   EXPECT_LT((B * chol.solve(b) - b).norm(), 1e-10);
+}
+
+// Large enough that the substitution runs its subtrees in parallel (wherever TBB has 2+ threads),
+// with every column count the solve groups differently (1, 3, 4, and 6 = 4 + 2).
+TEST(SparseCholesky, SubstitutionMatchesASimplicialFactorForAnyColumnCount) {
+  const TriMesh m = test::grid_torus(160, 120);
+  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> reference(A);
+  ASSERT_EQ(reference.info(), Eigen::Success);
+  for (const auto ordering : {SparseCholesky::Ordering::fast_analysis, SparseCholesky::Ordering::least_fill}) {
+    SparseCholesky chol(ordering);
+    chol.factorize(A);
+    for (int k : {1, 3, 4, 6}) {
+      const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), k);
+      const Eigen::MatrixXd expected = reference.solve(B);
+      const Eigen::MatrixXd X = chol.solve(B);
+      EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff()) << k << " columns";
+      EXPECT_LT((A * X - B).norm(), 1e-9 * B.norm()) << k << " columns";
+    }
+  }
+}
+
+TEST(SparseCholesky, ConcurrentSolvesGiveTheSequentialResults) {
+  const TriMesh m = test::grid_torus(120, 100);
+  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  SparseCholesky chol(SparseCholesky::Ordering::least_fill);
+  chol.factorize(A);
+  std::vector<Eigen::MatrixXd> B, expected;
+  for (int t = 0; t < 8; ++t) {
+    B.push_back(Eigen::MatrixXd::Random(A.rows(), 1 + t % 3));
+    expected.push_back(chol.solve(B.back()));
+  }
+  std::vector<Eigen::MatrixXd> X(B.size());
+  tbb::parallel_for(0, static_cast<int>(B.size()), [&](int t) { X[t] = chol.solve(B[t]); });
+  for (size_t t = 0; t < B.size(); ++t) EXPECT_EQ(X[t], expected[t]) << "solve " << t;
+}
+
+TEST(SparseCholesky, SolveBeforeFactorizeOrWithWrongRowsThrows) {
+  SparseCholesky chol;
+  EXPECT_THROW((void)chol.solve(Eigen::MatrixXd::Ones(3, 1)), SolverError);
+  Eigen::SparseMatrix<double> A(3, 3);
+  for (int i = 0; i < 3; ++i) A.insert(i, i) = 2.0;
+  chol.factorize(A);
+  EXPECT_THROW((void)chol.solve(Eigen::MatrixXd::Ones(4, 1)), SolverError);
+  EXPECT_TRUE(chol.solve(Eigen::MatrixXd::Ones(3, 2)).isApprox(Eigen::MatrixXd::Constant(3, 2, 0.5), 1e-15));
 }
 
 TEST(SparseCholesky, NotPositiveDefiniteThrowsSolverError) {

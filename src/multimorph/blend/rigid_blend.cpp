@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <mutex>
 #include <numbers>
 #include <queue>
 
@@ -31,6 +30,11 @@ struct TriangleDeformation {
   Vec3 log_rotation = Vec3::Zero();
   Mat3 stretch_minus_identity = Mat3::Zero();
 };
+
+// The same, as each blend reads it: in single precision (a blend is bound by reading these, 48
+// bytes per object and triangle; their rounding, 6e-8 relative, is far below the solve's tolerance).
+// Laid out as 12 floats: log R, then S − I column by column.
+using PackedDeformation = std::array<float, 12>;
 
 // The frame [e1, e2, n̂] of a triangle: its two edges from corner 0 and its unit normal (so that
 // the deformation gradient does not stretch along the normal). Returns false when degenerate.
@@ -82,26 +86,13 @@ struct RigidBlender::Impl {
   int base = 0, objects = 0, vertices = 0, faces = 0;
   std::vector<Tri> triangles;
   std::vector<Vec3> base_positions;
-  std::vector<Vec3> centroids;                  // #N vertex means (the blend's translation)
-  std::vector<TriangleDeformation> deform;      // #F × #N, triangle-major
-  std::vector<std::array<double, 3>> cot_half;  // #F: ½ cot of the angle at each corner (weights the opposite edge)
+  std::vector<Vec3> centroids;            // #N vertex means (the blend's translation)
+  std::vector<PackedDeformation> deform;  // #F × (#N − 1), triangle-major, the base left out
+  // Per corner 3f + k at vertex v = t[k]: Σ over the triangle's other corners j of ½ cot (the
+  // angle opposite edge v–j) (p_v − p_j) on the base, so that v's right-hand side is Σ T_f · this.
+  std::vector<Vec3> corner_edges;
   std::vector<int> vertex_corner_offsets, vertex_corners;       // CSR: the corners 3f + k at each vertex
   SparseCholesky solver{SparseCholesky::Ordering::least_fill};  // the cotangent Laplacian, vertex 0 pinned
-  mutable std::mutex solve_mutex;                               // CHOLMOD's solve writes its workspace: one at a time
-
-  // Right-hand side at vertex v: Σ over its triangles of ½ cot · T_f (p_v − p_j) for both other corners.
-  Vec3 divergence(int v, const std::vector<Mat3>& T) const {
-    Vec3 b = Vec3::Zero();
-    for (int k = vertex_corner_offsets[v]; k < vertex_corner_offsets[v + 1]; ++k) {
-      const int corner = vertex_corners[k], f = corner / 3, c = corner % 3;
-      const int j = triangles[f][(c + 1) % 3], l = triangles[f][(c + 2) % 3];
-      // Edge v–j is opposite corner c+2, edge v–l opposite corner c+1.
-      const Vec3 d = cot_half[f][(c + 2) % 3] * (base_positions[v] - base_positions[j]) +
-                     cot_half[f][(c + 1) % 3] * (base_positions[v] - base_positions[l]);
-      b += T[f] * d;
-    }
-    return b;
-  }
 };
 
 RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make_unique<Impl>()) {
@@ -129,7 +120,7 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
 
   // Cotangent weights of the base per corner, split by triangle for the right-hand side (unlike
   // cotangent_weights, a degenerate corner weighs 0: a collapsed base triangle adds no stiffness).
-  m.cot_half.resize(m.faces);
+  std::vector<std::array<double, 3>> cot_half(m.faces);  // ½ cot of each corner's angle (weighs the opposite edge)
   tbb::parallel_for(0, m.faces, [&](int f) {
     for (int c = 0; c < 3; ++c) {
       const Vec3& p = m.base_positions[m.triangles[f][c]];
@@ -137,19 +128,28 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
       const Vec3 v = m.base_positions[m.triangles[f][(c + 2) % 3]] - p;
       const double s = u.cross(v).norm();
       const double cot = s > 0 ? u.dot(v) / s : 0.0;
-      m.cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
+      cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
+    }
+  });
+  m.corner_edges.resize(3 * static_cast<size_t>(m.faces));
+  tbb::parallel_for(0, m.faces, [&](int f) {
+    for (int c = 0; c < 3; ++c) {  // edge v–j is opposite corner c+2, edge v–l opposite corner c+1
+      const Vec3& v = m.base_positions[m.triangles[f][c]];
+      const Vec3& j = m.base_positions[m.triangles[f][(c + 1) % 3]];
+      const Vec3& l = m.base_positions[m.triangles[f][(c + 2) % 3]];
+      m.corner_edges[3 * f + c] = cot_half[f][(c + 2) % 3] * (v - j) + cot_half[f][(c + 1) % 3] * (v - l);
     }
   });
   // Their sums per edge make the Laplacian; vertex 0 is pinned (its row and column dropped).
   std::vector<double> edge_weights(topo.edges.size(), 0.0);
   for (int f = 0; f < m.faces; ++f)
-    for (int c = 0; c < 3; ++c) edge_weights[topo.halfedge_edge[3 * f + (c + 1) % 3]] += m.cot_half[f][c];
+    for (int c = 0; c < 3; ++c) edge_weights[topo.halfedge_edge[3 * f + (c + 1) % 3]] += cot_half[f][c];
   const Eigen::SparseMatrix<double> full = laplacian_matrix(m.vertices, topo.edges, edge_weights);
   const Eigen::SparseMatrix<double> L = full.bottomRightCorner(m.vertices - 1, m.vertices - 1);
   m.solver.factorize(L);
 
   // Every object's rotation and stretch per triangle.
-  m.deform.resize(static_cast<size_t>(m.faces) * m.objects);
+  std::vector<TriangleDeformation> deform(static_cast<size_t>(m.faces) * m.objects);
   tbb::parallel_for(0, m.faces, [&](int f) {
     const Tri& t = m.triangles[f];
     Mat3 frame0, frame;
@@ -162,12 +162,12 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
         Mat3 edges = Mat3::Zero();
         edges.col(0) = P[t[1]] - P[t[0]];
         edges.col(1) = P[t[2]] - P[t[0]];
-        m.deform[static_cast<size_t>(f) * m.objects + i].stretch_minus_identity = edges * inverse0 - Mat3::Identity();
+        deform[static_cast<size_t>(f) * m.objects + i].stretch_minus_identity = edges * inverse0 - Mat3::Identity();
         continue;
       }
       Mat3 R, S;
       polar(frame * inverse0, R, S);
-      TriangleDeformation& d = m.deform[static_cast<size_t>(f) * m.objects + i];
+      TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
       d.log_rotation = rotation_log(R);
       d.stretch_minus_identity = S - Mat3::Identity();
     }
@@ -177,7 +177,7 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   // over edge-adjacent triangles), each triangle takes the branch closest to its parent's.
   tbb::parallel_for(0, m.objects, [&](int i) {
     if (i == base) return;
-    auto log_of = [&](int f) -> Vec3& { return m.deform[static_cast<size_t>(f) * m.objects + i].log_rotation; };
+    auto log_of = [&](int f) -> Vec3& { return deform[static_cast<size_t>(f) * m.objects + i].log_rotation; };
     std::vector<char> seen(m.faces, 0);
     int least = 0;
     for (int f = 1; f < m.faces; ++f)
@@ -199,6 +199,18 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
           queue.push(h / 3);
         }
       }
+    }
+  });
+
+  m.deform.resize(static_cast<size_t>(m.faces) * (m.objects - 1));
+  tbb::parallel_for(0, m.faces, [&](int f) {
+    PackedDeformation* packed = &m.deform[static_cast<size_t>(f) * (m.objects - 1)];
+    for (int i = 0; i < m.objects; ++i) {
+      if (i == base) continue;
+      const TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
+      PackedDeformation& p = *packed++;
+      for (int q = 0; q < 3; ++q) p[q] = static_cast<float>(d.log_rotation[q]);
+      for (int q = 0; q < 9; ++q) p[3 + q] = static_cast<float>(d.stretch_minus_identity.data()[q]);
     }
   });
 }
@@ -233,28 +245,36 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
   for (int i = 0; i < m.objects; ++i)
     if (!std::isfinite(c[i])) throw InvalidInput("coefficient " + std::to_string(i) + " is not finite");
 
-  // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)).
-  std::vector<Mat3> T(m.faces);
+  // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)), applied at
+  // once to its corners' edges (the right-hand side's terms).
+  std::vector<double> others;  // the coefficients in deform's order
+  for (int i = 0; i < m.objects; ++i)
+    if (i != m.base) others.push_back(c[i]);
+  std::vector<Vec3> corner_terms(3 * static_cast<size_t>(m.faces));
   tbb::parallel_for(0, m.faces, [&](int f) {
-    Vec3 log = Vec3::Zero();
-    Mat3 S = Mat3::Identity();
-    const TriangleDeformation* d = &m.deform[static_cast<size_t>(f) * m.objects];
-    for (int i = 0; i < m.objects; ++i) {
-      if (c[i] == 0.0) continue;
-      log += c[i] * d[i].log_rotation;
-      S += c[i] * d[i].stretch_minus_identity;
-    }
+    // Σ c_i (log R_i, S_i − I) in the packed layout, summed in single precision (four lanes at a
+    // time; a few ulps of 6e-8 on top of the storage's own rounding).
+    Eigen::Array<float, 12, 1> sum_f = Eigen::Array<float, 12, 1>::Zero();
+    const PackedDeformation* d = &m.deform[static_cast<size_t>(f) * others.size()];
+    for (size_t i = 0; i < others.size(); ++i)
+      if (others[i] != 0.0)
+        sum_f += static_cast<float>(others[i]) * Eigen::Map<const Eigen::Array<float, 12, 1>>(d[i].data());
+    const Eigen::Array<double, 12, 1> sum = sum_f.cast<double>();
+    const Vec3 log(sum[0], sum[1], sum[2]);
+    const Mat3 S = Mat3::Identity() + Eigen::Map<const Mat3>(sum.data() + 3);
     const double angle = log.norm();
-    T[f] = (angle > 0 ? Eigen::AngleAxisd(angle, log / angle).toRotationMatrix() : Mat3::Identity()) * S;
+    const Mat3 T = (angle > 0 ? Eigen::AngleAxisd(angle, log / angle).toRotationMatrix() : Mat3::Identity()) * S;
+    for (int k = 0; k < 3; ++k) corner_terms[3 * f + k] = T * m.corner_edges[3 * f + k];
   });
 
   Eigen::MatrixXd b(m.vertices - 1, 3);
-  tbb::parallel_for(1, m.vertices, [&](int v) { b.row(v - 1) = m.divergence(v, T).transpose(); });
-  Eigen::MatrixXd x;
-  {
-    const std::lock_guard lock(m.solve_mutex);
-    x = m.solver.solve(b);
-  }
+  tbb::parallel_for(1, m.vertices, [&](int v) {
+    Vec3 sum = Vec3::Zero();
+    for (int k = m.vertex_corner_offsets[v]; k < m.vertex_corner_offsets[v + 1]; ++k)
+      sum += corner_terms[m.vertex_corners[k]];
+    b.row(v - 1) = sum.transpose();
+  });
+  const Eigen::MatrixXd x = m.solver.solve(b);
 
   // Vertex 0 was pinned at the origin: move the result so its centroid is the linear blend's.
   Vec3 target = m.centroids[m.base], mean = Vec3::Zero();

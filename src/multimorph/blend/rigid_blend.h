@@ -21,7 +21,7 @@ namespace mm {
 //! logarithms (their angles chosen to agree across neighbouring triangles, so turns past 180° and
 //! twisted limbs stay whole) and stretches of every object, and the factored Poisson system.
 //! Each blend is then a pass over the triangles and one back-substitution. Callable from several
-//! threads (their back-substitutions take turns).
+//! threads at once.
 class RigidBlender {
  public:
   //! \throw InvalidInput for a base out of range or an empty set; SolverError when the base's

@@ -1,11 +1,14 @@
 #include "multimorph/param/laplacian.h"
 
+#include <tbb/task_arena.h>
+
 #include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/param/detail/supernodal_solve.h"
 
 namespace mm {
 
@@ -64,8 +67,13 @@ Eigen::SparseMatrix<double> cotangent_laplacian(const TriMesh& mesh) {
 }
 
 struct SparseCholesky::Impl {
-  // LLᵀ (not CHOLMOD's automatic LDLᵀ for small matrices) so that an indefinite matrix fails.
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+  // LLᵀ (not CHOLMOD's automatic LDLᵀ for small matrices) so that an indefinite matrix fails;
+  // the factor itself is read by our substitution (Eigen keeps it protected).
+  struct Solver : Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
+    [[nodiscard]] const cholmod_factor* factor() const { return m_cholmodFactor; }
+  };
+  Solver solver;
+  std::unique_ptr<detail::SupernodalSolve> substitution;  // the analyzed structure's schedule
   bool analyzed = false;
 
   explicit Impl(Ordering ordering) {
@@ -104,6 +112,7 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
   Eigen::SparseMatrix<double> C = A;
   C.makeCompressed();
   impl_->solver.analyzePattern(C);
+  impl_->substitution.reset();
   impl_->analyzed = true;
   impl_->outer.assign(C.outerIndexPtr(), C.outerIndexPtr() + C.outerSize() + 1);
   impl_->inner.assign(C.innerIndexPtr(), C.innerIndexPtr() + C.nonZeros());
@@ -114,11 +123,22 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   impl_->solver.factorize(A);
   if (impl_->solver.info() != Eigen::Success)
     throw SolverError("sparse Cholesky factorization failed (matrix not positive definite)");
+  const cholmod_factor* L = impl_->solver.factor();
+  if (!L || !L->is_super || !L->is_ll || L->itype != CHOLMOD_INT || L->xtype != CHOLMOD_REAL)
+    throw SolverError("sparse Cholesky factorization gave no supernodal LL' factor");
+  if (!impl_->substitution)
+    impl_->substitution = std::make_unique<detail::SupernodalSolve>(*L, tbb::this_task_arena::max_concurrency());
 }
 
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
-  Eigen::MatrixXd X = impl_->solver.solve(B);
-  if (impl_->solver.info() != Eigen::Success || !X.allFinite()) throw SolverError("sparse Cholesky solve failed");
+  if (!impl_->substitution || impl_->solver.info() != Eigen::Success)
+    throw SolverError("sparse Cholesky solve before a successful factorization");
+  if (B.rows() != impl_->solver.rows())
+    throw SolverError("sparse Cholesky solve: " + std::to_string(B.rows()) + " rows for a " +
+                      std::to_string(impl_->solver.rows()) + "-row factor");
+  Eigen::MatrixXd X(B.rows(), B.cols());
+  impl_->substitution->solve(*impl_->solver.factor(), B.data(), X.data(), static_cast<int>(B.cols()));
+  if (!X.allFinite()) throw SolverError("sparse Cholesky solve failed");
   return X;
 }
 

@@ -49,7 +49,10 @@ class SparseCholesky {
   //! Numeric factorization; re-analyzes when A's (compressed) pattern differs from the analyzed one.
   //! \throw SolverError when A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);
-  //! X = A⁻¹ B, B n by k. \pre factorize succeeded.
+  //! X = A⁻¹ B, B n by k, by our supernodal substitution (param/detail/supernodal_solve.h: the
+  //! columns side by side, independent subtrees in parallel). Safe to call from several threads.
+  //! \throw SolverError before a successful factorize, for a wrong row count, or a result that is
+  //! not finite.
   [[nodiscard]] Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   [[nodiscard]] bool analyzed() const;
 

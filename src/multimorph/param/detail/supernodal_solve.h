@@ -1,0 +1,35 @@
+#pragma once
+//! Forward and back substitution with a CHOLMOD supernodal factor P A Pᵀ = L Lᵀ (not installed
+//! API; SparseCholesky::solve's engine). CHOLMOD's own cholmod_solve calls BLAS once per
+//! supernode, which for the few right-hand sides of a mesh (its x, y, z) and the small supernodes
+//! of a mesh Laplacian costs far more than reading the factor. Here each supernode is one pass of
+//! plain loops with the right-hand sides side by side, and the subtrees of the supernodal
+//! elimination tree that do not depend on each other run in parallel: on a 100k-vertex
+//! Laplacian with 3 right-hand sides, about half CHOLMOD's time on 2 cores (bench_rigid).
+#include <cholmod.h>
+
+#include <vector>
+
+namespace mm::detail {
+
+class SupernodalSolve {
+ public:
+  //! The schedule for `L`'s structure (supernodal, int indices): subtrees for `threads` threads.
+  SupernodalSolve(const cholmod_factor& L, int threads);
+
+  //! X = A⁻¹ B with the factor's current values; B and X n by k, column-major, k ≥ 1 (any; solved
+  //! four columns at a time). Safe to call from several threads at once.
+  void solve(const cholmod_factor& L, const double* B, double* X, int k) const;
+
+ private:
+  template <int K>
+  void solve_columns(const cholmod_factor& L, const double* B, double* X, int n_rhs_stride) const;
+
+  int n_ = 0;
+  std::vector<std::vector<int>> subtrees_;  // the supernodes of each independent subtree, ascending
+  std::vector<int> top_;                    // the others (ancestors of the subtrees), ascending
+  std::vector<int> top_slot_;               // per column: its index among the top's columns, or -1
+  int top_columns_ = 0;
+};
+
+}  // namespace mm::detail
