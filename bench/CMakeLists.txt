@@ -10,3 +10,5 @@ foreach(source ${MM_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE multimorph_internal mm_truth benchmark::benchmark benchmark::benchmark_main TBB::tbb)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()
+# bench_rigid measures the substitution against CHOLMOD's own solve on one factor.
+target_link_libraries(bench_rigid PRIVATE SuiteSparse::CHOLMOD)

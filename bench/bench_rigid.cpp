@@ -4,9 +4,15 @@
 // (anim/bake.h, preparation included), with the 31 rigid frames of the same second (what
 // `animate --frames` computes at 30 fps, preparation included) as its yardstick.
 //
+// The Poisson solve alone, 3 right-hand sides on the base's cotangent Laplacian (vertex 0 pinned,
+// nested dissection as RigidBlender orders it): SparseCholesky's substitution
+// (param/detail/supernodal_solve.h) against cholmod_solve on the same factor.
+//
 // The set: octa:316 (99,858 vertices) stretched into an ellipsoid, and 8 copies turned, bent and
 // twisted by different amounts, so every triangle's rotation differs.
 #include <benchmark/benchmark.h>
+#include <cholmod.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -15,6 +21,8 @@
 #include "multimorph/blend/blender.h"
 #include "multimorph/blend/rigid_blend.h"
 #include "multimorph/compat/sphere_grid.h"
+#include "multimorph/param/detail/supernodal_solve.h"
+#include "multimorph/param/laplacian.h"
 
 namespace {
 
@@ -69,6 +77,76 @@ void BM_LinearBlender(benchmark::State& state) {
   }
 }
 
+// The base's pinned Laplacian factored by CHOLMOD directly (supernodal, METIS), and 3 random
+// right-hand sides.
+struct PoissonFactor {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  Eigen::SparseMatrix<double> A;
+  Eigen::MatrixXd B;
+  PoissonFactor() {
+    const Eigen::SparseMatrix<double> full = mm::cotangent_laplacian({set().shapes[0], set().triangles});
+    const int n = static_cast<int>(full.rows()) - 1;
+    A = full.bottomRightCorner(n, n);
+    A.makeCompressed();
+    B = Eigen::MatrixXd::Random(n, 3);
+    cholmod_start(&common);
+    common.nmethods = 1;
+    common.method[0].ordering = CHOLMOD_METIS;
+    common.supernodal = CHOLMOD_SUPERNODAL;
+    cholmod_sparse view{};
+    view.nrow = view.ncol = n;
+    view.nzmax = A.nonZeros();
+    view.p = A.outerIndexPtr();
+    view.i = A.innerIndexPtr();
+    view.x = A.valuePtr();
+    view.stype = -1;  // the lower triangle
+    view.itype = CHOLMOD_INT;
+    view.xtype = CHOLMOD_REAL;
+    view.dtype = CHOLMOD_DOUBLE;
+    view.sorted = view.packed = 1;
+    factor = cholmod_analyze(&view, &common);
+    cholmod_factorize(&view, factor, &common);
+  }
+  ~PoissonFactor() {
+    cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+};
+
+PoissonFactor& poisson() {
+  static PoissonFactor p;
+  return p;
+}
+
+void BM_SubstitutionSolve(benchmark::State& state) {
+  PoissonFactor& p = poisson();
+  const mm::detail::SupernodalSolve substitution(*p.factor, tbb::this_task_arena::max_concurrency());
+  Eigen::MatrixXd X(p.B.rows(), 3);
+  for (auto _ : state) {
+    substitution.solve(*p.factor, p.B.data(), X.data(), 3);
+    benchmark::DoNotOptimize(X.data());
+  }
+  state.counters["factor_entries"] = static_cast<double>(p.factor->xsize);
+  state.counters["residual"] = (p.A.selfadjointView<Eigen::Lower>() * X - p.B).norm() / p.B.norm();
+}
+
+void BM_CholmodSolve(benchmark::State& state) {
+  PoissonFactor& p = poisson();
+  cholmod_dense b{};
+  b.nrow = b.d = p.B.rows();
+  b.ncol = 3;
+  b.nzmax = b.nrow * 3;
+  b.x = p.B.data();
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  for (auto _ : state) {
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, p.factor, &b, &p.common);
+    benchmark::DoNotOptimize(x->x);
+    cholmod_free_dense(&x, &p.common);
+  }
+}
+
 // One second from object 0 to object 8 (a 115° twist and a 57° turn), rigid.
 mm::Animation rigid_animation() {
   mm::Animation a(kTargets + 1, {.method = mm::BlendMethod::rigid});
@@ -99,6 +177,8 @@ void BM_RigidFrames(benchmark::State& state) {
 BENCHMARK(BM_RigidPrepare)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_RigidBlend)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LinearBlender)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SubstitutionSolve)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CholmodSolve)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RigidBake)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_RigidFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
