@@ -12,6 +12,7 @@
 // (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.)
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -73,7 +74,10 @@ mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& 
 
 }  // namespace
 
-int main(int argc, char** argv) {
+constexpr const char* kUsage =
+    "usage: bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...\n";
+
+int run(int argc, char** argv) {
   std::string grid = mm::RemeshOptions{}.grid.name, picture, copies_dir;
   int landmarks = 0;
   std::vector<std::string> shapes;
@@ -86,7 +90,10 @@ int main(int argc, char** argv) {
       landmarks = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--copies") && i + 1 < argc)
       copies_dir = argv[++i];
-    else
+    else if (argv[i][0] == '-') {
+      std::fputs(kUsage, stderr);
+      return 2;
+    } else
       shapes.push_back(argv[i]);
   }
   if (shapes.empty()) shapes = {"letter_g"};
@@ -165,4 +172,13 @@ int main(int argc, char** argv) {
     std::printf("\nwrote %s\n", picture.c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_correspondence: %s\n", e.what());
+    return 1;
+  }
 }
