@@ -123,7 +123,7 @@ std::map<std::string, ApiHandler> api_handlers(std::shared_ptr<const CompatibleS
   api["/api/animation"] = [set](const ApiRequest& req) {
     const Animation animation = settings_for(req, *set);
     require_playable(animation, kSettingsSource);
-    const GltfAnimation g = gltf_animation(*set, animation, {.fps = kDefaultFps});  // a rigid one baked
+    const GltfAnimation g = gltf_animation(*set, animation, {.fps = kDefaultFps, .bake = {}});  // a rigid one baked
     return Resource{"model/gltf-binary", encode_animation_glb(g.set ? *g.set : *set, g.track), "animation.glb"};
   };
 
