@@ -31,8 +31,8 @@ struct TriangleDeformation {
   Mat3 stretch_minus_identity = Mat3::Zero();
 };
 
-// The same, as each blend reads it: in single precision (a blend is bound by reading these, 48
-// bytes per object and triangle; their rounding, 6e-8 relative, is far below the solve's tolerance).
+// The same as each blend reads it, in single precision: 48 bytes per object and triangle, half as
+// many to read and sum (their rounding, 6e-8 relative, is far below the solve's tolerance).
 // Laid out as 12 floats: log R, then S − I column by column.
 using PackedDeformation = std::array<float, 12>;
 
@@ -84,8 +84,6 @@ Vec3 closest_branch(const Vec3& log, const Vec3& reference) {
 
 struct RigidBlender::Impl {
   int base = 0, objects = 0, vertices = 0, faces = 0;
-  std::vector<Tri> triangles;
-  std::vector<Vec3> base_positions;
   std::vector<Vec3> centroids;            // #N vertex means (the blend's translation)
   std::vector<PackedDeformation> deform;  // #F × (#N − 1), triangle-major, the base left out
   // Per corner 3f + k at vertex v = t[k]: Σ over the triangle's other corners j of ½ cot (the
@@ -106,9 +104,9 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   m.base = base;
   m.vertices = set.num_vertices();
   m.faces = static_cast<int>(set.triangles.size());
-  m.triangles = set.triangles;
-  m.base_positions = set.shapes[base];
-  const TriMesh base_mesh{m.base_positions, m.triangles};
+  const std::vector<Tri>& triangles = set.triangles;
+  const std::vector<Vec3>& base_positions = set.shapes[base];
+  const TriMesh base_mesh{base_positions, triangles};
   const MeshTopology topo = build_topology(base_mesh);
   m.vertex_corner_offsets = topo.vertex_face_offsets;
   m.vertex_corners = topo.vertex_faces;
@@ -123,9 +121,9 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   std::vector<std::array<double, 3>> cot_half(m.faces);  // ½ cot of each corner's angle (weighs the opposite edge)
   tbb::parallel_for(0, m.faces, [&](int f) {
     for (int c = 0; c < 3; ++c) {
-      const Vec3& p = m.base_positions[m.triangles[f][c]];
-      const Vec3 u = m.base_positions[m.triangles[f][(c + 1) % 3]] - p;
-      const Vec3 v = m.base_positions[m.triangles[f][(c + 2) % 3]] - p;
+      const Vec3& p = base_positions[triangles[f][c]];
+      const Vec3 u = base_positions[triangles[f][(c + 1) % 3]] - p;
+      const Vec3 v = base_positions[triangles[f][(c + 2) % 3]] - p;
       const double s = u.cross(v).norm();
       const double cot = s > 0 ? u.dot(v) / s : 0.0;
       cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
@@ -134,9 +132,9 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   m.corner_edges.resize(3 * static_cast<size_t>(m.faces));
   tbb::parallel_for(0, m.faces, [&](int f) {
     for (int c = 0; c < 3; ++c) {  // edge v–j is opposite corner c+2, edge v–l opposite corner c+1
-      const Vec3& v = m.base_positions[m.triangles[f][c]];
-      const Vec3& j = m.base_positions[m.triangles[f][(c + 1) % 3]];
-      const Vec3& l = m.base_positions[m.triangles[f][(c + 2) % 3]];
+      const Vec3& v = base_positions[triangles[f][c]];
+      const Vec3& j = base_positions[triangles[f][(c + 1) % 3]];
+      const Vec3& l = base_positions[triangles[f][(c + 2) % 3]];
       m.corner_edges[3 * f + c] = cot_half[f][(c + 2) % 3] * (v - j) + cot_half[f][(c + 1) % 3] * (v - l);
     }
   });
@@ -151,9 +149,9 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   // Every object's rotation and stretch per triangle.
   std::vector<TriangleDeformation> deform(static_cast<size_t>(m.faces) * m.objects);
   tbb::parallel_for(0, m.faces, [&](int f) {
-    const Tri& t = m.triangles[f];
+    const Tri& t = triangles[f];
     Mat3 frame0, frame;
-    if (!triangle_frame(m.base_positions[t[0]], m.base_positions[t[1]], m.base_positions[t[2]], frame0)) return;
+    if (!triangle_frame(base_positions[t[0]], base_positions[t[1]], base_positions[t[2]], frame0)) return;
     const Mat3 inverse0 = frame0.inverse();
     for (int i = 0; i < m.objects; ++i) {
       if (i == base) continue;
