@@ -58,8 +58,10 @@ Served serve_set(CompatibleSet set, std::string given_glb = {}) {
 
 // A .glb set as given (after checking that it reads as one); a .gltf set or compatible meshes
 // written as set.glb; plain meshes made compatible first as `compat` makes them (always when a
-// compat option is given, else when they do not share one connectivity).
-Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given) {
+// compat option is given, else when they do not share one connectivity). The path options are
+// checked against the names the set will have before compat runs (it can take minutes).
+Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat, bool compat_given,
+               const WeightArgs& paths_options) {
   if (inputs.size() == 1 && is_set_file(inputs[0])) {
     std::string extension = fs::path(inputs[0]).extension().string();
     std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -78,6 +80,10 @@ Served prepare(const std::vector<std::string>& inputs, const CompatArgs& compat,
   }
   if (inputs.size() < 2) throw InvalidInput("the compat options need two or more meshes to make compatible");
   const std::vector<fs::path> paths(inputs.begin(), inputs.end());
+  CompatibleSet names_only;  // what blend_options reads of a set: its names and its size
+  names_only.names = object_names(paths);
+  names_only.shapes.resize(names_only.names.size());
+  (void)blend_options(paths_options, names_only);
   CompatRun run = run_compat(compat, paths);
   print_compat_report(run.set, run.report, !compat.no_measure);
   std::string originals = encode_meshes_glb(run.inputs, run.set.names);
@@ -159,7 +165,7 @@ void add_view_command(CLI::App& app, int& result) {
     };
     std::optional<view::ViewServer> server;  // outlives the stopper, which may be calling stop()
     try {
-      Served served = prepare(opt->inputs, opt->compat, compat_given);
+      Served served = prepare(opt->inputs, opt->compat, compat_given, opt->blend);
       // Checked as `blend` checks them (its default base, the first object: the page's at the start).
       const BlendOptions bo = blend_options(opt->blend, *served.set);
       std::map<std::string, view::Resource> resources;

@@ -350,4 +350,14 @@ for (const args of [["--inbetween", "sphere=cone@1"], ["--inbetween", "cube=cone
   check(`view ${viewArgs.join(" ")}: blend's error and exit code 2`, v.status === 2 && b.status === 2 && same &&
         v.stderr.trim().split("\n").length === 1, `view ${v.status} '${v.stderr.trim()}', blend ${b.status} '${b.stderr.trim()}'`);
 }
+// Meshes that compat must make compatible first: a wrong in-between is refused before compat runs
+// (nothing of compat's report on stdout), with the same error as after it.
+execFileSync(mm, ["shapes", "cube", "sphere", "-r", "8", "-o", join(work, "meshes")]);
+for (const inbetween of ["cube=nobody@0.5", "sphere=cube@1.5"]) {
+  const meshes = ["cube", "sphere"].map((n) => join(work, "meshes", `${n}.obj`));
+  const v = spawnSync(mm, ["view", ...meshes, "--inbetween", inbetween], { encoding: "utf8", timeout: 60000 });
+  check(`view cube.obj sphere.obj --inbetween ${inbetween}: exit 2 before compat`,
+        v.status === 2 && v.stdout === "" && v.stderr.trim().split("\n").length === 1,
+        `${v.status} stdout '${v.stdout.slice(0, 80)}' stderr '${v.stderr.trim()}'`);
+}
 finish();
