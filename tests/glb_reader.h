@@ -20,7 +20,11 @@ struct Glb {
 
 inline Glb read_glb(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 28) {
+    ADD_FAILURE() << path << ": only " << bytes.size() << " bytes";
+    return {};
+  }
   const auto u32 = [&](std::size_t at) {
     std::uint32_t x;
     std::memcpy(&x, bytes.data() + at, 4);
@@ -35,9 +39,18 @@ inline Glb read_glb(const std::filesystem::path& path) {
   Glb g;
   g.doc = nlohmann::json::parse(bytes.substr(20, json_len));
   const std::size_t bin_at = 20 + json_len;
+  if (bin_at + 8 > bytes.size()) {
+    ADD_FAILURE() << path << ": no BIN chunk";
+    return g;
+  }
+  const std::uint32_t bin_len = u32(bin_at);
   EXPECT_EQ(bytes.substr(bin_at + 4, 4), std::string("BIN\0", 4));
-  g.bin = bytes.substr(bin_at + 8, u32(bin_at));
-  EXPECT_EQ(g.bin.size(), g.doc["buffers"][0]["byteLength"].get<std::size_t>());
+  EXPECT_EQ(bin_len % 4, 0u);
+  EXPECT_EQ(bin_at + 8 + bin_len, bytes.size());
+  EXPECT_FALSE(g.doc["buffers"][0].contains("uri"));
+  const std::size_t byte_length = g.doc["buffers"][0]["byteLength"].get<std::size_t>();
+  EXPECT_LT(bin_len - byte_length, 4u);  // the chunk's padding only
+  g.bin = bytes.substr(bin_at + 8, byte_length);
   return g;
 }
 

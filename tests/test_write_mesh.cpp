@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "glb_reader.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/io/atomic_file.h"
@@ -270,51 +271,16 @@ void check_gltf_json(const nlohmann::json& j, const std::string& bin, std::size_
   EXPECT_EQ(j["nodes"][0]["mesh"], 0);
 }
 
-// The JSON and BIN chunks of a .glb, its container structure checked.
-struct Glb {
-  nlohmann::json json;
-  std::string bin;
-};
-Glb read_glb(const fs::path& path) {
-  const std::string b = read_bytes(path);
-  if (b.size() < 28) {
-    ADD_FAILURE() << "only " << b.size() << " bytes";
-    return {};
-  }
-  const auto u32 = [&](std::size_t at) {
-    std::uint32_t v;
-    std::memcpy(&v, b.data() + at, 4);
-    return v;
-  };
-  EXPECT_EQ(b.substr(0, 4), "glTF");
-  EXPECT_EQ(u32(4), 2u);
-  EXPECT_EQ(u32(8), b.size());
-  const std::uint32_t json_length = u32(12);
-  EXPECT_EQ(json_length % 4, 0u);
-  EXPECT_EQ(u32(16), 0x4E4F534Au);  // "JSON"
-  Glb glb{nlohmann::json::parse(b.substr(20, json_length)), {}};
-  const std::size_t bin_header = 20 + json_length;
-  if (bin_header + 8 > b.size()) {
-    ADD_FAILURE() << "no BIN chunk";
-    return glb;
-  }
-  const std::uint32_t bin_length = u32(bin_header);
-  EXPECT_EQ(u32(bin_header + 4), 0x004E4942u);  // "BIN\0"
-  EXPECT_EQ(bin_length % 4, 0u);
-  EXPECT_EQ(bin_header + 8 + bin_length, b.size());
-  EXPECT_FALSE(glb.json["buffers"][0].contains("uri"));
-  EXPECT_LT(bin_length - glb.json["buffers"][0]["byteLength"].get<std::size_t>(), 4u);  // padding only
-  glb.bin = b.substr(bin_header + 8);
-  return glb;
-}
+using mm::test::Glb;
+using mm::test::read_glb;  // the container structure checked
 
 TEST(WriteMesh, GlbStructureIsValid) {
   TempDir dir;
   const mm::TriMesh mesh = bumpy_icosphere(1);
   mm::write_mesh(dir / "m.glb", mesh);
   const Glb glb = read_glb(dir / "m.glb");
-  EXPECT_FALSE(glb.json["meshes"][0]["primitives"][0]["attributes"].contains("NORMAL"));
-  check_gltf_json(glb.json, glb.bin, mesh.positions.size(), mesh.triangles.size());
+  EXPECT_FALSE(glb.doc["meshes"][0]["primitives"][0]["attributes"].contains("NORMAL"));
+  check_gltf_json(glb.doc, glb.bin, mesh.positions.size(), mesh.triangles.size());
 }
 
 TEST(WriteMesh, GltfEmbedsItsBuffer) {
@@ -355,7 +321,7 @@ TEST(WriteMesh, MeshesGlbHoldsOneNamedNodePerMesh) {
   const std::vector<std::string> names = {"ball", "box"};
   mm::write_meshes_glb(dir / "both.glb", meshes, names);
   const Glb glb = read_glb(dir / "both.glb");
-  const nlohmann::json& j = glb.json;
+  const nlohmann::json& j = glb.doc;
   ASSERT_EQ(j["nodes"].size(), 2u);
   ASSERT_EQ(j["meshes"].size(), 2u);
   EXPECT_EQ(j["scenes"][j.value("scene", 0)]["nodes"], nlohmann::json::array({0, 1}));
@@ -465,9 +431,9 @@ TEST(WriteNormals, GltfSplitsVerticesOnlyAtCreases) {
     SCOPED_TRACE(c.vertices);
     mm::write_mesh(dir / "m.glb", c.mesh, {.crease_angle_deg = 30.0});
     const Glb glb = read_glb(dir / "m.glb");
-    check_gltf_json(glb.json, glb.bin, c.vertices, c.mesh.triangles.size());
-    const std::vector<mm::Vec3> xyz = gltf_vec3s(glb.json, glb.bin, "POSITION");
-    const std::vector<mm::Vec3> normals = gltf_vec3s(glb.json, glb.bin, "NORMAL");
+    check_gltf_json(glb.doc, glb.bin, c.vertices, c.mesh.triangles.size());
+    const std::vector<mm::Vec3> xyz = gltf_vec3s(glb.doc, glb.bin, "POSITION");
+    const std::vector<mm::Vec3> normals = gltf_vec3s(glb.doc, glb.bin, "NORMAL");
     ASSERT_EQ(xyz.size(), c.vertices);
     ASSERT_EQ(normals.size(), c.vertices);
     // The original vertices keep their numbers; the copies come after them.
@@ -475,9 +441,9 @@ TEST(WriteNormals, GltfSplitsVerticesOnlyAtCreases) {
       EXPECT_EQ(xyz[v], c.mesh.positions[v].cast<float>().cast<double>());
     // Each vertex's normal is that of the corners using it.
     const std::vector<mm::Vec3> corner = mm::corner_normals(c.mesh, 30.0);
-    const auto& primitive = glb.json["meshes"][0]["primitives"][0];
+    const auto& primitive = glb.doc["meshes"][0]["primitives"][0];
     const auto& indices_view =
-        glb.json["bufferViews"][glb.json["accessors"][primitive["indices"].get<int>()]["bufferView"].get<int>()];
+        glb.doc["bufferViews"][glb.doc["accessors"][primitive["indices"].get<int>()]["bufferView"].get<int>()];
     const std::size_t offset = indices_view.value("byteOffset", 0);
     ASSERT_LE(offset + 4 * corner.size(), glb.bin.size());
     for (std::size_t k = 0; k < corner.size(); ++k) {
@@ -554,8 +520,8 @@ TEST(WriteNormals, DegenerateFacesAndUnusedVerticesGetUnitNormals) {
     for (const mm::Vec3& n : normal_columns(dir / file, nv)) EXPECT_NEAR(n.norm(), 1.0, 1e-12) << file;
   mm::write_mesh(dir / "d.glb", mesh, {.crease_angle_deg = 30.0});
   const Glb glb = read_glb(dir / "d.glb");
-  const std::vector<mm::Vec3> normals = gltf_vec3s(glb.json, glb.bin, "NORMAL");
-  EXPECT_EQ(normals.size(), gltf_vec3s(glb.json, glb.bin, "POSITION").size());
+  const std::vector<mm::Vec3> normals = gltf_vec3s(glb.doc, glb.bin, "NORMAL");
+  EXPECT_EQ(normals.size(), gltf_vec3s(glb.doc, glb.bin, "POSITION").size());
   for (const mm::Vec3& n : normals) EXPECT_NEAR(n.norm(), 1.0, 1e-6);
 }
 
