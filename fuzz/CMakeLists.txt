@@ -4,8 +4,8 @@
 # settings, masks, CSV, landmarks, the viewer's blend request).
 #
 # They link `mm_fuzz_io`, a static copy of the io, anim and blend sources, the core sources they
-# use, param/laplacian.cpp (the rigid blend's solver) and the viewer's request parser, built with
-# -fsanitize=fuzzer-no-link,address,undefined:
+# use, param/laplacian.cpp and param/detail/supernodal_solve.cpp (the rigid blend's solver) and
+# the viewer's request parser, built with -fsanitize=fuzzer-no-link,address,undefined:
 # the shared library and the other stages need no fuzzer flags and are not rebuilt (no top-level
 # flags are needed).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -19,7 +19,8 @@ file(GLOB MM_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/multimo
 set(MM_CORE ${PROJECT_SOURCE_DIR}/src/multimorph/core)
 add_library(mm_fuzz_io STATIC ${MM_FUZZ_IO_SOURCES} ${MM_CORE}/tri_mesh.cpp ${MM_CORE}/weld.cpp ${MM_CORE}/topology.cpp
                               ${MM_CORE}/compatible_set.cpp ${PROJECT_SOURCE_DIR}/apps/multimorph/view/api_requests.cpp
-                              ${PROJECT_SOURCE_DIR}/src/multimorph/param/laplacian.cpp)
+                              ${PROJECT_SOURCE_DIR}/src/multimorph/param/laplacian.cpp
+                              ${PROJECT_SOURCE_DIR}/src/multimorph/param/detail/supernodal_solve.cpp)
 target_compile_features(mm_fuzz_io PUBLIC cxx_std_20)
 target_include_directories(mm_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps/multimorph)
 # TinyGLTF before Assimp, as src/CMakeLists.txt says why (Draco's copy of tinygltf).
