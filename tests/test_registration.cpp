@@ -55,8 +55,8 @@ TEST(Registration, RetriangulatedCopyCorrespondsWhereTheMapsAloneDoNot) {
   const truth::CorrespondenceError before = error_of(alone, truth::identity(), g);
   std::printf("re-triangulated G: mean %.3f %%, p95 %.3f %% (own maps: %.3f %%, %.3f %%)\n", 100 * e.mean, 100 * e.p95,
               100 * before.mean, 100 * before.p95);
-  EXPECT_LT(e.mean, 0.004);  // measured 0.23 %
-  EXPECT_LT(e.p95, 0.015);   // measured 1.1 %
+  EXPECT_LT(e.mean, 0.003);  // measured 0.13 %
+  EXPECT_LT(e.p95, 0.01);    // measured 0.60 %
   EXPECT_GT(before.mean, 3 * e.mean);
   const InputRegistration& r =
       registered.report.inputs[registered.report.inputs[0].registration.reference ? 1 : 0].registration;

@@ -69,6 +69,7 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"folded_faces", in.folded_faces},
                       {"folded_area_percent", 100 * in.folded_area_fraction},
                       {"fold_repair", {{"folded_before", in.folded_before_repair}, {"moves", in.repair_moves}}},
+                      {"follow_reference", {{"matched", in.follow.matched}, {"reached", in.follow.reached}}},
                       {"creases",
                        {{"sharp_edges", in.creases.sharp_edges},
                         {"creases", in.creases.creases},

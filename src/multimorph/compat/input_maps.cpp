@@ -1,6 +1,7 @@
 // Stage 1 of make_compatible: the inputs' maps, brought into correspondence (detail/methods.h).
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "multimorph/compat/align.h"
@@ -9,13 +10,13 @@
 
 namespace mm::detail {
 
-std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
-                                          const std::vector<std::vector<int>>& landmarks, const CompatOptions& options,
-                                          double angle_weight, CompatReport& report,
-                                          std::vector<Vec3>& landmark_directions) {
+InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::vector<int>>& landmarks,
+                     const CompatOptions& options, double angle_weight, CompatReport& report) {
   Stopwatch total;
   const size_t n = meshes.size();
-  std::vector<std::vector<Vec3>> maps(n);
+  InputMaps out;
+  std::vector<std::vector<Vec3>>& maps = out.maps;
+  maps.resize(n);
   SphereMapOptions map_options = options.sphere_map;
   map_options.angle_weight = angle_weight;
   // The inputs are independent here, so they run in parallel (TBB shares the cores with the maps'
@@ -39,22 +40,21 @@ std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
     Stopwatch watch;
     std::vector<SphereMapReport> reports;
     for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
-    const std::vector<InputRegistration> reg =
-        register_maps(meshes, maps, reports, {.sphere_map = map_options}, options.progress);
+    Registration reg = register_maps(meshes, maps, reports, {.sphere_map = map_options}, options.progress);
+    out.placed = std::move(reg.placed);
     for (size_t i = 0; i < n; ++i) {
-      report.inputs[i].registration = reg[i];
+      if (reg.inputs[i].reference) out.reference = static_cast<int>(i);
+      report.inputs[i].registration = reg.inputs[i];
       report.inputs[i].sphere_map = reports[i];
-      report.inputs[i].stage_seconds.push_back({"registration", reg[i].seconds});
+      report.inputs[i].stage_seconds.push_back({"registration", reg.inputs[i].seconds});
     }
     report.stage_seconds.push_back({"registration", watch.lap()});
   }
   if (!landmarks.empty()) {
     // The landmarks' targets: their directions in the map every other is registered to (the first
     // input's when no registration ran), bit for bit, so that they coincide in every map.
-    size_t reference = 0;
-    for (size_t i = 0; i < n; ++i)
-      if (report.inputs[i].registration.reference) reference = i;
-    std::vector<Vec3>& targets = landmark_directions;
+    const size_t reference = std::max(out.reference, 0);
+    std::vector<Vec3>& targets = out.landmark_directions;
     targets.clear();
     for (int v : landmarks[reference]) targets.push_back(maps[reference][v]);
     tbb::parallel_for(size_t{0}, n, [&](size_t i) {
@@ -69,7 +69,7 @@ std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
     });
   }
   report.stage_seconds.push_back({"sphere maps", total.lap()});
-  return maps;
+  return out;
 }
 
 }  // namespace mm::detail

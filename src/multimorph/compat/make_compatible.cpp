@@ -230,14 +230,11 @@ CompatResult make_compatible(const std::vector<TriMesh>& inputs, const std::vect
   }
   report.angle_weight = options.sphere_map.angle_weight.value_or(default_angle_weight(options.method));
 
-  std::vector<Vec3> landmark_directions;
-  const std::vector<std::vector<Vec3>> maps =
-      detail::input_maps(meshes, landmarks, options, report.angle_weight, report, landmark_directions);
+  const detail::InputMaps maps = detail::input_maps(meshes, landmarks, options, report.angle_weight, report);
   if (const auto* remesh = std::get_if<RemeshOptions>(&options.method))
-    result.set = detail::remesh_method(meshes, maps, *remesh, options, landmark_directions, report);
+    result.set = detail::remesh_method(meshes, maps, *remesh, options, report);
   else
-    result.set = detail::overlay_method(meshes, maps, std::get<OverlayOptions>(options.method), options,
-                                        landmark_directions, report);
+    result.set = detail::overlay_method(meshes, maps, std::get<OverlayOptions>(options.method), options, report);
   result.set.names = names;
   check_landmarks(result.set, meshes, landmarks, report);
   fit_frames(result.set, options.frame, report);

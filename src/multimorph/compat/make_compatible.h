@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "multimorph/compat/creases.h"
+#include "multimorph/compat/follow_reference.h"
 #include "multimorph/compat/overlay.h"
 #include "multimorph/compat/simplify.h"
 #include "multimorph/compat/sphere_grid.h"
@@ -109,6 +110,7 @@ struct CompatInputReport {
   //! their share of the output's area, after the fold repair.
   int folded_faces = 0;
   double folded_area_fraction = 0;
+  FollowReport follow;           //!< method A, a registered input: its vertices moved onto the reference's matches
   int folded_before_repair = 0;  //!< method A: folded faces before the repair (0 when not repaired)
   int repair_moves = 0;          //!< method A: vertex moves the repair made
   CreaseSnapReport creases;      //!< method A: the vertices put on creases

@@ -37,9 +37,10 @@ SimplifyReport simplify_supermesh(MappedShapes& m, SimplifyOptions options, cons
 
 }  // namespace
 
-CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const std::vector<std::vector<Vec3>>& maps,
-                             const OverlayOptions& method, const CompatOptions& options,
-                             const std::vector<Vec3>& landmark_directions, CompatReport& report) {
+CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const InputMaps& input_maps,
+                             const OverlayOptions& method, const CompatOptions& options, CompatReport& report) {
+  const std::vector<std::vector<Vec3>>& maps = input_maps.maps;
+  const std::vector<Vec3>& landmark_directions = input_maps.landmark_directions;
   report.method = "overlay";
   report.grid = "overlay";
   Stopwatch total;

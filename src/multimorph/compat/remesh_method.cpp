@@ -2,9 +2,17 @@
 #include <tbb/parallel_for.h>
 
 #include "multimorph/compat/detail/methods.h"
+#include "multimorph/compat/follow_reference.h"
 #include "multimorph/core/stopwatch.h"
 
 namespace mm::detail {
+namespace {
+
+// How far from a reference's remesh vertex a matched input point may lie (follow_reference), as a
+// fraction of the reference's diagonal.
+constexpr double kFollowDistance = 0.01;
+
+}  // namespace
 
 InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
                          const RemeshOptions& method, double tolerance, const std::vector<char>& pinned,
@@ -28,9 +36,10 @@ InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& loca
   return out;
 }
 
-CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vector<std::vector<Vec3>>& maps,
-                            const RemeshOptions& method, const CompatOptions& options,
-                            const std::vector<Vec3>& landmark_directions, CompatReport& report) {
+CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps& input_maps,
+                            const RemeshOptions& method, const CompatOptions& options, CompatReport& report) {
+  const std::vector<std::vector<Vec3>>& maps = input_maps.maps;
+  const std::vector<Vec3>& landmark_directions = input_maps.landmark_directions;
   const GridSpec& spec = method.grid;
   report.grid = spec.name;
   Stopwatch total;
@@ -59,24 +68,38 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const std::vecto
   report.faces = static_cast<int>(grid.triangles.size());
   report.stage_seconds.push_back({"grid", total.lap()});
 
-  // Each input remeshed on it (remesh_input), then measured.
+  // Each input remeshed on it (remesh_input); the registered ones then follow the reference's
+  // remesh through the correspondence (follow_reference); each output measured.
   const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
+  SerializedProgress progress(options.progress);
+  std::vector<SphereLocator> locators;
+  for (size_t i = 0; i < n; ++i) locators.emplace_back(meshes[i].triangles, maps[i]);
+  std::vector<InputRemesh> out(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    report_progress(progress.prefixed(report.inputs[i].name), ": remesh", 0.0);
+    out[i] = remesh_input(surfaces[i], locators[i], grid, method, tolerance, pinned, report.inputs[i]);
+  });
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    CompatInputReport& r = report.inputs[i];
+    if (input_maps.placed.empty() || input_maps.placed[i].empty()) return;
+    Stopwatch watch;
+    const int ref = input_maps.reference;
+    const double reach = kFollowDistance * bounding_box(meshes[ref]).diagonal();
+    r.follow =
+        follow_reference(surfaces[i], locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
+                         tolerance * bounding_box(meshes[i]).diagonal(), out[i].directions, out[i].positions, pinned);
+    r.stage_seconds.push_back({"follow reference", watch.lap()});
+  });
   CompatibleSet set;
   set.triangles = grid.triangles;
   set.shapes.resize(n);
-  SerializedProgress progress(options.progress);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
-    Stopwatch watch;
-    const ProgressCallback input_progress = progress.prefixed(r.name);
-    report_progress(input_progress, ": remesh", 0.0);
-    const SphereLocator locator(meshes[i].triangles, maps[i]);
-    InputRemesh out = remesh_input(surfaces[i], locator, grid, method, tolerance, pinned, r);
-    (void)watch.lap();  // remesh_input timed its own stages
-    TriMesh remeshed{std::move(out.positions), grid.triangles};
+    TriMesh remeshed{std::move(out[i].positions), grid.triangles};
     if (options.measure) {
-      report_progress(input_progress, ": measure", 0.0);
-      measure_output(meshes[i], locator, remeshed, out.directions, r);
+      Stopwatch watch;
+      report_progress(progress.prefixed(r.name), ": measure", 0.0);
+      measure_output(meshes[i], locators[i], remeshed, out[i].directions, r);
       r.stage_seconds.push_back({"measure", watch.lap()});
     }
     set.shapes[i] = std::move(remeshed.positions);

@@ -413,12 +413,15 @@ int reference_input(const std::vector<TriMesh>& meshes) {
   return best;
 }
 
-std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes, std::vector<std::vector<Vec3>>& maps,
-                                             std::vector<SphereMapReport>& reports, const RegistrationOptions& options,
-                                             const ProgressCallback& progress) {
+Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::vector<Vec3>>& maps,
+                           std::vector<SphereMapReport>& reports, const RegistrationOptions& options,
+                           const ProgressCallback& progress) {
   const int n = static_cast<int>(meshes.size());
-  std::vector<InputRegistration> out(n);
-  if (n < 2) return out;
+  Registration registration;
+  std::vector<InputRegistration>& out = registration.inputs;
+  out.resize(n);
+  registration.placed.resize(n);
+  if (n < 2) return registration;
   const int ref = reference_input(meshes);
   out[ref].reference = true;
   const Shape reference(meshes[ref]);
@@ -451,9 +454,8 @@ std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
     }
     // One surface after the similarity (a re-triangulated or moved copy): closest points are the
     // correspondence as they stand. Otherwise the shape is first bent onto the reference.
-    const std::vector<Vec3> fitted = a.score <= options.one_surface_residual
-                                         ? placed
-                                         : fit_surface(meshes[i], placed, meshes[ref], reference.query);
+    std::vector<Vec3> fitted =
+        a.score <= options.one_surface_residual ? placed : fit_surface(meshes[i], placed, meshes[ref], reference.query);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -493,10 +495,11 @@ std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
       r.residual = residual(input, fitted, sample(reference, ref_locator, reg.directions), reference);
       maps[i] = std::move(reg.directions);
       reports[i] = std::move(reg.report);
+      registration.placed[i] = std::move(fitted);
     }
     r.seconds = watch.lap();
   });
-  return out;
+  return registration;
 }
 
 }  // namespace mm

@@ -62,14 +62,19 @@ struct InputRegistration {
   double seconds = 0;
 };
 
+struct Registration {
+  std::vector<InputRegistration> inputs;  //!< one per input
+  //! The correspondence in space: each registered input's vertices placed on the reference's
+  //! surface (its similarity, then the non-rigid fit where one ran); empty for the other inputs.
+  std::vector<std::vector<Vec3>> placed;
+};
+
 //! Registers `maps` (each input's own bijective map, aligned to its shape; replaced in place by
-//! the registered ones) and fills `reports` (the registered inputs' map reports). Returns one entry
-//! per input. \pre each mesh closed, manifold, one component, genus 0. \throw as sphere_map.
-[[nodiscard]] std::vector<InputRegistration> register_maps(const std::vector<TriMesh>& meshes,
-                                                           std::vector<std::vector<Vec3>>& maps,
-                                                           std::vector<SphereMapReport>& reports,
-                                                           const RegistrationOptions& options = {},
-                                                           const ProgressCallback& progress = {});
+//! the registered ones) and fills `reports` (the registered inputs' map reports).
+//! \pre each mesh closed, manifold, one component, genus 0. \throw as sphere_map.
+[[nodiscard]] Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::vector<Vec3>>& maps,
+                                         std::vector<SphereMapReport>& reports, const RegistrationOptions& options = {},
+                                         const ProgressCallback& progress = {});
 
 //! The input every other one is registered to: the one most like the others (least summed shape-ICP
 //! residual); among those within 10 % of the least, the one with the fewest vertices (a finer mesh

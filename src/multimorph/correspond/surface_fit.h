@@ -12,8 +12,8 @@ namespace mm {
 struct SurfaceFitOptions {
   //! The data term's weight relative to the stiffness, stage by stage (low: nearly rigid, so the
   //! shape as a whole finds its place first; high: every part settles on the surface).
-  std::vector<double> stages = {0.05, 1, 20};
-  int iterations = 3;  //!< closest points, rotations and a solve, per stage
+  std::vector<double> stages = {0.01, 0.05, 0.2, 1, 5, 20};
+  int iterations = 5;  //!< closest points, rotations and a solve, per stage
 };
 
 //! Minimizes Σ_ij w_ij |(y_i - y_j) - R_i (x_i - x_j)|² + μ Σ_i a_i |y_i - q_i|² over the positions y

@@ -32,20 +32,25 @@ class SerializedProgress {
 
 //! Stage 1 (input_maps.cpp): every input's sphere map with angle weight `angle_weight`, aligned as
 //! options.align says (in parallel), registered on the sphere (AlignMode::Auto), then fitted to the
-//! landmarks (vertex indices, one list per input or none), whose common directions go to
-//! `landmark_directions`. Fills report.inputs' sizes, map reports, registration, landmark errors
-//! and times.
-[[nodiscard]] std::vector<std::vector<Vec3>> input_maps(const std::vector<TriMesh>& meshes,
-                                                        const std::vector<std::vector<int>>& landmarks,
-                                                        const CompatOptions& options, double angle_weight,
-                                                        CompatReport& report, std::vector<Vec3>& landmark_directions);
+//! landmarks (vertex indices, one list per input or none). Fills report.inputs' sizes, map reports,
+//! registration, landmark errors and times.
+struct InputMaps {
+  std::vector<std::vector<Vec3>> maps;    //!< one bijective map per input
+  std::vector<Vec3> landmark_directions;  //!< the landmarks' common directions (empty: none)
+  int reference = -1;                     //!< the input registration matched the others to (-1: none ran)
+  //! Registration's correspondence in space: each registered input's vertices placed on the
+  //! reference's surface (Registration::placed); empty for the others.
+  std::vector<std::vector<Vec3>> placed;
+};
+[[nodiscard]] InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::vector<int>>& landmarks,
+                                   const CompatOptions& options, double angle_weight, CompatReport& report);
 
-//! Method A (remesh_method.cpp): the common grid (adaptive or uniform) with a vertex at each of
-//! `landmark_directions` (place_grid_vertices; report.landmark_outputs), then every input remeshed
-//! on it (remesh_input, those vertices pinned) and measured.
-[[nodiscard]] CompatibleSet remesh_method(const std::vector<TriMesh>& meshes,
-                                          const std::vector<std::vector<Vec3>>& maps, const RemeshOptions& method,
-                                          const CompatOptions& options, const std::vector<Vec3>& landmark_directions,
+//! Method A (remesh_method.cpp): the common grid (adaptive or uniform) with a vertex at each of the
+//! landmark directions (place_grid_vertices; report.landmark_outputs), then every input remeshed on
+//! it (remesh_input, those vertices pinned), the registered inputs' vertices moved onto the surface
+//! points registration matched to the reference's (follow_reference), and every output measured.
+[[nodiscard]] CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps& maps,
+                                          const RemeshOptions& method, const CompatOptions& options,
                                           CompatReport& report);
 
 //! Step 3 of method A for one input, `surface` (with `locator` on its map): the surface points at the
@@ -65,10 +70,9 @@ struct InputRemesh {
 //! Method B (overlay_method.cpp): the supermesh of all maps (overlay.h), cleaned up exactly
 //! (collapses that change no shape), simplified if asked, measured. The landmarks, at one direction
 //! in every map, are supermesh vertices: report.landmark_outputs names the one at each of
-//! `landmark_directions`.
-[[nodiscard]] CompatibleSet overlay_method(const std::vector<TriMesh>& meshes,
-                                           const std::vector<std::vector<Vec3>>& maps, const OverlayOptions& method,
-                                           const CompatOptions& options, const std::vector<Vec3>& landmark_directions,
+//! maps.landmark_directions.
+[[nodiscard]] CompatibleSet overlay_method(const std::vector<TriMesh>& meshes, const InputMaps& maps,
+                                           const OverlayOptions& method, const CompatOptions& options,
                                            CompatReport& report);
 
 //! The quality report of one output (output_quality.cpp): Metro-style Hausdorff and RMS distance to

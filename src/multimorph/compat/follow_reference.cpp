@@ -1,0 +1,100 @@
+// Method A's correspondence for registered inputs: remesh vertices moved onto matched surface points.
+#include "multimorph/compat/follow_reference.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <optional>
+
+#include "multimorph/compat/detail/remesh_ring.h"
+#include "multimorph/core/normals.h"
+#include "multimorph/measure/distance.h"
+
+namespace mm {
+
+FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
+                              const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
+                              const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
+                              std::vector<Vec3>& directions, std::vector<Vec3>& positions,
+                              const std::vector<char>& pinned) {
+  constexpr int kRounds = 10;
+  constexpr double kNormalCosine = 0.5;
+  const TriMesh& input = *surface.mesh;
+  const std::vector<Vec3>& map = *surface.directions;
+  const TriMesh on_reference{placed, input.triangles};
+  const ClosestPointQuery query(on_reference);
+  const std::vector<Vec3> placed_normals = face_normals(on_reference);
+  const std::vector<Vec3> reference_normals = vertex_normals(TriMesh{reference_positions, triangles});
+  const int nv = static_cast<int>(directions.size());
+
+  // Each vertex's target: the map direction of the input point placed nearest the reference's vertex.
+  std::vector<std::optional<Vec3>> target(nv);
+  tbb::parallel_for(0, nv, [&](int v) {
+    if (!pinned.empty() && pinned[v]) return;
+    const auto hit = query.closest(reference_positions[v]);
+    if (!(hit.distance <= max_distance) ||
+        !(reference_normals[v].dot(placed_normals[hit.face].normalized()) >= kNormalCosine))
+      return;
+    const Tri& t = input.triangles[hit.face];
+    const Vec3 &a = placed[t[0]], &b = placed[t[1]], &c = placed[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double nn = n.squaredNorm();
+    if (!(nn > 0)) return;
+    Vec3 bary = Vec3(n.dot((c - b).cross(hit.point - b)), n.dot((a - c).cross(hit.point - c)),
+                     n.dot((b - a).cross(hit.point - a))) /
+                nn;
+    bary = bary.cwiseMax(0.0);
+    bary /= bary.sum();
+    const Vec3 d = bary[0] * map[t[0]] + bary[1] * map[t[1]] + bary[2] * map[t[2]];
+    if (d.squaredNorm() > 0) target[v] = d.normalized();
+  });
+
+  FollowReport r;
+  for (const auto& t : target) r.matched += t.has_value();
+  const std::vector<std::vector<int>> faces_of = detail::faces_at_vertices(triangles, nv);
+  const std::vector<Vec3> input_normals = face_normals(input);
+  std::vector<double> agreement = normal_agreement(input, locator, triangles, positions, directions);
+  const auto face_agreement = [&](int f) {
+    const Tri& t = triangles[f];
+    const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
+    return detail::agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
+  };
+  std::vector<char> done(nv, 0);
+  std::vector<double> ring;
+  // Gauss-Seidel rounds: a vertex blocked by a neighbour not yet moved gets there in a later round.
+  for (int round = 0; round < kRounds; ++round) {
+    bool moved = false;
+    for (int v = 0; v < nv; ++v) {
+      if (!target[v] || done[v]) continue;
+      const Vec3 d0 = directions[v], p0 = positions[v];
+      int folded = 0;
+      for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
+      const double allowed =
+          std::max(tolerance, detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
+      for (const double step : {1.0, 0.5, 0.25, 0.125}) {
+        const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
+        directions[v] = d;
+        positions[v] = detail::surface_point(input, locator, d);
+        if (detail::ring_positive(triangles, faces_of[v], directions) &&
+            detail::ring_nondegenerate(triangles, faces_of[v], positions)) {
+          ring.clear();
+          int now = 0;
+          for (int f : faces_of[v]) ring.push_back(face_agreement(f)), now += ring.back() < kFoldCosine;
+          if (now <= folded &&
+              detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed) {
+            for (size_t k = 0; k < ring.size(); ++k) agreement[faces_of[v][k]] = ring[k];
+            done[v] = step == 1.0;
+            moved = true;
+            break;
+          }
+        }
+        directions[v] = d0, positions[v] = p0;
+      }
+    }
+    if (!moved) break;
+  }
+  for (char d : done) r.reached += d;
+  return r;
+}
+
+}  // namespace mm

@@ -1,0 +1,32 @@
+#pragma once
+//! Correspondence for method A where registration matched an input to the reference (REFERENCE §12):
+//! its remesh vertices moved onto the surface points matched to the reference's remesh vertices.
+#include <vector>
+
+#include "multimorph/compat/remesh.h"
+
+namespace mm {
+
+struct FollowReport {
+  int matched = 0;  //!< vertices given a target: a matched point near the reference's vertex
+  int reached = 0;  //!< of those, vertices moved all the way onto it
+};
+
+//! Two sphere maps agree only at their vertices, even where every vertex is matched: inside their
+//! triangles they interpolate differently, and where a map wraps a thin part (a leg, a finger) onto
+//! a small patch of sphere the difference is a large part of that part. So the correspondence of a
+//! grid vertex is taken from the surfaces instead: the point of the input that registration placed
+//! nearest the reference's remesh vertex (`placed`: the input's vertices on the reference's surface;
+//! a match further than `max_distance` or with normals more than 60° apart is none) is where the
+//! input's vertex should be. Each vertex moves towards it in this input's copy of the grid
+//! directions, all the way or as far as it can (Gauss-Seidel rounds) without flipping a grid
+//! triangle (exact test: the grid stays a valid spherical triangulation on a bijective map), making
+//! a remesh face degenerate, folding more of its faces, or taking its faces further from the surface
+//! than `tolerance` or than they were. `pinned` vertices (the landmarks; empty: none) never move.
+FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
+                              const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
+                              const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
+                              std::vector<Vec3>& directions, std::vector<Vec3>& positions,
+                              const std::vector<char>& pinned = {});
+
+}  // namespace mm
