@@ -52,6 +52,9 @@ py::dict to_dict(const CompatInputReport& in) {
   d["mean_normal_deviation_deg"] = in.mean_normal_deviation_deg;
   d["folded_faces"] = in.folded_faces, d["folded_area_fraction"] = in.folded_area_fraction;
   d["folded_before_repair"] = in.folded_before_repair, d["repair_moves"] = in.repair_moves;
+  py::dict follow;
+  follow["matched"] = in.follow.matched, follow["reached"] = in.follow.reached;
+  d["follow_reference"] = follow;
   py::dict creases;
   creases["sharp_edges"] = in.creases.sharp_edges, creases["creases"] = in.creases.creases;
   creases["rejected_creases"] = in.creases.rejected_creases, creases["crossings"] = in.creases.crossings;
