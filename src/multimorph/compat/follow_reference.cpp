@@ -36,15 +36,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
         !(reference_normals[v].dot(placed_normals[hit.face].normalized()) >= kNormalCosine))
       return;
     const Tri& t = input.triangles[hit.face];
-    const Vec3 &a = placed[t[0]], &b = placed[t[1]], &c = placed[t[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    const double nn = n.squaredNorm();
-    if (!(nn > 0)) return;
-    Vec3 bary = Vec3(n.dot((c - b).cross(hit.point - b)), n.dot((a - c).cross(hit.point - c)),
-                     n.dot((b - a).cross(hit.point - a))) /
-                nn;
-    bary = bary.cwiseMax(0.0);
-    bary /= bary.sum();
+    const Vec3 bary = face_barycentric(on_reference, hit.face, hit.point);
     const Vec3 d = bary[0] * map[t[0]] + bary[1] * map[t[1]] + bary[2] * map[t[2]];
     if (d.squaredNorm() > 0) target[v] = d.normalized();
   });

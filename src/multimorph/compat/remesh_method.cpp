@@ -1,6 +1,8 @@
 // Method A of make_compatible: every input remeshed on one sphere grid (detail/methods.h).
 #include <tbb/parallel_for.h>
 
+#include <optional>
+
 #include "multimorph/compat/detail/methods.h"
 #include "multimorph/compat/follow_reference.h"
 #include "multimorph/core/stopwatch.h"
@@ -72,21 +74,22 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
   // remesh through the correspondence (follow_reference); each output measured.
   const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
   SerializedProgress progress(options.progress);
-  std::vector<SphereLocator> locators;
-  for (size_t i = 0; i < n; ++i) locators.emplace_back(meshes[i].triangles, maps[i]);
+  std::vector<std::optional<SphereLocator>> locators(n);
   std::vector<InputRemesh> out(n);
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     report_progress(progress.prefixed(report.inputs[i].name), ": remesh", 0.0);
-    out[i] = remesh_input(surfaces[i], locators[i], grid, method, tolerance, pinned, report.inputs[i]);
+    locators[i].emplace(meshes[i].triangles, maps[i]);
+    out[i] = remesh_input(surfaces[i], *locators[i], grid, method, tolerance, pinned, report.inputs[i]);
   });
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
     if (input_maps.placed.empty() || input_maps.placed[i].empty()) return;
     Stopwatch watch;
+    report_progress(progress.prefixed(r.name), ": follow the reference", 0.0);
     const int ref = input_maps.reference;
     const double reach = kFollowDistance * bounding_box(meshes[ref]).diagonal();
     r.follow =
-        follow_reference(surfaces[i], locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
+        follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
                          tolerance * bounding_box(meshes[i]).diagonal(), out[i].directions, out[i].positions, pinned);
     r.stage_seconds.push_back({"follow reference", watch.lap()});
   });
@@ -99,7 +102,7 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
     if (options.measure) {
       Stopwatch watch;
       report_progress(progress.prefixed(r.name), ": measure", 0.0);
-      measure_output(meshes[i], locators[i], remeshed, out[i].directions, r);
+      measure_output(meshes[i], *locators[i], remeshed, out[i].directions, r);
       r.stage_seconds.push_back({"measure", watch.lap()});
     }
     set.shapes[i] = std::move(remeshed.positions);

@@ -27,6 +27,19 @@ double surface_area(const TriMesh& mesh) {
   return area;
 }
 
+Vec3 face_barycentric(const TriMesh& mesh, int face, const Vec3& point) {
+  const Tri& t = mesh.triangles[face];
+  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+  const Vec3 n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  if (!(nn > 0)) return Vec3::Constant(1.0 / 3);
+  // Each corner's weight: the signed area of the sub-triangle opposite it, over the face's.
+  const Vec3 bary =
+      Vec3(n.dot((c - b).cross(point - b)), n.dot((a - c).cross(point - c)), n.dot((b - a).cross(point - a))) / nn;
+  const Vec3 clamped = bary.cwiseMax(0.0);
+  return clamped.sum() > 0 ? Vec3(clamped / clamped.sum()) : Vec3::Constant(1.0 / 3);
+}
+
 double signed_volume(const TriMesh& mesh) {
   // Sum of signed tetrahedra (origin, a, b, c); relative to the box centre for accuracy.
   const Vec3 o = bounding_box(mesh).center();

@@ -41,6 +41,11 @@ inline constexpr double kSizeRatioWarning = 3;
 //! Surface area (sum of triangle areas).
 [[nodiscard]] double surface_area(const TriMesh& mesh);
 
+//! Barycentric coordinates of `point` (on or near face `face`, e.g. its closest point) with
+//! respect to that face's corners, clamped to the triangle and summing to 1 (the centre for a
+//! degenerate face).
+[[nodiscard]] Vec3 face_barycentric(const TriMesh& mesh, int face, const Vec3& point);
+
 //! Signed volume enclosed (divergence theorem); positive for a closed mesh with outward faces.
 [[nodiscard]] double signed_volume(const TriMesh& mesh);
 

@@ -281,15 +281,7 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
 // the point's barycentric coordinates).
 Vec3 direction_of(const TriMesh& mesh, const std::vector<Vec3>& map, int face, const Vec3& point) {
   const Tri& t = mesh.triangles[face];
-  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-  const Vec3 n = (b - a).cross(c - a);
-  const double nn = n.squaredNorm();
-  Vec3 bary(1.0 / 3, 1.0 / 3, 1.0 / 3);
-  if (nn > 0) {
-    bary = Vec3(n.dot((c - b).cross(point - b)), n.dot((a - c).cross(point - c)), n.dot((b - a).cross(point - a))) / nn;
-    bary = bary.cwiseMax(0.0);
-    if (bary.sum() > 0) bary /= bary.sum();
-  }
+  const Vec3 bary = face_barycentric(mesh, face, point);
   return (bary[0] * map[t[0]] + bary[1] * map[t[1]] + bary[2] * map[t[2]]).normalized();
 }
 
