@@ -185,6 +185,9 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
                 g.orientation_deg, 100 * g.orientation_score, 100 * g.runner_up_score,
                 g.registered ? ("warped: " + fmt_percent(g.residual_before) + " -> " + fmt_percent(g.residual)).c_str()
                              : ("own map kept: " + g.kept_because).c_str());
+    if (r.follow.matched > 0)
+      std::printf("  correspondence: %s follows the reference's remesh, %d of %d matched vertices all the way\n",
+                  r.name.c_str(), r.follow.reached, r.follow.matched);
   }
   int before = 0, after = 0, moves = 0, on_creases = 0, creases = 0;
   for (const CompatInputReport& r : report.inputs) {
