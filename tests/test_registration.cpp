@@ -2,7 +2,9 @@
 
 #include <cstdio>
 
+#include "multimorph/compat/align.h"
 #include "multimorph/compat/make_compatible.h"
+#include "multimorph/compat/remesh.h"
 #include "multimorph/correspond/registration.h"
 #include "multimorph/measure/distance.h"
 #include "multimorph/shapes/shapes.h"
@@ -118,7 +120,7 @@ TEST(Registration, TheOrderOfTheInputsDoesNotMatter) {
 }
 
 // Bent, twisted and stretched copies: registration brings vertex i of the two outputs closer than
-// the maps alone do. (The goal, mean <= 1.5 %, is not reached yet: see the README.)
+// the maps alone do. (The goal, mean <= 1.5 %, is reached on some copies only: see the README.)
 TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
   const TriMesh& g = letter_g();
   for (const truth::Deformation& d : {truth::bend(g, 60), truth::stretch(g, 1.4)}) {
@@ -126,8 +128,47 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
     const truth::CorrespondenceError e = error_of(compatible(g, copy), d, g);
     const truth::CorrespondenceError before = error_of(compatible(g, copy, AlignMode::World), d, g);
     std::printf("%s G: mean %.3f %% (own maps %.3f %%)\n", d.name.c_str(), 100 * e.mean, 100 * before.mean);
-    EXPECT_LT(e.mean, 0.8 * before.mean) << d.name;
+    EXPECT_LT(e.mean, 0.6 * before.mean) << d.name;  // measured 0.48x bent, 0.11x stretched
   }
+}
+
+// The refinements (RegistrationOptions::refinements) bring the registered map of a twisted copy
+// closer to the truth: each copy vertex's reference point at its map direction against the point
+// it came from.
+TEST(Registration, RefinementsFollowATwist) {
+  const TriMesh& g = letter_g();
+  const truth::Deformation twist = truth::twist(g, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.015);
+  const std::vector<TriMesh> meshes{g, copy};
+  SphereMapOptions map_options;
+  map_options.angle_weight = 10.0;
+  const auto map_error = [&](int refinements) {
+    std::vector<std::vector<Vec3>> maps;
+    std::vector<SphereMapReport> reports;
+    for (const TriMesh& m : meshes) {
+      SphereMap map = sphere_map(m, map_options);
+      maps.push_back(align_to_shape(m, map.directions, AlignFrame::World));
+      reports.push_back(map.report);
+    }
+    const Registration reg =
+        register_maps(meshes, maps, reports, {.refinements = refinements, .sphere_map = map_options});
+    const int ref = reg.inputs[0].reference ? 0 : 1, other = 1 - ref;
+    EXPECT_TRUE(reg.inputs[other].registered);
+    // The other input's vertices carried onto the reference, mapped to the reference's frame of
+    // truth (the original's points), against where they came from.
+    const SphereLocator locator(meshes[ref].triangles, maps[ref]);
+    const std::vector<Vec3> carried = sample_surface({&meshes[ref], &maps[ref]}, locator, maps[other]);
+    double sum = 0;
+    for (size_t v = 0; v < carried.size(); ++v) {
+      const Vec3 truth = other == 1 ? twist.inverse(copy.positions[v]) : twist.forward(g.positions[v]);
+      sum += (carried[v] - truth).norm();
+    }
+    return sum / static_cast<double>(carried.size()) / bounding_box(g).diagonal();
+  };
+  const double none = map_error(0), refined = map_error(3);
+  std::printf("twisted G, registered map's error: %.3f %% without refinements, %.3f %% with 3\n", 100 * none,
+              100 * refined);
+  EXPECT_LT(refined, 0.7 * none);  // measured 0.54x
 }
 
 }  // namespace

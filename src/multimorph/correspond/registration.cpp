@@ -446,8 +446,8 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     }
     // One surface after the similarity (a re-triangulated or moved copy): closest points are the
     // correspondence as they stand. Otherwise the shape is first bent onto the reference.
-    std::vector<Vec3> fitted =
-        a.score <= options.one_surface_residual ? placed : fit_surface(meshes[i], placed, meshes[ref], reference.query);
+    const bool one_surface = a.score <= options.one_surface_residual;
+    std::vector<Vec3> fitted = one_surface ? placed : fit_surface(meshes[i], placed, meshes[ref], reference.query);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -477,6 +477,18 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     o.targets.strength *= 10;
     o.max_iterations = 100;
     reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+    // Refinements of a fitted input: the registered correspondence (each vertex's reference point at
+    // its new map direction) guides a new non-rigid fit, which follows more of a bend than closest
+    // points from the rigid start did, and the map is pulled onto that fit's closest points.
+    const double strength = o.targets.strength;
+    for (int round = 0; !one_surface && round < options.refinements; ++round) {
+      report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
+      const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
+      fitted = fit_surface(meshes[i], placed, meshes[ref], reference.query, &guide);
+      o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
+      o.targets.strength = strength;
+      reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+    }
     r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
     if (r.distortion_ratio > options.max_distortion_ratio) {
       char why[96];

@@ -32,6 +32,12 @@ struct RegistrationOptions {
   //! correspondence benchmark's copies: re-triangulated and turned ones 0.03-0.11 % (the man turned
   //! 137°: 0.39 %, the fit runs), bent, twisted and stretched ones 1.2-2.9 %.
   double one_surface_residual = 0.0025;
+  //! Inputs that needed the non-rigid fit (bent, twisted, stretched) are refined this many times:
+  //! the registered correspondence guides a new fit, and the map is pulled onto its closest points.
+  //! Measured (correspondence benchmark, mean error with 0 / 1 / 2 / 3 rounds): the twisted G 1.68 /
+  //! 1.34 / 1.12 / 0.96 %, the bent dino 1.95 / 1.56 / 1.25 / 1.03 %, the stretched G 2.32 / 1.97 /
+  //! 1.82 / 1.76 %; each round about 0.3-0.6 s on those 4-8k-vertex copies.
+  int refinements = 3;
   //! The non-rigid stage: each input's map remade with a data term. Without it, maps are only turned.
   bool warp = true;
   //! The warp is kept only where the correspondence is consistent: at most this share of the input's
