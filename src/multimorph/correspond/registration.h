@@ -4,7 +4,9 @@
 //! (reference_input); its map is made and aligned to its shape. Every other input is then oriented
 //! to it in space (shape ICP from several starts, the frame as it stands preferred), and its map is
 //! made coarse to fine with a data term pulling each of its vertices to the reference's sphere point
-//! of the corresponding surface point — bijective by construction and checked exactly, as every map.
+//! of the corresponding surface point (found by a non-rigid fit where the shapes differ by a bend,
+//! then refined with the registered correspondence as the fit's guide) — bijective by construction
+//! and checked exactly, as every map.
 #include <string>
 #include <vector>
 
