@@ -50,9 +50,7 @@ FoldRepairReport repair_folds(const MappedSurface& surface, const SphereLocator&
     }
   const auto surface_point = [&](const Vec3& d) { return detail::surface_point(input, locator, d); };
   const auto face_agreement = [&](int f) {
-    const Tri& t = triangles[f];
-    const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
-    return detail::agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
+    return detail::face_agreement(locator, input_normals, triangles, f, directions, positions);
   };
   const auto ring_deviation = [&](int v) {
     return detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions);

@@ -47,9 +47,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   const std::vector<Vec3> input_normals = face_normals(input);
   std::vector<double> agreement = normal_agreement(input, locator, triangles, positions, directions);
   const auto face_agreement = [&](int f) {
-    const Tri& t = triangles[f];
-    const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
-    return detail::agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
+    return detail::face_agreement(locator, input_normals, triangles, f, directions, positions);
   };
   std::vector<char> done(nv, 0);
   std::vector<double> ring;

@@ -97,6 +97,14 @@ double detail::agreement_of(const Vec3& a, const Vec3& b, const Vec3& c, const V
   return m.squaredNorm() > 0 ? std::clamp(m.normalized().dot(n), -1.0, 1.0) : 1.0;
 }
 
+double detail::face_agreement(const SphereLocator& locator, const std::vector<Vec3>& input_normals,
+                              const std::vector<Tri>& triangles, int f, const std::vector<Vec3>& directions,
+                              const std::vector<Vec3>& positions) {
+  const Tri& t = triangles[f];
+  const SphereLocation l = locator.locate(directions[t[0]] + directions[t[1]] + directions[t[2]]);
+  return agreement_of(positions[t[0]], positions[t[1]], positions[t[2]], input_normals[l.face]);
+}
+
 std::vector<double> normal_agreement(const TriMesh& input, const SphereLocator& locator,
                                      const std::vector<Tri>& triangles, const std::vector<Vec3>& positions,
                                      const std::vector<Vec3>& directions) {

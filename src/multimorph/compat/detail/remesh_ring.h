@@ -33,4 +33,10 @@ namespace mm::detail {
 //! normal_agreement of one face with corners (a, b, c) over a surface face of unit normal n.
 double agreement_of(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n);
 
+//! normal_agreement of grid face f as it stands: its corners' positions against the input face
+//! under the centre of its corners' directions (`input_normals`: the input's face_normals).
+[[nodiscard]] double face_agreement(const SphereLocator& locator, const std::vector<Vec3>& input_normals,
+                                    const std::vector<Tri>& triangles, int f, const std::vector<Vec3>& directions,
+                                    const std::vector<Vec3>& positions);
+
 }  // namespace mm::detail
