@@ -19,6 +19,9 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
                               const std::vector<char>& pinned) {
   constexpr int kRounds = 10;
   constexpr double kNormalCosine = 0.5;
+  // A move is checked at face centres and edge midpoints only, so the faces it leaves at the full
+  // tolerance stray further between them: ¾ of it keeps the remesh as close as before (measured).
+  constexpr double kToleranceShare = 0.75;
   const TriMesh& input = *surface.mesh;
   const std::vector<Vec3>& map = *surface.directions;
   const TriMesh on_reference{placed, input.triangles};
@@ -60,7 +63,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
       int folded = 0;
       for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
       const double allowed =
-          std::max(tolerance, detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
+          std::max(kToleranceShare * tolerance, detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
       for (const double step : {1.0, 0.5, 0.25, 0.125}) {
         const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
         directions[v] = d;
