@@ -26,95 +26,111 @@ struct Factor {
   [[nodiscard]] int permuted(int i) const { return perm ? perm[i] : i; }
 };
 
-// Σ a[i] b[i] in eight partial sums (vectorized without reassociating one long sum).
-double dot(const double* a, const double* b, int n) {
-  double part[8] = {};
-  int i = 0;
-  for (; i + 8 <= n; i += 8)
-    for (int q = 0; q < 8; ++q) part[q] += a[i + q] * b[i + q];
-  for (int q = 0; i < n; ++i, ++q) part[q] += a[i] * b[i];
-  return ((part[0] + part[4]) + (part[1] + part[5])) + ((part[2] + part[6]) + (part[3] + part[7]));
-}
+// Four right-hand sides side by side, one vector per column of L (unused lanes are zero): every
+// entry of L is read once per substitution and used four times, one broadcast and one vector
+// multiply-add, where reading the factor once per right-hand side made the substitution about
+// that many times slower. A supernode's own columns are contiguous in y and solved in place.
+using Lanes = double __attribute__((vector_size(32)));
+// Stored in this: without AVX the compiler aligns a 32-byte vector to 16 bytes only, and AVX code
+// would assume 32.
+struct alignas(32) Slot {
+  Lanes v;
+};
 
 // Solves L_jj z = y for supernode j's columns, then subtracts L_below z from the rows below:
 // y itself, or `delta` (indexed by top_slot) for rows of the top while subtrees run in parallel.
-template <int K>
-void forward(const Factor& f, int j, double* y, double* delta, const std::vector<int>& top_slot) {
+[[gnu::always_inline]] inline void forward_body(const Factor& f, int j, Slot* y, Slot* delta, const int* top_slot) {
   const int c0 = f.super[j], cols = f.cols(j), rows = f.rows(j), below = rows - cols;
   const double* Lx = f.x + f.px[j];
   const int* row_index = f.s + f.pi[j];
-  thread_local std::vector<double> scratch;
-  scratch.assign(static_cast<size_t>(K) * rows, 0.0);
-  double* z = scratch.data();  // z[r * cols + c]: the supernode's values, per right-hand side
-  double* sum = z + K * cols;  // sum[r * below + i]: L_below z
-  for (int c = 0; c < cols; ++c)
-    for (int r = 0; r < K; ++r) z[r * cols + c] = y[static_cast<size_t>(c0 + c) * K + r];
+  Slot* z = y + c0;
   for (int c = 0; c < cols; ++c) {  // the diagonal block, by column
     const double* l = Lx + static_cast<size_t>(c) * rows;
-    for (int r = 0; r < K; ++r) {
-      double* zr = z + r * cols;
-      const double zc = zr[c] /= l[c];
-      for (int i = c + 1; i < cols; ++i) zr[i] -= l[i] * zc;
-    }
+    const Lanes zc = z[c].v / l[c];
+    z[c].v = zc;
+    for (int i = c + 1; i < cols; ++i) z[i].v -= l[i] * zc;
   }
-  for (int c = 0; c < cols; ++c)
-    for (int r = 0; r < K; ++r) y[static_cast<size_t>(c0 + c) * K + r] = z[r * cols + c];
   if (below == 0) return;
+  thread_local std::vector<Slot> scratch;
+  scratch.assign(below, Slot{});
+  Slot* sum = scratch.data();  // L_below z
   int c = 0;
   for (; c + 4 <= cols; c += 4) {  // four columns per sweep down the rows below: L read in order
     const double* l = Lx + static_cast<size_t>(c) * rows + cols;
-    for (int r = 0; r < K; ++r) {
-      const double* zr = z + r * cols + c;
-      double* sr = sum + r * below;
-      for (int i = 0; i < below; ++i)
-        sr[i] += l[i] * zr[0] + l[rows + i] * zr[1] + l[2 * rows + i] * zr[2] + l[3 * rows + i] * zr[3];
-    }
+    const Lanes z0 = z[c].v, z1 = z[c + 1].v, z2 = z[c + 2].v, z3 = z[c + 3].v;
+    for (int i = 0; i < below; ++i)
+      sum[i].v += (l[i] * z0 + l[rows + i] * z1) + (l[2 * rows + i] * z2 + l[3 * rows + i] * z3);
   }
   for (; c < cols; ++c) {
     const double* l = Lx + static_cast<size_t>(c) * rows + cols;
-    for (int r = 0; r < K; ++r) {
-      const double zc = z[r * cols + c];
-      double* sr = sum + r * below;
-      for (int i = 0; i < below; ++i) sr[i] += l[i] * zc;
-    }
+    const Lanes zc = z[c].v;
+    for (int i = 0; i < below; ++i) sum[i].v += l[i] * zc;
   }
   for (int i = 0; i < below; ++i) {
     const int row = row_index[cols + i];
-    double* target =
-        delta && top_slot[row] >= 0 ? delta + static_cast<size_t>(top_slot[row]) * K : y + static_cast<size_t>(row) * K;
-    for (int r = 0; r < K; ++r) target[r] -= sum[r * below + i];
+    (delta && top_slot[row] >= 0 ? delta[top_slot[row]].v : y[row].v) -= sum[i].v;
   }
 }
 
 // Subtracts L_belowᵀ y_below from supernode j's values, then solves L_jjᵀ z = that.
-template <int K>
-void backward(const Factor& f, int j, double* y) {
+[[gnu::always_inline]] inline void backward_body(const Factor& f, int j, Slot* y) {
   const int c0 = f.super[j], cols = f.cols(j), rows = f.rows(j), below = rows - cols;
   const double* Lx = f.x + f.px[j];
   const int* row_index = f.s + f.pi[j];
-  thread_local std::vector<double> scratch;
-  scratch.resize(static_cast<size_t>(K) * rows);
-  double* z = scratch.data();    // z[r * cols + c]
-  double* known = z + K * cols;  // known[r * below + i]: the solved values of the rows below
-  for (int c = 0; c < cols; ++c)
-    for (int r = 0; r < K; ++r) z[r * cols + c] = y[static_cast<size_t>(c0 + c) * K + r];
-  for (int i = 0; i < below; ++i)
-    for (int r = 0; r < K; ++r) known[r * below + i] = y[static_cast<size_t>(row_index[cols + i]) * K + r];
-  if (below > 0)
-    for (int c = 0; c < cols; ++c) {
+  Slot* z = y + c0;
+  if (below > 0) {
+    thread_local std::vector<Slot> scratch;
+    scratch.resize(below);
+    Slot* known = scratch.data();  // the solved values of the rows below
+    for (int i = 0; i < below; ++i) known[i] = y[row_index[cols + i]];
+    int c = 0;
+    for (; c + 4 <= cols; c += 4) {  // four columns per sweep: each known value read once for them
       const double* l = Lx + static_cast<size_t>(c) * rows + cols;
-      for (int r = 0; r < K; ++r) z[r * cols + c] -= dot(l, known + r * below, below);
+      Lanes s0{}, s1{}, s2{}, s3{};
+      for (int i = 0; i < below; ++i) {
+        s0 += l[i] * known[i].v;
+        s1 += l[rows + i] * known[i].v;
+        s2 += l[2 * rows + i] * known[i].v;
+        s3 += l[3 * rows + i] * known[i].v;
+      }
+      z[c].v -= s0, z[c + 1].v -= s1, z[c + 2].v -= s2, z[c + 3].v -= s3;
     }
-  for (int c = cols - 1; c >= 0; --c) {
-    const double* l = Lx + static_cast<size_t>(c) * rows;
-    for (int r = 0; r < K; ++r) {
-      double* zr = z + r * cols;
-      zr[c] = (zr[c] - dot(l + c + 1, zr + c + 1, cols - c - 1)) / l[c];
+    for (; c < cols; ++c) {
+      const double* l = Lx + static_cast<size_t>(c) * rows + cols;
+      Lanes even{}, odd{};  // two partial sums: half the dependency chain
+      int i = 0;
+      for (; i + 2 <= below; i += 2) even += l[i] * known[i].v, odd += l[i + 1] * known[i + 1].v;
+      if (i < below) even += l[i] * known[i].v;
+      z[c].v -= even + odd;
     }
   }
-  for (int c = 0; c < cols; ++c)
-    for (int r = 0; r < K; ++r) y[static_cast<size_t>(c0 + c) * K + r] = z[r * cols + c];
+  for (int c = cols - 1; c >= 0; --c) {
+    const double* l = Lx + static_cast<size_t>(c) * rows;
+    Lanes even = z[c].v, odd{};
+    int i = c + 1;
+    for (; i + 2 <= cols; i += 2) even -= l[i] * z[i].v, odd += l[i + 1] * z[i + 1].v;
+    if (i < cols) even -= l[i] * z[i].v;
+    z[c].v = (even - odd) / l[c];
+  }
 }
+
+// The same loops compiled twice: for any x86-64 (two lanes per instruction) and, chosen at run
+// time, for AVX2 with fused multiply-add (four).
+void forward_generic(const Factor& f, int j, Slot* y, Slot* delta, const int* top_slot) {
+  forward_body(f, j, y, delta, top_slot);
+}
+void backward_generic(const Factor& f, int j, Slot* y) { backward_body(f, j, y); }
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx2,fma")]] void forward_avx2(const Factor& f, int j, Slot* y, Slot* delta, const int* top_slot) {
+  forward_body(f, j, y, delta, top_slot);
+}
+[[gnu::target("avx2,fma")]] void backward_avx2(const Factor& f, int j, Slot* y) { backward_body(f, j, y); }
+bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
+#else
+constexpr auto forward_avx2 = forward_generic;
+constexpr auto backward_avx2 = backward_generic;
+bool has_avx2() { return false; }
+#endif
 
 }  // namespace
 
@@ -175,63 +191,48 @@ SupernodalSolve::SupernodalSolve(const cholmod_factor& L, int threads) : n_(stat
   }
 }
 
-template <int K>
-void SupernodalSolve::solve_columns(const cholmod_factor& L, const double* B, double* X, int ld) const {
+void SupernodalSolve::solve_block(const cholmod_factor& L, const double* B, double* X, int k) const {
   const Factor f(L);
-  std::vector<double> y(static_cast<size_t>(n_) * K);  // P B, the right-hand sides side by side
+  const bool avx2 = has_avx2();
+  const auto forward = avx2 ? forward_avx2 : forward_generic;
+  const auto backward = avx2 ? backward_avx2 : backward_generic;
+  std::vector<Slot> y(n_);  // P B
   for (int i = 0; i < n_; ++i)
-    for (int r = 0; r < K; ++r) y[static_cast<size_t>(i) * K + r] = B[static_cast<size_t>(r) * ld + f.permuted(i)];
+    for (int r = 0; r < k; ++r) y[i].v[r] = B[static_cast<size_t>(r) * n_ + f.permuted(i)];
 
   // L y' = y: the subtrees in parallel (their updates of the top's rows kept apart and added in a
   // fixed order, so the result does not depend on the scheduling), then the top in order.
   const int parts = static_cast<int>(subtrees_.size());
-  std::vector<std::vector<double>> delta(parts);
+  std::vector<std::vector<Slot>> delta(parts);
   tbb::parallel_for(
       0, parts,
       [&](int t) {
-        delta[t].assign(static_cast<size_t>(top_columns_) * K, 0.0);
-        for (int j : subtrees_[t]) forward<K>(f, j, y.data(), delta[t].data(), top_slot_);
+        delta[t].assign(top_columns_, Slot{});
+        for (int j : subtrees_[t]) forward(f, j, y.data(), delta[t].data(), top_slot_.data());
       },
       tbb::simple_partitioner());
   for (int c = 0; c < n_ && parts > 0; ++c)
     if (top_slot_[c] >= 0)
-      for (const std::vector<double>& d : delta)
-        for (int r = 0; r < K; ++r) y[static_cast<size_t>(c) * K + r] += d[static_cast<size_t>(top_slot_[c]) * K + r];
-  for (int j : top_) forward<K>(f, j, y.data(), nullptr, top_slot_);
+      for (const std::vector<Slot>& d : delta) y[c].v += d[top_slot_[c]].v;
+  for (int j : top_) forward(f, j, y.data(), nullptr, top_slot_.data());
 
   // Lᵀ y'' = y': the top from the root down, then the subtrees in parallel (each writes only its
   // own rows and reads only its ancestors').
-  for (auto j = top_.rbegin(); j != top_.rend(); ++j) backward<K>(f, *j, y.data());
+  for (auto j = top_.rbegin(); j != top_.rend(); ++j) backward(f, *j, y.data());
   tbb::parallel_for(
       0, parts,
       [&](int t) {
-        for (auto j = subtrees_[t].rbegin(); j != subtrees_[t].rend(); ++j) backward<K>(f, *j, y.data());
+        for (auto j = subtrees_[t].rbegin(); j != subtrees_[t].rend(); ++j) backward(f, *j, y.data());
       },
       tbb::simple_partitioner());
 
   for (int i = 0; i < n_; ++i)
-    for (int r = 0; r < K; ++r) X[static_cast<size_t>(r) * ld + f.permuted(i)] = y[static_cast<size_t>(i) * K + r];
+    for (int r = 0; r < k; ++r) X[static_cast<size_t>(r) * n_ + f.permuted(i)] = y[i].v[r];
 }
 
 void SupernodalSolve::solve(const cholmod_factor& L, const double* B, double* X, int k) const {
-  for (int first = 0; first < k; first += 4) {
-    const double* b = B + static_cast<size_t>(first) * n_;
-    double* x = X + static_cast<size_t>(first) * n_;
-    switch (std::min(4, k - first)) {
-      case 1:
-        solve_columns<1>(L, b, x, n_);
-        break;
-      case 2:
-        solve_columns<2>(L, b, x, n_);
-        break;
-      case 3:
-        solve_columns<3>(L, b, x, n_);
-        break;
-      default:
-        solve_columns<4>(L, b, x, n_);
-        break;
-    }
-  }
+  for (int first = 0; first < k; first += 4)
+    solve_block(L, B + static_cast<size_t>(first) * n_, X + static_cast<size_t>(first) * n_, std::min(4, k - first));
 }
 
 }  // namespace mm::detail

@@ -22,8 +22,8 @@ class SupernodalSolve {
   void solve(const cholmod_factor& L, const double* B, double* X, int k) const;
 
  private:
-  template <int K>
-  void solve_columns(const cholmod_factor& L, const double* B, double* X, int n_rhs_stride) const;
+  // Up to four right-hand sides (k ≤ 4), B and X n by k.
+  void solve_block(const cholmod_factor& L, const double* B, double* X, int k) const;
 
   int n_ = 0;
   std::vector<std::vector<int>> subtrees_;  // the supernodes of each independent subtree, ascending
