@@ -159,17 +159,56 @@ try {
   check("the click changes the picture", changed > 500, `${changed} pixels changed`);
   await screenshot("picked");
 
-  // The blend shades with its own crease-angle normals: those of `blend -o .obj` at every corner.
+  // The blend shades with its own crease-angle normals: those of `blend -o .obj` at every corner
+  // but around an edge that is a crease in the blend and in none of the objects (the GPU mesh is
+  // split at load where some object creases, normals.js; elsewhere it cannot split).
   {
     const out = join(work, "blend_normals.obj");
     execFileSync(mm, ["blend", set, "--polygon", state.point.join(","), "--base", names[0], "-o", out], { encoding: "utf8" });
-    const lines = readFileSync(out, "utf8").split("\n");
-    const vn = lines.filter((l) => l.startsWith("vn ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
-    const corners = lines.filter((l) => l.startsWith("f ")).flatMap((l) => l.split(/\s+/).slice(1, 4).map((c) => vn[Number(c.split("//")[1]) - 1]));
+    const obj = (file) => {
+      const lines = readFileSync(file, "utf8").split("\n");
+      const v = lines.filter((l) => l.startsWith("v ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
+      const faces = lines.filter((l) => l.startsWith("f ")).map((l) => l.split(/\s+/).slice(1, 4));
+      return { v, faces, index: faces.flatMap((f) => f.map((c) => Number(c.split("/")[0]) - 1)) };
+    };
+    const blend = obj(out);
+    const vn = readFileSync(out, "utf8").split("\n").filter((l) => l.startsWith("vn ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
+    const corners = blend.faces.flatMap((f) => f.map((c) => vn[Number(c.split("//")[1]) - 1]));
+    const creases = (v, index) => {  // "a b" → is the edge a crease (faces' normals ≥ 30° apart)
+      const normal = (f) => {
+        const [a, b, c] = [0, 1, 2].map((k) => v[index[3 * f + k]]);
+        const u = [0, 1, 2].map((k) => b[k] - a[k]), w = [0, 1, 2].map((k) => c[k] - a[k]);
+        const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        const len = Math.hypot(...n);
+        return len > 0 ? n.map((x) => x / len) : n;
+      };
+      const faces = new Map();
+      for (let f = 0; f < index.length / 3; ++f)
+        for (let k = 0; k < 3; ++k) {
+          const a = index[3 * f + k], b = index[3 * f + ((k + 1) % 3)], key = `${Math.min(a, b)} ${Math.max(a, b)}`;
+          faces.set(key, [...(faces.get(key) ?? []), f]);
+        }
+      const out = new Map();
+      for (const [key, fs] of faces)
+        if (fs.length === 2) {
+          const [n, m] = fs.map(normal);
+          out.set(key, n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < Math.cos((30 * Math.PI) / 180));
+        }
+      return out;
+    };
+    const inBlend = creases(blend.v, blend.index);
+    const inObjects = names.map((n) => creases(obj(join(set, "..", `${n}.obj`)).v, blend.index));
+    const unsplittable = new Set();
+    for (const [key, crease] of inBlend)
+      if (crease && inObjects.every((c) => !c.get(key))) key.split(" ").forEach((x) => unsplittable.add(Number(x)));
     const mine = await page.evaluate(() => Array.from(window.__mm.cornerNormals()));
-    let worst = corners.length * 3 === mine.length ? 0 : Infinity;
-    corners.forEach((n, c) => n.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - mine[3 * c + k])); }));
-    check("the blend's normals are blend's corner normals", worst < 1e-4, `max |Δ| ${worst.toExponential(2)} over ${corners.length} corners`);
+    let worst = corners.length * 3 === mine.length ? 0 : Infinity, skipped = 0;
+    corners.forEach((n, c) => {
+      if (unsplittable.has(blend.index[c])) return void ++skipped;
+      n.forEach((x, k) => { worst = Math.max(worst, Math.abs(x - mine[3 * c + k])); });
+    });
+    check("the blend's normals are blend's corner normals", worst < 1e-4 && skipped < 0.05 * corners.length,
+          `max |Δ| ${worst.toExponential(2)} over ${corners.length - skipped} corners (${skipped} around edges that crease in the blend only)`);
   }
 
   // The same point in every interpretation: the page's positions are blend's.
