@@ -63,7 +63,8 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
       int folded = 0;
       for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
       const double allowed =
-          std::max(kToleranceShare * tolerance, detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
+          std::max(kToleranceShare * tolerance,
+                   detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
       for (const double step : {1.0, 0.5, 0.25, 0.125}) {
         const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
         directions[v] = d;

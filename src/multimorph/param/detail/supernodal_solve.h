@@ -3,9 +3,10 @@
 //! API; SparseCholesky::solve's engine). CHOLMOD's own cholmod_solve calls BLAS once per
 //! supernode, which for the few right-hand sides of a mesh (its x, y, z) and the small supernodes
 //! of a mesh Laplacian costs far more than reading the factor. Here each supernode is one pass of
-//! plain loops with the right-hand sides side by side, and the subtrees of the supernodal
-//! elimination tree that do not depend on each other run in parallel: on a 100k-vertex
-//! Laplacian with 3 right-hand sides, about half CHOLMOD's time on 2 cores (bench_rigid).
+//! plain loops over the factor with four right-hand sides in one vector (AVX2 where the CPU has
+//! it), and the subtrees of the supernodal elimination tree that do not depend on each other run
+//! in parallel: on a 100k-vertex Laplacian with 3 right-hand sides, 0.3–0.4 of CHOLMOD's time on
+//! 2 cores (bench_rigid).
 #include <cholmod.h>
 
 #include <vector>
