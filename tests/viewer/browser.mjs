@@ -167,13 +167,13 @@ try {
     execFileSync(mm, ["blend", set, "--polygon", state.point.join(","), "--base", names[0], "-o", out], { encoding: "utf8" });
     const obj = (file) => {
       const lines = readFileSync(file, "utf8").split("\n");
-      const v = lines.filter((l) => l.startsWith("v ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
-      const faces = lines.filter((l) => l.startsWith("f ")).map((l) => l.split(/\s+/).slice(1, 4));
-      return { v, faces, index: faces.flatMap((f) => f.map((c) => Number(c.split("/")[0]) - 1)) };
+      const rows = (tag) => lines.filter((l) => l.startsWith(tag)).map((l) => l.split(/\s+/).slice(1, 4));
+      const faces = rows("f ");
+      return { v: rows("v ").map((r) => r.map(Number)), vn: rows("vn ").map((r) => r.map(Number)), faces,
+               index: faces.flatMap((f) => f.map((c) => Number(c.split("/")[0]) - 1)) };
     };
     const blend = obj(out);
-    const vn = readFileSync(out, "utf8").split("\n").filter((l) => l.startsWith("vn ")).map((l) => l.split(/\s+/).slice(1, 4).map(Number));
-    const corners = blend.faces.flatMap((f) => f.map((c) => vn[Number(c.split("//")[1]) - 1]));
+    const corners = blend.faces.flatMap((f) => f.map((c) => blend.vn[Number(c.split("//")[1]) - 1]));
     const creases = (v, index) => {  // "a b" → is the edge a crease (faces' normals ≥ 30° apart)
       const normal = (f) => {
         const [a, b, c] = [0, 1, 2].map((k) => v[index[3 * f + k]]);
@@ -188,13 +188,13 @@ try {
           const a = index[3 * f + k], b = index[3 * f + ((k + 1) % 3)], key = `${Math.min(a, b)} ${Math.max(a, b)}`;
           faces.set(key, [...(faces.get(key) ?? []), f]);
         }
-      const out = new Map();
+      const crease = new Map();
       for (const [key, fs] of faces)
         if (fs.length === 2) {
           const [n, m] = fs.map(normal);
-          out.set(key, n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < Math.cos((30 * Math.PI) / 180));
+          crease.set(key, n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < Math.cos((30 * Math.PI) / 180));
         }
-      return out;
+      return crease;
     };
     const inBlend = creases(blend.v, blend.index);
     const inObjects = names.map((n) => creases(obj(join(set, "..", `${n}.obj`)).v, blend.index));
