@@ -70,6 +70,28 @@ TEST(RigidBlend, OneHotWeightsReproduceEveryInput) {
   }
 }
 
+// A triangle an object collapses has no rotation: its whole in-plane map, not symmetric, is
+// blended as is, and one-hot weights must still give the collapsed shape back.
+TEST(RigidBlend, OneHotWeightsReproduceAnInputWithCollapsedTriangles) {
+  const TriMesh t = tube();
+  TriMesh squashed = turned(t, 40);
+  for (size_t v = 0; v < t.positions.size(); ++v)
+    if (t.positions[v].x() > 0.5)
+      squashed.positions[v] = Eigen::AngleAxisd(40 * kPi / 180, Vec3::UnitZ()) * Vec3(t.positions[v].x(), 0, 0);
+  int collapsed = 0;
+  for (const Tri& f : t.triangles) {
+    const auto& p = squashed.positions;
+    collapsed += (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]).norm() < 1e-12;
+  }
+  ASSERT_GT(collapsed, 100);
+  const CompatibleSet set = set_of({t, squashed});
+  const RigidBlender blender(set);
+  const std::vector<Vec3> p = blender.positions(std::vector<double>{0, 1});
+  double worst = 0;
+  for (int v = 0; v < set.num_vertices(); ++v) worst = std::max(worst, (p[v] - squashed.positions[v]).norm());
+  EXPECT_LT(worst, 1e-6 * bounding_box(t).diagonal());
+}
+
 TEST(RigidBlend, TurnedCopiesMeetAtTheHalfTurn) {
   const TriMesh t = tube();
   for (double degrees : {90.0, 160.0, 170.0, 179.0}) {

@@ -2,6 +2,7 @@
 // space, then one Poisson solve on the base's connectivity.
 #include "multimorph/blend/rigid_blend.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
@@ -25,16 +26,25 @@ namespace {
 using Mat3 = Eigen::Matrix3d;
 
 // One object's deformation of one triangle relative to the base: log R (axis × angle) and the
-// symmetric stretch S, stored as S − I (zero for the base).
+// symmetric stretch S, stored as S − I (zero for the base). A triangle the object collapses has
+// no rotation and keeps its whole in-plane map there, which is not symmetric.
 struct TriangleDeformation {
   Vec3 log_rotation = Vec3::Zero();
   Mat3 stretch_minus_identity = Mat3::Zero();
+  bool collapsed = false;
 };
 
-// The same as each blend reads it, in single precision: 48 bytes per object and triangle, half as
-// many to read and sum (their rounding, 6e-8 relative, is far below the solve's tolerance).
-// Laid out as 12 floats: log R, then S − I column by column.
-using PackedDeformation = std::array<float, 12>;
+// The same as each blend reads it, in single precision and with S's symmetry: 36 bytes per object
+// and triangle, the most of a blend's reads (their rounding, 6e-8 relative, is far below the
+// solve's tolerance). Laid out as 9 floats: log R, then S − I as xx, yy, zz, xy, xz, yz.
+using PackedDeformation = std::array<float, 9>;
+constexpr int kPackedSize = 9;
+
+// What the packed layout leaves out of a collapsed triangle's map M: the vector a with [a]× = ½ (M − Mᵀ).
+struct CollapsedSkew {
+  int face = 0, other = 0;  // other: the object's index among the non-base objects
+  Eigen::Vector3f skew;
+};
 
 // The frame [e1, e2, n̂] of a triangle: its two edges from corner 0 and its unit normal (so that
 // the deformation gradient does not stretch along the normal). Returns false when degenerate.
@@ -86,6 +96,7 @@ struct RigidBlender::Impl {
   int base = 0, objects = 0, vertices = 0, faces = 0;
   std::vector<Vec3> centroids;            // #N vertex means (the blend's translation)
   std::vector<PackedDeformation> deform;  // #F × (#N − 1), triangle-major, the base left out
+  std::vector<CollapsedSkew> collapsed;   // sorted by face; empty unless an object collapses a triangle
   // Per corner 3f + k at vertex v = t[k]: Σ over the triangle's other corners j of ½ cot (the
   // angle opposite edge v–j) (p_v − p_j) on the base, so that v's right-hand side is Σ T_f · this.
   std::vector<Vec3> corner_edges;
@@ -160,7 +171,9 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
         Mat3 edges = Mat3::Zero();
         edges.col(0) = P[t[1]] - P[t[0]];
         edges.col(1) = P[t[2]] - P[t[0]];
-        deform[static_cast<size_t>(f) * m.objects + i].stretch_minus_identity = edges * inverse0 - Mat3::Identity();
+        TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
+        d.stretch_minus_identity = edges * inverse0 - Mat3::Identity();
+        d.collapsed = true;
         continue;
       }
       Mat3 R, S;
@@ -207,10 +220,28 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
       if (i == base) continue;
       const TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
       PackedDeformation& p = *packed++;
-      for (int q = 0; q < 3; ++q) p[q] = static_cast<float>(d.log_rotation[q]);
-      for (int q = 0; q < 9; ++q) p[3 + q] = static_cast<float>(d.stretch_minus_identity.data()[q]);
+      const Mat3& M = d.stretch_minus_identity;
+      p = {static_cast<float>(d.log_rotation[0]),
+           static_cast<float>(d.log_rotation[1]),
+           static_cast<float>(d.log_rotation[2]),
+           static_cast<float>(M(0, 0)),
+           static_cast<float>(M(1, 1)),
+           static_cast<float>(M(2, 2)),
+           static_cast<float>(0.5 * (M(0, 1) + M(1, 0))),
+           static_cast<float>(0.5 * (M(0, 2) + M(2, 0))),
+           static_cast<float>(0.5 * (M(1, 2) + M(2, 1)))};
     }
   });
+  for (int f = 0; f < m.faces; ++f)
+    for (int i = 0, other = 0; i < m.objects; ++i) {
+      if (i == base) continue;
+      const TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
+      const Mat3& M = d.stretch_minus_identity;
+      if (d.collapsed)
+        m.collapsed.push_back(
+            {f, other, Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)).cast<float>() / 2});
+      ++other;
+    }
 }
 
 RigidBlender::~RigidBlender() = default;
@@ -249,20 +280,49 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
   for (int i = 0; i < m.objects; ++i)
     if (i != m.base) others.push_back(c[i]);
   std::vector<Vec3> corner_terms(3 * static_cast<size_t>(m.faces));
-  tbb::parallel_for(0, m.faces, [&](int f) {
-    // Σ c_i (log R_i, S_i − I) in the packed layout, summed in single precision (four lanes at a
-    // time; a few ulps of 6e-8 on top of the storage's own rounding).
-    Eigen::Array<float, 12, 1> sum_f = Eigen::Array<float, 12, 1>::Zero();
-    const PackedDeformation* d = &m.deform[static_cast<size_t>(f) * others.size()];
-    for (size_t i = 0; i < others.size(); ++i)
-      if (others[i] != 0.0)
-        sum_f += static_cast<float>(others[i]) * Eigen::Map<const Eigen::Array<float, 12, 1>>(d[i].data());
-    const Eigen::Array<double, 12, 1> sum = sum_f.cast<double>();
-    const Vec3 log(sum[0], sum[1], sum[2]);
-    const Mat3 S = Mat3::Identity() + Eigen::Map<const Mat3>(sum.data() + 3);
-    const double angle = log.norm();
-    const Mat3 T = (angle > 0 ? Eigen::AngleAxisd(angle, log / angle).toRotationMatrix() : Mat3::Identity()) * S;
-    for (int k = 0; k < 3; ++k) corner_terms[3 * f + k] = T * m.corner_edges[3 * f + k];
+  std::vector<float> coefficients_f;
+  for (double ci : others) coefficients_f.push_back(static_cast<float>(ci));
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.faces), [&](const tbb::blocked_range<int>& range) {
+    // A batch of triangles at a time, so that their rotations' sines and cosines are computed
+    // together (single precision, vectorized: scalar double sincos was a third of this pass).
+    constexpr int kBatch = 16;
+    using Batch = Eigen::Array<float, kPackedSize, kBatch>;
+    for (int first = range.begin(); first < range.end(); first += kBatch) {
+      const int count = std::min(kBatch, range.end() - first);
+      // Σ c_i (log R_i, S_i − I) per triangle in the packed layout (a few ulps of 6e-8 on top of
+      // the storage's own rounding).
+      Batch sum = Batch::Zero();
+      for (int j = 0; j < count; ++j) {
+        const PackedDeformation* d = &m.deform[static_cast<size_t>(first + j) * others.size()];
+        for (size_t i = 0; i < others.size(); ++i)
+          if (others[i] != 0.0)
+            sum.col(j) += coefficients_f[i] * Eigen::Map<const Eigen::Array<float, kPackedSize, 1>>(d[i].data());
+      }
+      Eigen::Array<float, 3, kBatch> skew = Eigen::Array<float, 3, kBatch>::Zero();  // Σ c_i k_i
+      auto collapsed = std::lower_bound(m.collapsed.begin(), m.collapsed.end(), first,
+                                        [](const CollapsedSkew& c, int face) { return c.face < face; });
+      for (; collapsed != m.collapsed.end() && collapsed->face < first + count; ++collapsed)
+        skew.col(collapsed->face - first) += coefficients_f[collapsed->other] * collapsed->skew.array();
+      // exp of the log as a unit quaternion (cos ½θ, sin ½θ · log/θ): no cancellation at small θ.
+      using Column = Eigen::Array<float, kBatch, 1>;  // one value per triangle of the batch
+      const Eigen::Array<float, kBatch, 3> log = sum.topRows<3>().transpose();
+      const Column angle = log.square().rowwise().sum().sqrt();
+      const Column half = 0.5f * angle;
+      const Column w = half.cos();
+      const Column scale = (angle > 1e-6f).select(half.sin() / angle, 0.5f);
+      for (int j = 0; j < count; ++j) {
+        const int f = first + j;
+        const Eigen::Quaternionf q(w[j], scale[j] * sum(0, j), scale[j] * sum(1, j), scale[j] * sum(2, j));
+        const auto s = sum.col(j).cast<double>();
+        const auto a = skew.col(j).cast<double>();
+        Mat3 S;                                   // I + the symmetric part + [a]×
+        S << 1 + s[3], s[6] - a[2], s[7] + a[1],  //
+            s[6] + a[2], 1 + s[4], s[8] - a[0],   //
+            s[7] - a[1], s[8] + a[0], 1 + s[5];
+        const Mat3 T = q.toRotationMatrix().cast<double>() * S;
+        for (int k = 0; k < 3; ++k) corner_terms[3 * f + k] = T * m.corner_edges[3 * f + k];
+      }
+    }
   });
 
   Eigen::MatrixXd b(m.vertices - 1, 3);

@@ -3,6 +3,7 @@
 // then the rows below it, whose row indices are s[pi[j] + cols ..].
 #include "multimorph/param/detail/supernodal_solve.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -196,9 +197,11 @@ void SupernodalSolve::solve_block(const cholmod_factor& L, const double* B, doub
   const bool avx2 = has_avx2();
   const auto forward = avx2 ? forward_avx2 : forward_generic;
   const auto backward = avx2 ? backward_avx2 : backward_generic;
-  std::vector<Slot> y(n_);  // P B
-  for (int i = 0; i < n_; ++i)
-    for (int r = 0; r < k; ++r) y[i].v[r] = B[static_cast<size_t>(r) * n_ + f.permuted(i)];
+  std::vector<Slot> y(n_);  // P B, gathered in parallel (a scattered read: 10 % of the solve on one core)
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_, 4096), [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i)
+      for (int r = 0; r < k; ++r) y[i].v[r] = B[static_cast<size_t>(r) * n_ + f.permuted(i)];
+  });
 
   // L y' = y: the subtrees in parallel (their updates of the top's rows kept apart and added in a
   // fixed order, so the result does not depend on the scheduling), then the top in order.
@@ -226,8 +229,10 @@ void SupernodalSolve::solve_block(const cholmod_factor& L, const double* B, doub
       },
       tbb::simple_partitioner());
 
-  for (int i = 0; i < n_; ++i)
-    for (int r = 0; r < k; ++r) X[static_cast<size_t>(r) * n_ + f.permuted(i)] = y[i].v[r];
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_, 4096), [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i)
+      for (int r = 0; r < k; ++r) X[static_cast<size_t>(r) * n_ + f.permuted(i)] = y[i].v[r];
+  });
 }
 
 void SupernodalSolve::solve(const cholmod_factor& L, const double* B, double* X, int k) const {
