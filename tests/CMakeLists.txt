@@ -26,7 +26,9 @@ list(REMOVE_ITEM MM_TEST_SOURCES ${MM_CLI_TEST_SOURCES})
 
 function(mm_test_executable name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE multimorph_internal mm_truth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  # CHOLMOD: a test switches the substitution (param/detail/supernodal_solve.h) to its plain loops.
+  target_link_libraries(${name} PRIVATE multimorph_internal mm_truth GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+                                        SuiteSparse::CHOLMOD)
   target_compile_definitions(${name} PRIVATE
     MM_CGAL_DATA_DIR="${MM_CGAL_DATA_DIR}"
     MM_ASSIMP_MODELS_DIR="/usr/share/assimp/models"

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/param/detail/supernodal_solve.h"
 #include "multimorph/param/laplacian.h"
 #include "test_meshes.h"
 
@@ -140,6 +141,28 @@ TEST(SparseCholesky, SubstitutionMatchesASimplicialFactorForAnyColumnCount) {
       EXPECT_LT((A * X - B).norm(), 1e-9 * B.norm()) << k << " columns";
     }
   }
+}
+
+// The substitution's loops are compiled for any x86-64 and for AVX2 (chosen at run time); both
+// must give the simplicial factor's answer.
+TEST(SparseCholesky, PlainAndAvx2SubstitutionsAgree) {
+  const TriMesh m = test::grid_torus(160, 120);
+  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  SparseCholesky chol(SparseCholesky::Ordering::least_fill);
+  chol.factorize(A);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  const Eigen::MatrixXd chosen = chol.solve(B);
+  detail::SupernodalSolve::use_generic_kernels(true);
+  const Eigen::MatrixXd plain = chol.solve(B);
+  detail::SupernodalSolve::use_generic_kernels(false);
+  EXPECT_LT((A * plain - B).norm(), 1e-9 * B.norm());
+  EXPECT_LT((plain - chosen).cwiseAbs().maxCoeff(), 1e-12 * chosen.cwiseAbs().maxCoeff());
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  // Fused multiply-adds round differently: the switch did change the loops that ran.
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    EXPECT_GT((plain - chosen).cwiseAbs().maxCoeff(), 0);
+#endif
 }
 
 TEST(SparseCholesky, ConcurrentSolvesGiveTheSequentialResults) {

@@ -4,9 +4,10 @@
 //! supernode, which for the few right-hand sides of a mesh (its x, y, z) and the small supernodes
 //! of a mesh Laplacian costs far more than reading the factor. Here each supernode is one pass of
 //! plain loops over the factor with four right-hand sides in one vector (AVX2 where the CPU has
-//! it), and the subtrees of the supernodal elimination tree that do not depend on each other run
-//! in parallel: on a 100k-vertex Laplacian with 3 right-hand sides, 0.3–0.4 of CHOLMOD's time on
-//! 2 cores (bench_rigid).
+//! it); the subtrees of the supernodal elimination tree that do not depend on each other run in
+//! parallel, and the few large supernodes above them split their rows below (forward) and their
+//! columns (backward) across threads: on a 100k-vertex Laplacian with 3 right-hand sides, 0.3 of
+//! CHOLMOD's time on 2 cores (bench_rigid).
 #include <cholmod.h>
 
 #include <vector>
@@ -21,6 +22,9 @@ class SupernodalSolve {
   //! X = A⁻¹ B with the factor's current values; B and X n by k, column-major, k ≥ 1 (any; solved
   //! four columns at a time). Safe to call from several threads at once.
   void solve(const cholmod_factor& L, const double* B, double* X, int k) const;
+
+  //! Tests: the plain x86-64 loops even where the CPU has AVX2 (every solver in the process).
+  static void use_generic_kernels(bool generic);
 
  private:
   // Up to four right-hand sides (k ≤ 4), B and X n by k.
