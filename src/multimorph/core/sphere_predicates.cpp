@@ -3,15 +3,17 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cmath>
+#include <limits>
 
 namespace mm {
 
 int orientation_on_sphere(const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Fast path: a floating-point filter with a conservative error bound on the 3x3 determinant.
+  // Fast path: a floating-point filter with a conservative error bound on the 3x3 determinant,
+  // |det| > 1e-14 |a| |b| |c|, compared squared (no square roots: this runs in every map's line
+  // search); a bound that underflows or overflows goes to the exact predicate.
   const double det = a.dot(b.cross(c));
-  const double bound = 1e-14 * (a.norm() * b.norm() * c.norm());
-  if (det > bound) return 1;
-  if (det < -bound) return -1;
+  const double bound2 = 1e-28 * (a.squaredNorm() * b.squaredNorm() * c.squaredNorm());
+  if (det * det > bound2 && bound2 >= std::numeric_limits<double>::min()) return det > 0 ? 1 : -1;
   // Orientation of (origin, a, b, c): CGAL's filtered exact predicate.
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   const K::Point_3 o(0, 0, 0);
