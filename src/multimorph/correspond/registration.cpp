@@ -461,32 +461,38 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       return;
     }
     // The map remade coarse to fine with the data term. A strong pull can trap the coarse levels
-    // (a few vertices cannot all reach targets far apart: the man's limbs), which shows as targets
-    // missed by far or a map distorted beyond the bound; then a pull ten times weaker, which the
-    // polish below tightens again.
+    // (a few vertices cannot all reach targets far apart: the man's limbs, a twisted dino), which
+    // shows as targets missed by far or a map distorted beyond the bound. Then the map is made with
+    // a pull a hundred times weaker and pulled harder in steps of ten, each from the map just made
+    // (a continuation: on the correspondence benchmark's twisted dino the registered residual is
+    // 0.89 % of the diagonal, where one try ten times weaker left 3.6 %).
     const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
-    SphereMap reg;
-    for (const double strength : {o.targets.strength, 0.1 * o.targets.strength}) {
-      o.targets.strength = strength;
+    const double strength = o.targets.strength;
+    SphereMap reg = sphere_map(meshes[i], o);
+    r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
+    if (reg.report.target_rms >= kTrapped || r.distortion_ratio > options.max_distortion_ratio) {
+      o.targets.strength = 0.01 * strength;
       reg = sphere_map(meshes[i], o);
-      r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
-      if (reg.report.target_rms < kTrapped && r.distortion_ratio <= options.max_distortion_ratio) break;
+      o.max_iterations = 100;
+      for (const double step : {0.1, 1.0}) {
+        o.targets.strength = step * strength;
+        reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+      }
     }
     // One more round pulled 10x harder, from the map just made: it starts close to its answer.
     // (More rounds fit the vertices better but make the map jagged where targets disagree.)
-    o.targets.strength *= 10;
     o.max_iterations = 100;
+    o.targets.strength = 10 * strength;
     reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
     // Refinements of a fitted input: the registered correspondence (each vertex's reference point at
     // its new map direction) guides a new non-rigid fit, which follows more of a bend than closest
     // points from the rigid start did, and the map is pulled onto that fit's closest points.
-    const double strength = o.targets.strength;
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
       fitted = fit_surface(meshes[i], placed, meshes[ref], reference.query, &guide);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
-      o.targets.strength = strength;
+      o.targets.strength = 10 * strength;
       reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
     }
     r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
