@@ -97,7 +97,7 @@ SphereLocator::SphereLocator(const std::vector<Tri>& triangles, const std::vecto
   if (triangles.empty()) throw InvalidInput("point location needs a non-empty triangulation");
   impl_->twin = build_topology(TriMesh{directions, triangles}).twin;
 
-  impl_->device = rtcNewDevice("threads=1");  // queries come from our own threads
+  impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw SolverError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);

@@ -82,7 +82,7 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
 ClosestPointQuery::ClosestPointQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw InvalidInput("closest-point queries need a mesh with faces");
   impl_->mesh = &mesh;
-  impl_->device = rtcNewDevice("threads=1");
+  impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw SolverError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
