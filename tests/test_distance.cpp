@@ -1,9 +1,9 @@
-#include "multimorph/measure/distance.h"
-
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "multimorph/compat/sphere_grid.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/measure/distance.h"
 #include "test_meshes.h"
 
 namespace mm {
@@ -56,9 +56,19 @@ TEST(Distance, MaximumInsideAFaceIsFound) {
   EXPECT_GT(d.a_to_b.max, 0.05);         // points of flat's top face are far from the spike's sides
 }
 
-TEST(Distance, BadInputThrows) {
-  EXPECT_THROW((void)surface_distance(TriMesh{}, test::cube()), InvalidInput);
+// A closest-point query's Embree device must not cap the process's threads (see the same test
+// for SphereLocator).
+TEST(Distance, AQueryLeavesEveryThreadToTheRestOfTheProcess) {
+  const auto parallelism = [] {
+    return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  };
+  const size_t before = parallelism();
+  const TriMesh mesh = test::icosphere(1);
+  const ClosestPointQuery query(mesh);
+  EXPECT_EQ(parallelism(), before);
 }
+
+TEST(Distance, BadInputThrows) { EXPECT_THROW((void)surface_distance(TriMesh{}, test::cube()), InvalidInput); }
 
 }  // namespace
 }  // namespace mm

@@ -1,11 +1,11 @@
-#include "multimorph/compat/point_location.h"
-
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "multimorph/compat/point_location.h"
 #include "multimorph/compat/sphere_grid.h"
 
 namespace mm {
@@ -30,6 +30,19 @@ TEST(PointLocation, RandomDirectionsOnAnIcosphere) {
   for (int i = 0; i < 20000; ++i) queries.push_back(Vec3(n01(rng), n01(rng), n01(rng)));
   const auto locs = locator.locate(queries);
   for (size_t i = 0; i < queries.size(); ++i) expect_consistent(g, locs[i], queries[i]);
+}
+
+// A locator's Embree device must not cap the process's threads (Embree's "threads=N" with TBB
+// tasking is a process-wide tbb::global_control: every parallel loop ran on one core while one
+// existed).
+TEST(PointLocation, LeavesEveryThreadToTheRestOfTheProcess) {
+  const auto parallelism = [] {
+    return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  };
+  const size_t before = parallelism();
+  const SphereGrid g = ico_grid(2);
+  const SphereLocator locator(g.triangles, g.directions);
+  EXPECT_EQ(parallelism(), before);
 }
 
 TEST(PointLocation, VerticesAndEdgeMidpointsAreLocated) {

@@ -97,6 +97,7 @@ SphereLocator::SphereLocator(const std::vector<Tri>& triangles, const std::vecto
   if (triangles.empty()) throw InvalidInput("point location needs a non-empty triangulation");
   impl_->twin = build_topology(TriMesh{directions, triangles}).twin;
 
+  // No "threads=N": with TBB tasking Embree makes that a process-wide TBB limit.
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw SolverError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);

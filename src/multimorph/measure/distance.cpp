@@ -82,6 +82,7 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
 ClosestPointQuery::ClosestPointQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw InvalidInput("closest-point queries need a mesh with faces");
   impl_->mesh = &mesh;
+  // No "threads=N": with TBB tasking Embree makes that a process-wide TBB limit.
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw SolverError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);
