@@ -298,7 +298,7 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
           if (others[i] != 0.0)
             sum.col(j) += coefficients_f[i] * Eigen::Map<const Eigen::Array<float, kPackedSize, 1>>(d[i].data());
       }
-      Eigen::Array<float, 3, kBatch> skew = Eigen::Array<float, 3, kBatch>::Zero();  // Σ c_i k_i
+      Eigen::Array<float, 3, kBatch> skew = Eigen::Array<float, 3, kBatch>::Zero();  // Σ c_i a_i
       auto collapsed = std::lower_bound(m.collapsed.begin(), m.collapsed.end(), first,
                                         [](const CollapsedSkew& c, int face) { return c.face < face; });
       for (; collapsed != m.collapsed.end() && collapsed->face < first + count; ++collapsed)
