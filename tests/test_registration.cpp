@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/remesh.h"
 #include "multimorph/correspond/registration.h"
+#include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
 #include "multimorph/shapes/shapes.h"
 #include "support/ground_truth.h"
@@ -119,6 +121,36 @@ TEST(Registration, TheOrderOfTheInputsDoesNotMatter) {
   EXPECT_EQ(reference_input({g, copy}), 1 - reference_input({copy, g}));
 }
 
+// The registered map's error: each copy vertex's reference point at its map direction against the
+// point it came from, mean as a fraction of the original's diagonal (whichever input is the reference).
+double registered_map_error(const TriMesh& original, const TriMesh& copy, const truth::Deformation& d,
+                            int refinements) {
+  const std::vector<TriMesh> meshes{original, copy};
+  SphereMapOptions map_options;
+  map_options.angle_weight = 10.0;
+  std::vector<std::vector<Vec3>> maps;
+  std::vector<SphereMapReport> reports;
+  for (const TriMesh& m : meshes) {
+    SphereMap map = sphere_map(m, map_options);
+    maps.push_back(align_to_shape(m, map.directions, AlignFrame::World));
+    reports.push_back(map.report);
+  }
+  const Registration reg =
+      register_maps(meshes, maps, reports, {.refinements = refinements, .sphere_map = map_options});
+  const int ref = reg.inputs[0].reference ? 0 : 1, other = 1 - ref;
+  EXPECT_TRUE(reg.inputs[other].registered);
+  // The other input's vertices carried onto the reference, mapped to the reference's frame of
+  // truth (the original's points), against where they came from.
+  const SphereLocator locator(meshes[ref].triangles, maps[ref]);
+  const std::vector<Vec3> carried = sample_surface({&meshes[ref], &maps[ref]}, locator, maps[other]);
+  double sum = 0;
+  for (size_t v = 0; v < carried.size(); ++v) {
+    const Vec3 truth = other == 1 ? d.inverse(copy.positions[v]) : d.forward(original.positions[v]);
+    sum += (carried[v] - truth).norm();
+  }
+  return sum / static_cast<double>(carried.size()) / bounding_box(original).diagonal();
+}
+
 // Bent, twisted and stretched copies: registration brings vertex i of the two outputs closer than
 // the maps alone do. (The goal, mean <= 1.5 %, is reached on some copies only: see the README.)
 TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
@@ -132,6 +164,19 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
   }
 }
 
+// A twist the first pull of the map cannot follow (its coarse levels trapped: targets missed by
+// far) is reached by the continuation, a weak pull made stronger in steps.
+TEST(Registration, ATrappedPullIsContinued) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh " << file;
+  const TriMesh dino = read_mesh(file);
+  const truth::Deformation twist = truth::twist(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
+  const double error = registered_map_error(dino, copy, twist, 3);
+  std::printf("twisted dino, registered map's error: %.3f %%\n", 100 * error);
+  EXPECT_LT(error, 0.02);  // measured 0.80 %; with one try ten times weaker instead, 4.7 %
+}
+
 // The refinements (RegistrationOptions::refinements) bring the registered map of a twisted copy
 // closer to the truth: each copy vertex's reference point at its map direction against the point
 // it came from.
@@ -139,32 +184,7 @@ TEST(Registration, RefinementsFollowATwist) {
   const TriMesh& g = letter_g();
   const truth::Deformation twist = truth::twist(g, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.015);
-  const std::vector<TriMesh> meshes{g, copy};
-  SphereMapOptions map_options;
-  map_options.angle_weight = 10.0;
-  const auto map_error = [&](int refinements) {
-    std::vector<std::vector<Vec3>> maps;
-    std::vector<SphereMapReport> reports;
-    for (const TriMesh& m : meshes) {
-      SphereMap map = sphere_map(m, map_options);
-      maps.push_back(align_to_shape(m, map.directions, AlignFrame::World));
-      reports.push_back(map.report);
-    }
-    const Registration reg =
-        register_maps(meshes, maps, reports, {.refinements = refinements, .sphere_map = map_options});
-    const int ref = reg.inputs[0].reference ? 0 : 1, other = 1 - ref;
-    EXPECT_TRUE(reg.inputs[other].registered);
-    // The other input's vertices carried onto the reference, mapped to the reference's frame of
-    // truth (the original's points), against where they came from.
-    const SphereLocator locator(meshes[ref].triangles, maps[ref]);
-    const std::vector<Vec3> carried = sample_surface({&meshes[ref], &maps[ref]}, locator, maps[other]);
-    double sum = 0;
-    for (size_t v = 0; v < carried.size(); ++v) {
-      const Vec3 truth = other == 1 ? twist.inverse(copy.positions[v]) : twist.forward(g.positions[v]);
-      sum += (carried[v] - truth).norm();
-    }
-    return sum / static_cast<double>(carried.size()) / bounding_box(g).diagonal();
-  };
+  const auto map_error = [&](int refinements) { return registered_map_error(g, copy, twist, refinements); };
   const double none = map_error(0), refined = map_error(3);
   std::printf("twisted G, registered map's error: %.3f %% without refinements, %.3f %% with 3\n", 100 * none,
               100 * refined);
