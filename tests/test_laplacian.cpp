@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/param/detail/supernodal_solve.h"
@@ -152,16 +153,16 @@ TEST(SparseCholesky, PlainAndAvx2SubstitutionsAgree) {
   SparseCholesky chol(SparseCholesky::Ordering::least_fill);
   chol.factorize(A);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  const std::string chosen_kernels = detail::SupernodalSolve::kernels_name();
   const Eigen::MatrixXd chosen = chol.solve(B);
   detail::SupernodalSolve::use_generic_kernels(true);
+  EXPECT_STREQ(detail::SupernodalSolve::kernels_name(), "generic");
   const Eigen::MatrixXd plain = chol.solve(B);
   detail::SupernodalSolve::use_generic_kernels(false);
   EXPECT_LT((A * plain - B).norm(), 1e-9 * B.norm());
   EXPECT_LT((plain - chosen).cwiseAbs().maxCoeff(), 1e-12 * chosen.cwiseAbs().maxCoeff());
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  // Fused multiply-adds round differently: the switch did change the loops that ran.
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    EXPECT_GT((plain - chosen).cwiseAbs().maxCoeff(), 0);
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) EXPECT_EQ(chosen_kernels, "avx2");
 #endif
 }
 

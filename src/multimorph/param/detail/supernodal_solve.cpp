@@ -134,6 +134,7 @@ struct alignas(32) Slot {
 // The same loops compiled twice: for any x86-64 (two lanes per instruction) and, chosen at run
 // time, for AVX2 with fused multiply-add (four).
 struct Kernels {
+  const char* name;
   void (*forward_diagonal)(const Factor&, int, Slot*);
   void (*forward_below)(const Factor&, int, int, int, Slot*, Slot*, const int*);
   void (*backward_below)(const Factor&, int, int, int, Slot*);
@@ -150,11 +151,11 @@ struct Kernels {
   }                                                                                                             \
   ATTRIBUTE void backward_diagonal_##SUFFIX(const Factor& f, int j, Slot* y) { backward_diagonal_body(f, j, y); }
 MM_SUPERNODAL_KERNELS(generic, )
-constexpr Kernels kGeneric{forward_diagonal_generic, forward_below_generic, backward_below_generic,
+constexpr Kernels kGeneric{"generic", forward_diagonal_generic, forward_below_generic, backward_below_generic,
                            backward_diagonal_generic};
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 MM_SUPERNODAL_KERNELS(avx2, [[gnu::target("avx2,fma")]])
-constexpr Kernels kAvx2{forward_diagonal_avx2, forward_below_avx2, backward_below_avx2, backward_diagonal_avx2};
+constexpr Kernels kAvx2{"avx2", forward_diagonal_avx2, forward_below_avx2, backward_below_avx2, backward_diagonal_avx2};
 std::atomic<bool> generic_only{false};
 const Kernels& kernels() {
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -299,6 +300,8 @@ void SupernodalSolve::solve_block(const cholmod_factor& L, const double* B, doub
 }
 
 void SupernodalSolve::use_generic_kernels(bool generic) { generic_only = generic; }
+
+const char* SupernodalSolve::kernels_name() { return kernels().name; }
 
 void SupernodalSolve::solve(const cholmod_factor& L, const double* B, double* X, int k) const {
   for (int first = 0; first < k; first += 4)

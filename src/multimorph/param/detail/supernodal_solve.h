@@ -25,6 +25,8 @@ class SupernodalSolve {
 
   //! Tests: the plain x86-64 loops even where the CPU has AVX2 (every solver in the process).
   static void use_generic_kernels(bool generic);
+  //! The loops a solve runs now: "avx2" or "generic".
+  [[nodiscard]] static const char* kernels_name();
 
  private:
   // Up to four right-hand sides (k ≤ 4), B and X n by k.
