@@ -123,12 +123,17 @@ TEST(SparseCholesky, ANewPatternIsAnalyzedAgain) {
   EXPECT_LT((B * chol.solve(b) - b).norm(), 1e-10);
 }
 
+// A positive definite system the size of a mesh's: a torus's cotangent Laplacian plus 1e-3 I.
+Eigen::SparseMatrix<double> shifted_torus_laplacian(int n, int m) {
+  Eigen::SparseMatrix<double> A = cotangent_laplacian(test::grid_torus(n, m));
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  return A;
+}
+
 // Large enough that the substitution runs its subtrees in parallel (wherever TBB has 2+ threads),
 // with every column count the solve groups differently (1, 3, 4, and 6 = 4 + 2).
 TEST(SparseCholesky, SubstitutionMatchesASimplicialFactorForAnyColumnCount) {
-  const TriMesh m = test::grid_torus(160, 120);
-  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  const Eigen::SparseMatrix<double> A = shifted_torus_laplacian(160, 120);
   const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> reference(A);
   ASSERT_EQ(reference.info(), Eigen::Success);
   for (const auto ordering : {SparseCholesky::Ordering::fast_analysis, SparseCholesky::Ordering::least_fill}) {
@@ -147,9 +152,7 @@ TEST(SparseCholesky, SubstitutionMatchesASimplicialFactorForAnyColumnCount) {
 // The substitution's loops are compiled for any x86-64 and for AVX2 (chosen at run time); both
 // must give the simplicial factor's answer.
 TEST(SparseCholesky, PlainAndAvx2SubstitutionsAgree) {
-  const TriMesh m = test::grid_torus(160, 120);
-  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  const Eigen::SparseMatrix<double> A = shifted_torus_laplacian(160, 120);
   SparseCholesky chol(SparseCholesky::Ordering::least_fill);
   chol.factorize(A);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
@@ -167,9 +170,7 @@ TEST(SparseCholesky, PlainAndAvx2SubstitutionsAgree) {
 }
 
 TEST(SparseCholesky, ConcurrentSolvesGiveTheSequentialResults) {
-  const TriMesh m = test::grid_torus(120, 100);
-  Eigen::SparseMatrix<double> A = cotangent_laplacian(m);
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1e-3;
+  const Eigen::SparseMatrix<double> A = shifted_torus_laplacian(120, 100);
   SparseCholesky chol(SparseCholesky::Ordering::least_fill);
   chol.factorize(A);
   std::vector<Eigen::MatrixXd> B, expected;

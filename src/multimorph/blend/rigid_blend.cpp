@@ -37,8 +37,8 @@ struct TriangleDeformation {
 // The same as each blend reads it, in single precision and with S's symmetry: 36 bytes per object
 // and triangle, the most of a blend's reads (their rounding, 6e-8 relative, is far below the
 // solve's tolerance). Laid out as 9 floats: log R, then S − I as xx, yy, zz, xy, xz, yz.
-using PackedDeformation = std::array<float, 9>;
 constexpr int kPackedSize = 9;
+using PackedDeformation = std::array<float, kPackedSize>;
 
 // What the packed layout leaves out of a collapsed triangle's map M: the vector a with [a]× = ½ (M − Mᵀ).
 struct CollapsedSkew {
@@ -276,12 +276,10 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
 
   // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)), applied at
   // once to its corners' edges (the right-hand side's terms).
-  std::vector<double> others;  // the coefficients in deform's order
+  std::vector<float> others;  // the coefficients in deform's order, in the precision they are summed in
   for (int i = 0; i < m.objects; ++i)
-    if (i != m.base) others.push_back(c[i]);
+    if (i != m.base) others.push_back(static_cast<float>(c[i]));
   std::vector<Vec3> corner_terms(3 * static_cast<size_t>(m.faces));
-  std::vector<float> coefficients_f;
-  for (double ci : others) coefficients_f.push_back(static_cast<float>(ci));
   tbb::parallel_for(tbb::blocked_range<int>(0, m.faces), [&](const tbb::blocked_range<int>& range) {
     // A batch of triangles at a time, so that their rotations' sines and cosines are computed
     // together (single precision, vectorized: scalar double sincos was a third of this pass).
@@ -295,14 +293,14 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
       for (int j = 0; j < count; ++j) {
         const PackedDeformation* d = &m.deform[static_cast<size_t>(first + j) * others.size()];
         for (size_t i = 0; i < others.size(); ++i)
-          if (others[i] != 0.0)
-            sum.col(j) += coefficients_f[i] * Eigen::Map<const Eigen::Array<float, kPackedSize, 1>>(d[i].data());
+          if (others[i] != 0.0f)
+            sum.col(j) += others[i] * Eigen::Map<const Eigen::Array<float, kPackedSize, 1>>(d[i].data());
       }
       Eigen::Array<float, 3, kBatch> skew = Eigen::Array<float, 3, kBatch>::Zero();  // Σ c_i a_i
       auto collapsed = std::lower_bound(m.collapsed.begin(), m.collapsed.end(), first,
                                         [](const CollapsedSkew& c, int face) { return c.face < face; });
       for (; collapsed != m.collapsed.end() && collapsed->face < first + count; ++collapsed)
-        skew.col(collapsed->face - first) += coefficients_f[collapsed->other] * collapsed->skew.array();
+        skew.col(collapsed->face - first) += others[collapsed->other] * collapsed->skew.array();
       // exp of the log as a unit quaternion (cos ½θ, sin ½θ · log/θ): no cancellation at small θ.
       using Column = Eigen::Array<float, kBatch, 1>;  // one value per triangle of the batch
       const Eigen::Array<float, kBatch, 3> log = sum.topRows<3>().transpose();
