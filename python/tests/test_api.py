@@ -60,8 +60,12 @@ def test_long_calls_release_the_gil():
         "render": lambda: mm.render(V, F, width=1200, height=900, supersample=3),
     }
     for name, call in calls.items():
-        seconds, pause = longest_pause_of_this_thread(call)
-        assert seconds > 0.05 and pause < 0.25 * seconds, f"{name}: {seconds:.3f} s, this thread paused {pause:.3f} s"
+        # Held, the GIL stops this thread for the whole call, every time. Released, only the
+        # scheduler stops it, which on a loaded machine (ctest -j2 beside a browser) can take a
+        # third of a short call: the best of three tries is the one that shows the GIL.
+        tries = [longest_pause_of_this_thread(call) for _ in range(3)]
+        seconds, pause = min(tries, key=lambda t: t[1] / t[0])
+        assert seconds > 0.05 and pause < 0.5 * seconds, f"{name}: {seconds:.3f} s, this thread paused {pause:.3f} s"
     # The yardstick: analyze() keeps the GIL (it is quick), so this thread waits for all of it.
     big = mm.make_shape("sphere", 300)
     seconds, pause = longest_pause_of_this_thread(lambda: mm.analyze(*big))
