@@ -1,8 +1,10 @@
 // follow_reference: a registered input's remesh vertices moved onto the points matched to the reference's.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <Eigen/Geometry>
 
+#include "multimorph/compat/detail/remesh_ring.h"
 #include "multimorph/compat/follow_reference.h"
 #include "multimorph/core/sphere_predicates.h"
 #include "multimorph/measure/distance.h"
@@ -78,6 +80,45 @@ TEST(FollowReference, NeverFlipsAGridTriangle) {
   EXPECT_GT(r.matched, 0);
   EXPECT_LT(r.reached, r.matched);
   EXPECT_TRUE(all_positive(s.grid.triangles, s.directions));
+}
+
+// The rounds move one independent set at a time, its vertices in parallel: every vertex is in one
+// set, no face has two corners in one set, and the moves come out the same on one thread or many.
+TEST(FollowReference, IndependentSetsShareNoFace) {
+  const SphereGrid grid = ico_grid(3);
+  const int nv = static_cast<int>(grid.directions.size());
+  const auto sets = detail::independent_sets(grid.triangles, detail::faces_at_vertices(grid.triangles, nv));
+  std::vector<int> set_of(nv, -1);
+  for (size_t k = 0; k < sets.size(); ++k)
+    for (int v : sets[k]) {
+      ASSERT_EQ(set_of[v], -1) << v;
+      set_of[v] = static_cast<int>(k);
+    }
+  for (int v = 0; v < nv; ++v) ASSERT_GE(set_of[v], 0) << v;
+  for (const Tri& t : grid.triangles) {
+    EXPECT_NE(set_of[t[0]], set_of[t[1]]);
+    EXPECT_NE(set_of[t[1]], set_of[t[2]]);
+    EXPECT_NE(set_of[t[2]], set_of[t[0]]);
+  }
+  EXPECT_LE(sets.size(), 8u);  // valence 5 and 6: a greedy colouring needs few sets
+}
+
+TEST(FollowReference, TheMovesDoNotDependOnTheThreads) {
+  const auto follow = [](int threads) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    Fixture s;
+    s.grid = ico_grid(4);
+    s.directions = s.grid.directions;
+    s.positions = sample_surface(s.surface, s.locator, s.directions);
+    std::vector<Vec3> reference;
+    for (const Vec3& p : s.positions)
+      reference.push_back(Eigen::AngleAxisd((p.z() > 0 ? 20 : -20) * M_PI / 180, Vec3::UnitZ()) * p);
+    const FollowReport r = follow_reference(s.surface, s.locator, s.grid.triangles, s.input.positions, reference, 0.05,
+                                            0.05, s.directions, s.positions);
+    EXPECT_LT(r.reached, r.matched);  // blocked vertices: the order of the moves matters
+    return s.directions;
+  };
+  EXPECT_EQ(follow(1), follow(4));
 }
 
 }  // namespace

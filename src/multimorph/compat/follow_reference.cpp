@@ -1,9 +1,11 @@
 // Method A's correspondence for registered inputs: remesh vertices moved onto matched surface points.
 #include "multimorph/compat/follow_reference.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <optional>
 
 #include "multimorph/compat/detail/remesh_ring.h"
@@ -53,37 +55,59 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
     return detail::face_agreement(locator, input_normals, triangles, f, directions, positions);
   };
   std::vector<char> done(nv, 0);
-  std::vector<double> ring;
-  // Gauss-Seidel rounds: a vertex blocked by a neighbour not yet moved gets there in a later round.
-  for (int round = 0; round < kRounds; ++round) {
-    bool moved = false;
-    for (int v = 0; v < nv; ++v) {
-      if (!target[v] || done[v]) continue;
-      const Vec3 d0 = directions[v], p0 = positions[v];
-      int folded = 0;
-      for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
-      const double allowed =
-          std::max(kToleranceShare * tolerance,
-                   detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
-      for (const double step : {1.0, 0.5, 0.25, 0.125}) {
-        const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
-        directions[v] = d;
-        positions[v] = detail::surface_point(input, locator, d);
-        if (detail::ring_positive(triangles, faces_of[v], directions) &&
-            detail::ring_nondegenerate(triangles, faces_of[v], positions)) {
-          ring.clear();
-          int now = 0;
-          for (int f : faces_of[v]) ring.push_back(face_agreement(f)), now += ring.back() < kFoldCosine;
-          if (now <= folded &&
-              detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed) {
-            for (size_t k = 0; k < ring.size(); ++k) agreement[faces_of[v][k]] = ring[k];
-            done[v] = step == 1.0;
-            moved = true;
-            break;
-          }
+  // A try depends only on the vertex's ring, so one that failed is tried again only once its ring
+  // changed: `changed` and `tried` hold the phase (round and set) of a vertex's last move and try.
+  std::vector<int> changed(nv, -1), tried(nv, -1);
+  const auto ring_changed = [&](int v) {
+    for (int f : faces_of[v])
+      for (int u : triangles[f])
+        if (changed[u] >= tried[v]) return true;  // equal: v itself moved at that try
+    return false;
+  };
+  const auto try_move = [&](int v, int phase, std::vector<double>& ring) {
+    tried[v] = phase;
+    const Vec3 d0 = directions[v], p0 = positions[v];
+    int folded = 0;
+    for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
+    const double allowed =
+        std::max(kToleranceShare * tolerance,
+                 detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
+    for (const double step : {1.0, 0.5, 0.25, 0.125}) {
+      const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
+      directions[v] = d;
+      positions[v] = detail::surface_point(input, locator, d);
+      if (detail::ring_positive(triangles, faces_of[v], directions) &&
+          detail::ring_nondegenerate(triangles, faces_of[v], positions)) {
+        ring.clear();
+        int now = 0;
+        for (int f : faces_of[v]) ring.push_back(face_agreement(f)), now += ring.back() < kFoldCosine;
+        if (now <= folded &&
+            detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed) {
+          for (size_t k = 0; k < ring.size(); ++k) agreement[faces_of[v][k]] = ring[k];
+          done[v] = step == 1.0;
+          changed[v] = phase;
+          return true;
         }
-        directions[v] = d0, positions[v] = p0;
       }
+      directions[v] = d0, positions[v] = p0;
+    }
+    return false;
+  };
+  // Gauss-Seidel rounds over independent sets (each set's moves in parallel): a vertex blocked by a
+  // neighbour not yet moved gets there in a later set or round.
+  const std::vector<std::vector<int>> sets = detail::independent_sets(triangles, faces_of);
+  for (int round = 0, phase = 0; round < kRounds; ++round) {
+    std::atomic<bool> moved = false;
+    for (const std::vector<int>& set : sets) {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, set.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
+        std::vector<double> ring;
+        for (size_t k = range.begin(); k != range.end(); ++k) {
+          const int v = set[k];
+          if (target[v] && !done[v] && ring_changed(v) && try_move(v, phase, ring))
+            moved.store(true, std::memory_order_relaxed);
+        }
+      });
+      ++phase;
     }
     if (!moved) break;
   }

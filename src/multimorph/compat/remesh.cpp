@@ -48,6 +48,25 @@ std::vector<std::vector<int>> faces_at_vertices(const std::vector<Tri>& triangle
   return faces;
 }
 
+std::vector<std::vector<int>> independent_sets(const std::vector<Tri>& triangles,
+                                               const std::vector<std::vector<int>>& faces_of) {
+  const int nv = static_cast<int>(faces_of.size());
+  std::vector<int> colour(nv, -1);
+  std::vector<std::vector<int>> sets;
+  std::vector<char> taken;
+  for (int v = 0; v < nv; ++v) {
+    taken.assign(sets.size() + 1, 0);
+    for (int f : faces_of[v])
+      for (int u : triangles[f])
+        if (colour[u] >= 0) taken[colour[u]] = 1;
+    const int c = static_cast<int>(std::find(taken.begin(), taken.end(), 0) - taken.begin());
+    if (c == static_cast<int>(sets.size())) sets.emplace_back();
+    colour[v] = c;
+    sets[c].push_back(v);
+  }
+  return sets;
+}
+
 double ring_deviation(const TriMesh& mesh, const SphereLocator& locator, const std::vector<Tri>& triangles,
                       const std::vector<int>& faces, int v, const std::vector<Vec3>& directions,
                       const std::vector<Vec3>& positions) {

@@ -15,11 +15,17 @@ namespace mm::detail {
 //! The faces at each vertex.
 [[nodiscard]] std::vector<std::vector<int>> faces_at_vertices(const std::vector<Tri>& triangles, int num_vertices);
 
+//! The vertices split into sets in which no two share a face (a greedy colouring in index order):
+//! moves of one set's vertices touch disjoint rings, so they can run in parallel and the result does
+//! not depend on the threads. `faces_of`: faces_at_vertices.
+[[nodiscard]] std::vector<std::vector<int>> independent_sets(const std::vector<Tri>& triangles,
+                                                             const std::vector<std::vector<int>>& faces_of);
+
 //! How far the faces around vertex v (`faces`) are from the surface, measured at each face's centre
 //! and at the midpoint of each edge at v, against the surface point of the same direction.
-[[nodiscard]] double ring_deviation(const TriMesh& mesh, const SphereLocator& locator, const std::vector<Tri>& triangles,
-                                    const std::vector<int>& faces, int v, const std::vector<Vec3>& directions,
-                                    const std::vector<Vec3>& positions);
+[[nodiscard]] double ring_deviation(const TriMesh& mesh, const SphereLocator& locator,
+                                    const std::vector<Tri>& triangles, const std::vector<int>& faces, int v,
+                                    const std::vector<Vec3>& directions, const std::vector<Vec3>& positions);
 
 //! Whether the faces around a vertex are all positive on the sphere (exact test).
 [[nodiscard]] bool ring_positive(const std::vector<Tri>& triangles, const std::vector<int>& faces,
