@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <optional>
 
 #include "multimorph/compat/detail/remesh_ring.h"
@@ -20,6 +21,12 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
                               std::vector<Vec3>& directions, std::vector<Vec3>& positions,
                               const std::vector<char>& pinned) {
   constexpr int kRounds = 10;
+  // A blocked vertex tries 1, ½, … 1/64 of the way, and the faces a move takes are checked at three
+  // more points each (ring_inner_deviation). Measured on the camel's copies against steps to ⅛
+  // checked at face centres and edge midpoints only: the re-triangulated copy's mean error 0.295 →
+  // 0.273 %, the originals' remeshes 0.34–0.38 → 0.31–0.35 % from their surfaces (Hausdorff); the
+  // small steps without the inner points took those remeshes to 0.39–0.41 %.
+  constexpr int kSteps = 7;
   constexpr double kNormalCosine = 0.5;
   // A move is checked at face centres and edge midpoints only, so the faces it leaves at the full
   // tolerance stray further between them: ¾ of it keeps the remesh as close as before (measured).
@@ -69,10 +76,14 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
     const Vec3 d0 = directions[v], p0 = positions[v];
     int folded = 0;
     for (int f : faces_of[v]) folded += agreement[f] < kFoldCosine;
-    const double allowed =
-        std::max(kToleranceShare * tolerance,
-                 detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions));
-    for (const double step : {1.0, 0.5, 0.25, 0.125}) {
+    const auto inner_deviation = [&] {
+      return detail::ring_inner_deviation(input, locator, triangles, faces_of[v], directions, positions);
+    };
+    const double allowed = std::max(
+        {kToleranceShare * tolerance,
+         detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions), inner_deviation()});
+    for (int halvings = 0; halvings < kSteps; ++halvings) {
+      const double step = std::ldexp(1.0, -halvings);
       const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
       directions[v] = d;
       positions[v] = detail::surface_point(input, locator, d);
@@ -82,7 +93,8 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
         int now = 0;
         for (int f : faces_of[v]) ring.push_back(face_agreement(f)), now += ring.back() < kFoldCosine;
         if (now <= folded &&
-            detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed) {
+            detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed &&
+            inner_deviation() <= allowed) {
           for (size_t k = 0; k < ring.size(); ++k) agreement[faces_of[v][k]] = ring[k];
           done[v] = step == 1.0;
           changed[v] = phase;

@@ -85,6 +85,20 @@ double ring_deviation(const TriMesh& mesh, const SphereLocator& locator, const s
   return worst;
 }
 
+double ring_inner_deviation(const TriMesh& mesh, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                            const std::vector<int>& faces, const std::vector<Vec3>& directions,
+                            const std::vector<Vec3>& positions) {
+  double worst = 0;
+  for (int f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = triangles[f][k], b = triangles[f][(k + 1) % 3], c = triangles[f][(k + 2) % 3];
+      const Vec3 p = 0.5 * positions[a] + 0.25 * (positions[b] + positions[c]);
+      worst =
+          std::max(worst, (p - surface_point(mesh, locator, 2 * directions[a] + directions[b] + directions[c])).norm());
+    }
+  return worst;
+}
+
 bool ring_positive(const std::vector<Tri>& triangles, const std::vector<int>& faces,
                    const std::vector<Vec3>& directions) {
   for (int f : faces) {

@@ -27,6 +27,13 @@ namespace mm::detail {
                                     const std::vector<Tri>& triangles, const std::vector<int>& faces, int v,
                                     const std::vector<Vec3>& directions, const std::vector<Vec3>& positions);
 
+//! ring_deviation at three more points of each face around v, barycentric (½, ¼, ¼) and its turns:
+//! between the centre and the corners, where many small moves can take a face off the surface
+//! while the centre and the edge midpoints stay close.
+[[nodiscard]] double ring_inner_deviation(const TriMesh& mesh, const SphereLocator& locator,
+                                          const std::vector<Tri>& triangles, const std::vector<int>& faces,
+                                          const std::vector<Vec3>& directions, const std::vector<Vec3>& positions);
+
 //! Whether the faces around a vertex are all positive on the sphere (exact test).
 [[nodiscard]] bool ring_positive(const std::vector<Tri>& triangles, const std::vector<int>& faces,
                                  const std::vector<Vec3>& directions);
