@@ -22,10 +22,10 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
                               const std::vector<char>& pinned) {
   constexpr int kRounds = 10;
   // A blocked vertex tries 1, ½, … 1/64 of the way, and the faces a move takes are checked at three
-  // more points each (ring_inner_deviation). Measured on the camel's copies against steps to ⅛
-  // checked at face centres and edge midpoints only: the re-triangulated copy's mean error 0.295 →
-  // 0.273 %, the originals' remeshes 0.34–0.38 → 0.31–0.35 % from their surfaces (Hausdorff); the
-  // small steps without the inner points took those remeshes to 0.39–0.41 %.
+  // more points each (ring_inner_deviation). Measured on the correspondence benchmark against steps
+  // to ⅛ checked at face centres and edge midpoints only: mean error 1.954 → 1.925 % (the camel's
+  // re-triangulated copy 0.295 → 0.273 %), the remeshes' mean Hausdorff 0.351 → 0.347 %; the small
+  // steps without the inner points took the bent and stretched camel's remeshes to 0.39–0.41 %.
   constexpr int kSteps = 7;
   constexpr double kNormalCosine = 0.5;
   // A move is checked at face centres and edge midpoints only, so the faces it leaves at the full
