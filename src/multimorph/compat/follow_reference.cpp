@@ -28,7 +28,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   // steps without the inner points took the bent and stretched camel's remeshes to 0.39–0.41 %.
   constexpr int kSteps = 7;
   constexpr double kNormalCosine = 0.5;
-  // A move is checked at face centres and edge midpoints only, so the faces it leaves at the full
+  // A move is checked at a few points of each face only, so the faces it leaves at the full
   // tolerance stray further between them: ¾ of it keeps the remesh as close as before (measured).
   constexpr double kToleranceShare = 0.75;
   const TriMesh& input = *surface.mesh;
