@@ -124,7 +124,7 @@ TEST(Registration, TheOrderOfTheInputsDoesNotMatter) {
 // The registered map's error: each copy vertex's reference point at its map direction against the
 // point it came from, mean as a fraction of the original's diagonal (whichever input is the reference).
 double registered_map_error(const TriMesh& original, const TriMesh& copy, const truth::Deformation& d,
-                            int refinements) {
+                            RegistrationOptions options) {
   const std::vector<TriMesh> meshes{original, copy};
   SphereMapOptions map_options;
   map_options.angle_weight = 10.0;
@@ -135,8 +135,8 @@ double registered_map_error(const TriMesh& original, const TriMesh& copy, const 
     maps.push_back(align_to_shape(m, map.directions, AlignFrame::World));
     reports.push_back(map.report);
   }
-  const Registration reg =
-      register_maps(meshes, maps, reports, {.refinements = refinements, .sphere_map = map_options});
+  options.sphere_map = map_options;
+  const Registration reg = register_maps(meshes, maps, reports, options);
   const int ref = reg.inputs[0].reference ? 0 : 1, other = 1 - ref;
   EXPECT_TRUE(reg.inputs[other].registered);
   // The other input's vertices carried onto the reference, mapped to the reference's frame of
@@ -160,7 +160,7 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
     const truth::CorrespondenceError e = error_of(compatible(g, copy), d, g);
     const truth::CorrespondenceError before = error_of(compatible(g, copy, AlignMode::World), d, g);
     std::printf("%s G: mean %.3f %% (own maps %.3f %%)\n", d.name.c_str(), 100 * e.mean, 100 * before.mean);
-    EXPECT_LT(e.mean, 0.6 * before.mean) << d.name;  // measured 0.48x bent, 0.11x stretched
+    EXPECT_LT(e.mean, 0.6 * before.mean) << d.name;  // measured 0.48x bent, 0.02x stretched
   }
 }
 
@@ -172,7 +172,7 @@ TEST(Registration, ATrappedPullIsContinued) {
   const TriMesh dino = read_mesh(file);
   const truth::Deformation twist = truth::twist(dino, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
-  const double error = registered_map_error(dino, copy, twist, 3);
+  const double error = registered_map_error(dino, copy, twist, {.refinements = 3});
   std::printf("twisted dino, registered map's error: %.3f %%\n", 100 * error);
   EXPECT_LT(error, 0.02);  // measured 0.80 %; with one try ten times weaker instead, 4.7 %
 }
@@ -184,11 +184,27 @@ TEST(Registration, RefinementsFollowATwist) {
   const TriMesh& g = letter_g();
   const truth::Deformation twist = truth::twist(g, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.015);
-  const auto map_error = [&](int refinements) { return registered_map_error(g, copy, twist, refinements); };
+  const auto map_error = [&](int refinements) {
+    return registered_map_error(g, copy, twist, {.refinements = refinements});
+  };
   const double none = map_error(0), refined = map_error(3);
   std::printf("twisted G, registered map's error: %.3f %% without refinements, %.3f %% with 3\n", 100 * none,
               100 * refined);
   EXPECT_LT(refined, 0.7 * none);  // measured 0.54x
+}
+
+// A copy stretched along its long axis: the non-rigid fit, which resists stretching, starts from
+// the affine map that meets it (RegistrationOptions::affine_margin); without that start the fit
+// leaves the stretch half-met and the correspondence slides.
+TEST(Registration, AStretchIsMetByTheAffineStart) {
+  const TriMesh& g = letter_g();
+  const truth::Deformation stretch = truth::stretch(g, 1.4);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(g, stretch), 0.015);
+  const double affine = registered_map_error(g, copy, stretch, {});
+  const double similarity = registered_map_error(g, copy, stretch, {.affine_margin = 0});
+  std::printf("stretched G, registered map's error: %.3f %% from the affine start, %.3f %% from the similarity\n",
+              100 * affine, 100 * similarity);
+  EXPECT_LT(affine, 0.6 * similarity);  // measured 0.17x
 }
 
 }  // namespace

@@ -79,6 +79,60 @@ struct Shape {
         diagonal(bounding_box(m).diagonal()) {}
 };
 
+// Surface ICP with an affine map of the placed input (after its similarity): a shape stretched or
+// sheared as a whole is met by the affine part, so that the non-rigid fit, which resists
+// stretching, starts from it. Pairs both ways as in surface_icp; returns the placed input's points
+// moved, and sets `score` (symmetric RMS closest-point distance over the reference's diagonal).
+std::vector<Vec3> affine_icp(const TriMesh& mesh, const std::vector<Vec3>& placed, const std::vector<double>& area,
+                             const Shape& ref, int iterations, double& score) {
+  const TriMesh placed_mesh{placed, mesh.triangles};
+  const ClosestPointQuery on_input(placed_mesh);
+  const SurfaceSamples in = surface_samples(placed_mesh, area, 2000);
+  const SurfaceSamples rs = surface_samples(*ref.mesh, ref.area, 2000);
+  const size_t a = in.points.size(), b = rs.points.size();
+  std::vector<Vec3> from(a + b), to(a + b);
+  std::vector<double> w(a + b);
+  double wa = 0, wb = 0;
+  for (double x : in.weights) wa += x;
+  for (double x : rs.weights) wb += x;
+  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
+  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  Mat3 linear = Mat3::Identity();
+  Vec3 shift = Vec3::Zero();
+  for (int it = 0; it <= iterations; ++it) {
+    const Mat3 inverse = linear.inverse();
+    tbb::parallel_for(size_t{0}, a + b, [&](size_t i) {
+      if (i < a) {
+        from[i] = in.points[i];
+        to[i] = ref.query.closest(linear * from[i] + shift).point;
+      } else {
+        to[i] = rs.points[i - a];
+        from[i] = on_input.closest(inverse * (to[i] - shift)).point;
+      }
+    });
+    double sum = 0;
+    for (size_t i = 0; i < a + b; ++i) sum += w[i] * (linear * from[i] + shift - to[i]).squaredNorm();
+    score = std::sqrt(sum / 2) / ref.diagonal;
+    if (it == iterations) break;
+    // min Σ w |A x + t - y|²: A = C_yx C_xx⁻¹ about the weighted centroids.
+    Vec3 cx = Vec3::Zero(), cy = Vec3::Zero();
+    for (size_t i = 0; i < a + b; ++i) cx += w[i] * from[i], cy += w[i] * to[i];
+    cx /= 2, cy /= 2;
+    Mat3 cxx = Mat3::Zero(), cyx = Mat3::Zero();
+    for (size_t i = 0; i < a + b; ++i) {
+      cxx += w[i] * (from[i] - cx) * (from[i] - cx).transpose();
+      cyx += w[i] * (to[i] - cy) * (from[i] - cx).transpose();
+    }
+    const Mat3 next = cyx * cxx.inverse();
+    if (!next.allFinite() || !(next.determinant() > 0)) break;  // a flat or mirrored fit: keep the last
+    linear = next;
+    shift = cy - linear * cx;
+  }
+  std::vector<Vec3> out(placed.size());
+  for (size_t v = 0; v < placed.size(); ++v) out[v] = linear * placed[v] + shift;
+  return out;
+}
+
 // Nearest-point queries in a point cloud: a uniform grid of about one point per cell, searched in
 // growing shells of cells until no closer point can remain.
 class PointGrid {
@@ -447,7 +501,15 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // One surface after the similarity (a re-triangulated or moved copy): closest points are the
     // correspondence as they stand. Otherwise the shape is first bent onto the reference.
     const bool one_surface = a.score <= options.one_surface_residual;
-    std::vector<Vec3> fitted = one_surface ? placed : fit_surface(meshes[i], placed, meshes[ref], reference.query);
+    // The fit starts from an affine map of the aligned input where that meets the reference
+    // clearly better: it resists stretching, which the affine part then need not find.
+    std::vector<Vec3> start = placed;
+    if (!one_surface) {
+      double affine_score = 0;
+      std::vector<Vec3> stretched = affine_icp(meshes[i], placed, input.area, reference, 20, affine_score);
+      if (affine_score < options.affine_margin * a.score) start = std::move(stretched);
+    }
+    std::vector<Vec3> fitted = one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -490,7 +552,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
-      fitted = fit_surface(meshes[i], placed, meshes[ref], reference.query, &guide);
+      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
       o.targets.strength = 10 * strength;
       reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);

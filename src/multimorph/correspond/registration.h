@@ -34,6 +34,14 @@ struct RegistrationOptions {
   //! correspondence benchmark's copies: re-triangulated and turned ones 0.03-0.11 % (the man turned
   //! 137°: 0.39 %, the fit runs), bent, twisted and stretched ones 1.2-2.9 %.
   double one_surface_residual = 0.0025;
+  //! Inputs that need the non-rigid fit start it from the best affine map of their aligned shape
+  //! onto the reference when that map's residual is below this share of the similarity's (a shape
+  //! stretched or sheared as a whole; the fit's stiffness resists stretching). Measured (residual,
+  //! % of the diagonal, similarity → affine): the stretched copies 1.7-2.2 → 0.08-0.16, the bent
+  //! camel 1.83 → 1.43 (taken), the other bent and the twisted copies 2-17 % lower (kept as they
+  //! were). Correspondence benchmark, mean error: the stretched camel 3.65 → 1.71 %, the G
+  //! 1.81 → 0.75 %, the man 3.26 → 1.89 %, the dino 1.51 → 1.33 %.
+  double affine_margin = 0.8;
   //! Inputs that needed the non-rigid fit (bent, twisted, stretched) are refined this many times:
   //! the registered correspondence guides a new fit, and the map is pulled onto its closest points.
   //! Measured (correspondence benchmark, mean error with 0 / 1 / 2 / 3 rounds): the twisted G 1.68 /

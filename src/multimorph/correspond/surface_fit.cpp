@@ -39,6 +39,12 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
     ring[b].push_back({a, w[e]});
   }
   const std::vector<Vec3> target_normals = face_normals(target);
+  const std::vector<Vec3> target_vertex_normals = vertex_normals(target);
+  std::vector<double> target_area(target.positions.size(), 0.0);
+  for (const Tri& t : target.triangles) {
+    const Vec3 &a = target.positions[t[0]], &b = target.positions[t[1]], &c = target.positions[t[2]];
+    for (int v : t) target_area[v] += 0.5 * (b - a).cross(c - a).norm() / 3;
+  }
 
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
@@ -47,13 +53,15 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   std::vector<char> known(nv, 0);
   Eigen::MatrixXd rhs(nv, 3);
   SparseCholesky solver;
+  std::vector<double> stage_weight;  // the target-to-source term's weights in this stage's factor
   for (size_t stage = 0; stage < options.stages.size(); ++stage) {
     const double mu_rel = options.stages[stage];
     const bool guided = guide && stage == 0;
     const double mu = mu_rel * unit;
     Eigen::SparseMatrix<double> A = L;
     for (int v = 0; v < nv; ++v) A.coeffRef(v, v) += mu * area[v] + 1e-12 * unit;
-    solver.factorize(A);
+    const bool symmetric = !guided && mu_rel >= options.symmetric_from;
+    if (!symmetric) solver.factorize(A);
     // The normals that gate closest points, once per stage (they change little within one).
     const std::vector<Vec3> normals = vertex_normals(TriMesh{y, source.triangles});
     for (int it = 0; it < options.iterations; ++it) {
@@ -85,6 +93,46 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
         for (const auto& [u, wu] : ring[v]) b += 0.5 * wu * (rotation[u] * (start[v] - start[u]));
         rhs.row(v) = b.transpose();
       });
+      if (symmetric) {
+        // The target's vertices on the moving source: each t_j's closest point p_j, on a face with
+        // barycentric coordinates b_j, pulls that face's corners k by μ a_j b_jk |y_k + t_j - p_j|²
+        // (lumped: the corners moved together carry p_j onto t_j). The weights are the stage's
+        // first (its factor), the pulls each iteration's.
+        const TriMesh moving{y, source.triangles};
+        const ClosestPointQuery on_source(moving);
+        const std::vector<Vec3> moving_normals = face_normals(moving);
+        const size_t nt = target.positions.size();
+        std::vector<int> face(nt, -1);
+        std::vector<Vec3> bary(nt), gap(nt);
+        tbb::parallel_for(size_t{0}, nt, [&](size_t j) {
+          if (!(target_area[j] > 0)) return;
+          const auto hit = on_source.closest(target.positions[j]);
+          if (target_vertex_normals[j].dot(moving_normals[hit.face].normalized()) <= 0.3) return;
+          face[j] = hit.face;
+          bary[j] = face_barycentric(moving, hit.face, hit.point);
+          gap[j] = target.positions[j] - hit.point;
+        });
+        std::vector<double> weight(nv, 0.0);
+        std::vector<Vec3> pull(nv, Vec3::Zero());
+        for (size_t j = 0; j < nt; ++j) {
+          if (face[j] < 0) continue;
+          const Tri& f = source.triangles[face[j]];
+          for (int k = 0; k < 3; ++k) {
+            weight[f[k]] += mu * target_area[j] * bary[j][k];
+            pull[f[k]] += mu * target_area[j] * bary[j][k] * gap[j];
+          }
+        }
+        if (it == 0) {
+          stage_weight = weight;
+          Eigen::SparseMatrix<double> B = A;
+          for (int v = 0; v < nv; ++v) B.coeffRef(v, v) += stage_weight[v];
+          solver.factorize(B);
+        }
+        for (int v = 0; v < nv; ++v) {
+          const Vec3 goal = weight[v] > 0 ? Vec3(y[v] + pull[v] / weight[v]) : y[v];
+          rhs.row(v) += (stage_weight[v] * goal).transpose();
+        }
+      }
       const Eigen::MatrixXd sol = solver.solve(rhs);
       for (int v = 0; v < nv; ++v) y[v] = sol.row(v).transpose();
     }
