@@ -548,7 +548,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
     // Refinements of a fitted input: the registered correspondence (each vertex's reference point at
     // its new map direction) guides a new non-rigid fit, which follows more of a bend than closest
-    // points from the rigid start did, and the map is pulled onto that fit's closest points.
+    // points from the first start did, and the map is pulled onto that fit's closest points.
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
