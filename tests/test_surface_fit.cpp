@@ -28,7 +28,7 @@ TEST(SurfaceFit, TheTargetToSourceTermCoversTheTarget) {
   const double both = uncovered(1), one_way = uncovered(std::numeric_limits<double>::infinity());
   std::printf("bent G, farthest target point from the fit: %.3f %% with the term, %.3f %% without\n", 100 * both,
               100 * one_way);
-  EXPECT_LT(both, 0.7 * one_way);  // measured 0.34x
+  EXPECT_LT(both, 0.7 * one_way);  // measured 0.41x
 }
 
 }  // namespace

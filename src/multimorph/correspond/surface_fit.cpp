@@ -53,7 +53,12 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   std::vector<char> known(nv, 0);
   Eigen::MatrixXd rhs(nv, 3);
   SparseCholesky solver;
-  std::vector<double> stage_weight;  // the target-to-source term's weights in this stage's factor
+  // The target-to-source term: each target vertex's face on the source (-1: none) and barycentric
+  // coordinates there, and each source vertex's weight in the stage's factor.
+  const size_t nt = target.positions.size();
+  std::vector<int> face(nt, -1);
+  std::vector<Vec3> bary(nt);
+  std::vector<double> weight(nv, 0.0);
   for (size_t stage = 0; stage < options.stages.size(); ++stage) {
     const double mu_rel = options.stages[stage];
     const bool guided = guide && stage == 0;
@@ -95,42 +100,35 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
       });
       if (symmetric) {
         // The target's vertices on the moving source: each t_j's closest point p_j, on a face with
-        // barycentric coordinates b_j, pulls that face's corners k by μ a_j b_jk |y_k + t_j - p_j|²
-        // (lumped: the corners moved together carry p_j onto t_j). The weights are the stage's
-        // first (its factor), the pulls each iteration's.
-        const TriMesh moving{y, source.triangles};
-        const ClosestPointQuery on_source(moving);
-        const std::vector<Vec3> moving_normals = face_normals(moving);
-        const size_t nt = target.positions.size();
-        std::vector<int> face(nt, -1);
-        std::vector<Vec3> bary(nt), gap(nt);
-        tbb::parallel_for(size_t{0}, nt, [&](size_t j) {
-          if (!(target_area[j] > 0)) return;
-          const auto hit = on_source.closest(target.positions[j]);
-          if (target_vertex_normals[j].dot(moving_normals[hit.face].normalized()) <= 0.3) return;
-          face[j] = hit.face;
-          bary[j] = face_barycentric(moving, hit.face, hit.point);
-          gap[j] = target.positions[j] - hit.point;
-        });
-        std::vector<double> weight(nv, 0.0);
-        std::vector<Vec3> pull(nv, Vec3::Zero());
+        // barycentric coordinates b_j (found once per stage, then carried with the face), pulls
+        // that face's corners k by μ a_j b_jk |y_k + t_j - p_j|² (lumped: the corners moved together
+        // carry p_j onto t_j), so the stage keeps one factor.
+        if (it == 0) {
+          const TriMesh moving{y, source.triangles};
+          const ClosestPointQuery on_source(moving);
+          const std::vector<Vec3> moving_normals = face_normals(moving);
+          tbb::parallel_for(size_t{0}, nt, [&](size_t j) {
+            face[j] = -1;
+            if (!(target_area[j] > 0)) return;
+            const auto hit = on_source.closest(target.positions[j]);
+            if (target_vertex_normals[j].dot(moving_normals[hit.face].normalized()) <= 0.3) return;
+            face[j] = hit.face;
+            bary[j] = face_barycentric(moving, hit.face, hit.point);
+          });
+          std::fill(weight.begin(), weight.end(), 0.0);
+          for (size_t j = 0; j < nt; ++j)
+            if (face[j] >= 0)
+              for (int k = 0; k < 3; ++k) weight[source.triangles[face[j]][k]] += mu * target_area[j] * bary[j][k];
+          Eigen::SparseMatrix<double> B = A;
+          for (int v = 0; v < nv; ++v) B.coeffRef(v, v) += weight[v];
+          solver.factorize(B);
+        }
+        for (int v = 0; v < nv; ++v) rhs.row(v) += (weight[v] * y[v]).transpose();
         for (size_t j = 0; j < nt; ++j) {
           if (face[j] < 0) continue;
           const Tri& f = source.triangles[face[j]];
-          for (int k = 0; k < 3; ++k) {
-            weight[f[k]] += mu * target_area[j] * bary[j][k];
-            pull[f[k]] += mu * target_area[j] * bary[j][k] * gap[j];
-          }
-        }
-        if (it == 0) {
-          stage_weight = weight;
-          Eigen::SparseMatrix<double> B = A;
-          for (int v = 0; v < nv; ++v) B.coeffRef(v, v) += stage_weight[v];
-          solver.factorize(B);
-        }
-        for (int v = 0; v < nv; ++v) {
-          const Vec3 goal = weight[v] > 0 ? Vec3(y[v] + pull[v] / weight[v]) : y[v];
-          rhs.row(v) += (stage_weight[v] * goal).transpose();
+          const Vec3 gap = target.positions[j] - (bary[j][0] * y[f[0]] + bary[j][1] * y[f[1]] + bary[j][2] * y[f[2]]);
+          for (int k = 0; k < 3; ++k) rhs.row(f[k]) += (mu * target_area[j] * bary[j][k] * gap).transpose();
         }
       }
       const Eigen::MatrixXd sol = solver.solve(rhs);

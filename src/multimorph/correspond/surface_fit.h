@@ -15,13 +15,14 @@ struct SurfaceFitOptions {
   std::vector<double> stages = {0.01, 0.05, 0.2, 1, 5, 20};
   int iterations = 5;  //!< closest points, rotations and a solve, per stage
   //! From the stage of this data weight on, the source is also pulled towards every target vertex
-  //! (at its closest point on the moving source), so that it covers the whole target: closest points
-  //! one way let a part stop short of where it should reach (a twisted neck, a bent leg's end),
-  //! since nothing pulls it on. Not in the stiff early stages: there a part still far from its place
-  //! is pulled onto the wrong one. Measured (correspondence benchmark, the 12 bent, twisted and
-  //! stretched copies, mean error, each from registration's affine start): from the first stage
-  //! 3.19 %, from 1: 2.34 %, never: 2.52 % (from the first stage the twisted camel gains most, 6.1 → 3.7 %, but the
-  //! twisted dino loses a limb to its body, 2.0 → 11.7 %).
+  //! (at its closest point on the source, found once per stage and carried with its face), so that
+  //! it covers the whole target: closest points one way let a part stop short of where it should
+  //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Not in the stiff early
+  //! stages: there a part still far from its place is pulled onto the wrong one. Measured
+  //! (correspondence benchmark, the 12 bent, twisted and stretched copies, mean error, each from
+  //! registration's affine start): from 1: 2.34 %, never: 2.52 %; from the first stage (closest
+  //! points found at every iteration) 3.19 %: the twisted camel gains most, 6.1 → 3.7 %, but the
+  //! twisted dino loses a limb to its body, 2.0 → 11.7 %.
   double symmetric_from = 1;
 };
 
@@ -29,9 +30,10 @@ struct SurfaceFitOptions {
 //! and per-vertex rotations R_i, with x = `start` (the source, aligned), w the cotangent weights
 //! (clamped positive), a the vertex areas and q_i the closest point of y_i on `target` where the
 //! normals agree (else y_i itself), plus, in the later stages, μ Σ_j a_j |p_j(y) - t_j|² over the
-//! target's vertices t_j and their closest points p_j on the moving source. With `guide` (#V points on the target, e.g.
-//! a first correspondence from sphere maps), the first stage pulls towards them instead: the fit then follows a bend
-//! that closest points from a rigid start would not find. Returns y. \pre `start` has #V positions of `source`.
+//! target's vertices t_j and their closest points p_j on the moving source. With `guide` (#V points
+//! on the target, e.g. a first correspondence from sphere maps), the first stage pulls towards them
+//! instead: the fit then follows a bend that closest points from a rigid start would not find.
+//! Returns y. \pre `start` has #V positions of `source`.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
