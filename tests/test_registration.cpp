@@ -204,7 +204,7 @@ TEST(Registration, AStretchIsMetByTheAffineStart) {
   const double similarity = registered_map_error(g, copy, stretch, {.affine_margin = 0});
   std::printf("stretched G, registered map's error: %.3f %% from the affine start, %.3f %% from the similarity\n",
               100 * affine, 100 * similarity);
-  EXPECT_LT(affine, 0.6 * similarity);  // measured 0.18x
+  EXPECT_LT(affine, 0.6 * similarity);  // measured 0.19x
 }
 
 }  // namespace

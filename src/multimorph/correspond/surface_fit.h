@@ -2,6 +2,7 @@
 //! Non-rigid ICP: one surface deformed onto another as rigidly as possible, so that closest points
 //! become correspondences also for bent, twisted or stretched shapes (Amberg, Romdhani & Vetter 2007,
 //! with the as-rigid-as-possible energy of Sorkine & Alexa 2007 as the stiffness).
+#include <limits>
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
@@ -17,20 +18,20 @@ struct SurfaceFitOptions {
   //! From the stage of this data weight on, the source is also pulled towards every target vertex
   //! (at its closest point on the source, found once per stage and carried with its face), so that
   //! it covers the whole target: closest points one way let a part stop short of where it should
-  //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Not in the stiff early
-  //! stages: there a part still far from its place is pulled onto the wrong one. Measured
-  //! (correspondence benchmark, the 12 bent, twisted and stretched copies, mean error, each from
-  //! registration's affine start): from 1: 2.34 %, never: 2.52 %; from the first stage (closest
-  //! points found at every iteration) 3.19 %: the twisted camel gains most, 6.1 → 3.7 %, but the
-  //! twisted dino loses a limb to its body, 2.0 → 11.7 %.
-  double symmetric_from = 1;
+  //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Off by default: it makes
+  //! the fit's outcome hang on rounding. Measured (correspondence benchmark, the 12 bent, twisted
+  //! and stretched copies, mean error, from registration's affine start): from 1: 2.34 % against
+  //! 2.52 % without (the twisted camel 6.07 → 4.62 %), but the twisted dino's registered map is
+  //! 0.82 % off with two threads and 3.86 % with one (from 5: 3.01 / 4.25 %; from 20: 0.80 /
+  //! 3.50 %; without: 0.80 / 0.81 %). From the first stage: 3.19 % (the twisted dino 11.7 %).
+  double symmetric_from = std::numeric_limits<double>::infinity();
 };
 
 //! Minimizes Σ_ij w_ij |(y_i - y_j) - R_i (x_i - x_j)|² + μ Σ_i a_i |y_i - q_i|² over the positions y
 //! and per-vertex rotations R_i, with x = `start` (the source, aligned), w the cotangent weights
 //! (clamped positive), a the vertex areas and q_i the closest point of y_i on `target` where the
-//! normals agree (else y_i itself), plus, in the later stages, μ Σ_j a_j |p_j(y) - t_j|² over the
-//! target's vertices t_j and their closest points p_j on the moving source. With `guide` (#V points
+//! normals agree (else y_i itself), plus, from stage `symmetric_from` on, μ Σ_j a_j |p_j(y) - t_j|²
+//! over the target's vertices t_j and their closest points p_j on the moving source. With `guide` (#V points
 //! on the target, e.g. a first correspondence from sphere maps), the first stage pulls towards them
 //! instead: the fit then follows a bend that closest points from a rigid start would not find.
 //! Returns y. \pre `start` has #V positions of `source`.
