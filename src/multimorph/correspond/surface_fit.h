@@ -31,10 +31,10 @@ struct SurfaceFitOptions {
 //! and per-vertex rotations R_i, with x = `start` (the source, aligned), w the cotangent weights
 //! (clamped positive), a the vertex areas and q_i the closest point of y_i on `target` where the
 //! normals agree (else y_i itself), plus, from stage `symmetric_from` on, μ Σ_j a_j |p_j(y) - t_j|²
-//! over the target's vertices t_j and their closest points p_j on the moving source. With `guide` (#V points
-//! on the target, e.g. a first correspondence from sphere maps), the first stage pulls towards them
-//! instead: the fit then follows a bend that closest points from a rigid start would not find.
-//! Returns y. \pre `start` has #V positions of `source`.
+//! over the target's vertices t_j and their closest points p_j on the moving source. With `guide`
+//! (#V points on the target, e.g. a first correspondence from sphere maps), the first stage pulls
+//! towards them instead: the fit then follows a bend that closest points from a rigid start would
+//! not find. Returns y. \pre `start` has #V positions of `source`.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
