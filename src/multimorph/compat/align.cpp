@@ -117,12 +117,7 @@ Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, co
 std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions, AlignFrame mode) {
   ShapeFrame frame = principal_frame(mesh);
   if (mode == AlignFrame::World) frame.axes = Mat3::Identity();
-  std::vector<double> weight(mesh.positions.size(), 0.0);
-  for (const Tri& t : mesh.triangles) {
-    const auto& P = mesh.positions;
-    const double a = (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]).norm() / 6.0;
-    for (int v : t) weight[v] += a;
-  }
+  std::vector<double> weight = vertex_areas(mesh);
   std::vector<Vec3> target(mesh.positions.size());
   for (size_t v = 0; v < target.size(); ++v) {
     const Vec3 q = frame.axes * (mesh.positions[v] - frame.centroid);

@@ -27,6 +27,16 @@ double surface_area(const TriMesh& mesh) {
   return area;
 }
 
+std::vector<double> vertex_areas(const TriMesh& mesh) {
+  std::vector<double> area(mesh.positions.size(), 0.0);
+  for (const Tri& t : mesh.triangles) {
+    const Vec3& a = mesh.positions[t[0]];
+    const double third = 0.5 * (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a).norm() / 3;
+    for (int v : t) area[v] += third;
+  }
+  return area;
+}
+
 Vec3 face_barycentric(const TriMesh& mesh, int face, const Vec3& point) {
   const Tri& t = mesh.triangles[face];
   const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];

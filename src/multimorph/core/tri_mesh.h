@@ -41,6 +41,9 @@ inline constexpr double kSizeRatioWarning = 3;
 //! Surface area (sum of triangle areas).
 [[nodiscard]] double surface_area(const TriMesh& mesh);
 
+//! Each vertex's share of the surface: a third of the area of every triangle around it.
+[[nodiscard]] std::vector<double> vertex_areas(const TriMesh& mesh);
+
 //! Barycentric coordinates of `point` (on or near face `face`, e.g. its closest point) with
 //! respect to that face's corners, clamped to the triangle and summing to 1 (the centre for a
 //! degenerate face).

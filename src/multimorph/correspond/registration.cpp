@@ -21,15 +21,6 @@ namespace {
 
 double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
 
-std::vector<double> vertex_areas(const TriMesh& mesh) {
-  std::vector<double> area(mesh.positions.size(), 0.0);
-  for (const Tri& t : mesh.triangles) {
-    const double a = triangle_area(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]) / 3;
-    for (int v : t) area[v] += a;
-  }
-  return area;
-}
-
 // Area-weighted points of a surface: an even subset of its vertices, each with its share of the area.
 struct SurfaceSamples {
   std::vector<Vec3> points;

@@ -23,11 +23,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   std::vector<double> w = cotangent_weights(rest, topo);
   (void)clamp_weights(w, 1e-3);
   const Eigen::SparseMatrix<double> L = laplacian_matrix(nv, topo.edges, w);
-  std::vector<double> area(nv, 0.0);
-  for (const Tri& t : rest.triangles) {
-    const double a = 0.5 * (start[t[1]] - start[t[0]]).cross(start[t[2]] - start[t[0]]).norm() / 3;
-    for (int v : t) area[v] += a;
-  }
+  const std::vector<double> area = vertex_areas(rest);
   // μ relative to the stiffness's own scale, so the stages mean the same at any size.
   double trace = 0, total_area = 0;
   for (int v = 0; v < nv; ++v) trace += L.coeff(v, v), total_area += area[v];
@@ -40,11 +36,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   }
   const std::vector<Vec3> target_normals = face_normals(target);
   const std::vector<Vec3> target_vertex_normals = vertex_normals(target);
-  std::vector<double> target_area(target.positions.size(), 0.0);
-  for (const Tri& t : target.triangles) {
-    const Vec3 &a = target.positions[t[0]], &b = target.positions[t[1]], &c = target.positions[t[2]];
-    for (int v : t) target_area[v] += 0.5 * (b - a).cross(c - a).norm() / 3;
-  }
+  const std::vector<double> target_area = vertex_areas(target);
 
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
