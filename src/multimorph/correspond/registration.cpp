@@ -35,6 +35,19 @@ SurfaceSamples surface_samples(const TriMesh& mesh, const std::vector<double>& a
   return s;
 }
 
+// The weights of ICP's pairs both ways, input samples first then the reference's: each half sums to
+// 1, so both count equally whatever the surfaces' areas.
+std::vector<double> pair_weights(const SurfaceSamples& in, const SurfaceSamples& rs) {
+  double wa = 0, wb = 0;
+  for (double x : in.weights) wa += x;
+  for (double x : rs.weights) wb += x;
+  std::vector<double> w;
+  w.reserve(in.weights.size() + rs.weights.size());
+  for (double x : in.weights) w.push_back(x / wa);
+  for (double x : rs.weights) w.push_back(x / wb);
+  return w;
+}
+
 // The 24 rotations of the cube: the starts of the orientation search besides the principal frames.
 std::vector<Mat3> cube_rotations() {
   std::vector<Mat3> out;
@@ -82,12 +95,7 @@ std::vector<Vec3> affine_icp(const TriMesh& mesh, const std::vector<Vec3>& place
   const SurfaceSamples rs = surface_samples(*ref.mesh, ref.area, 2000);
   const size_t a = in.points.size(), b = rs.points.size();
   std::vector<Vec3> from(a + b), to(a + b);
-  std::vector<double> w(a + b);
-  double wa = 0, wb = 0;
-  for (double x : in.weights) wa += x;
-  for (double x : rs.weights) wb += x;
-  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
-  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  const std::vector<double> w = pair_weights(in, rs);
   Mat3 linear = Mat3::Identity();
   Vec3 shift = Vec3::Zero();
   for (int it = 0; it <= iterations; ++it) {
@@ -105,7 +113,7 @@ std::vector<Vec3> affine_icp(const TriMesh& mesh, const std::vector<Vec3>& place
     for (size_t i = 0; i < a + b; ++i) sum += w[i] * (linear * from[i] + shift - to[i]).squaredNorm();
     score = std::sqrt(sum / 2) / ref.diagonal;
     if (it == iterations) break;
-    // min Σ w |A x + t - y|²: A = C_yx C_xx⁻¹ about the weighted centroids.
+    // min Σ w |A x + t - y|²: A = C_yx C_xx⁻¹ about the weighted centroids (the weights sum to 2).
     Vec3 cx = Vec3::Zero(), cy = Vec3::Zero();
     for (size_t i = 0; i < a + b; ++i) cx += w[i] * from[i], cy += w[i] * to[i];
     cx /= 2, cy /= 2;
@@ -197,13 +205,7 @@ class PointGrid {
 Alignment icp(const SurfaceSamples& in, const SurfaceSamples& rs, double diagonal, Similarity s, int iterations) {
   const size_t a = in.points.size(), b = rs.points.size();
   std::vector<Vec3> from(a + b), to(a + b), moved(a);
-  std::vector<double> w(a + b);
-  double wa = 0, wb = 0;
-  for (double x : in.weights) wa += x;
-  for (double x : rs.weights) wb += x;
-  // Both halves count equally whatever the surfaces' areas.
-  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
-  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  const std::vector<double> w = pair_weights(in, rs);
   double score = 0;
   const PointGrid ref_grid(rs.points);
   for (int it = 0; it <= iterations; ++it) {
@@ -231,12 +233,7 @@ Alignment surface_icp(const Shape& input, const SurfaceSamples& in, const Shape&
                       Similarity s, int iterations) {
   const size_t a = in.points.size(), b = rs.points.size();
   std::vector<Vec3> from(a + b), to(a + b);
-  std::vector<double> w(a + b);
-  double wa = 0, wb = 0;
-  for (double x : in.weights) wa += x;
-  for (double x : rs.weights) wb += x;
-  for (size_t i = 0; i < a; ++i) w[i] = in.weights[i] / wa;
-  for (size_t i = 0; i < b; ++i) w[a + i] = rs.weights[i] / wb;
+  const std::vector<double> w = pair_weights(in, rs);
   double score = 0;
   std::vector<Vec3> last(a + b);  // the last closest points, in the searched surface's frame
   for (int it = 0; it <= iterations; ++it) {
