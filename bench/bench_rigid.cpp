@@ -66,6 +66,13 @@ void BM_RigidBlend(benchmark::State& state) {
   const mm::RigidBlender blender(set(), 0);
   int frame = 0;
   for (auto _ : state) benchmark::DoNotOptimize(blender.positions(weights(frame++)).data());
+  // The 1e-6 of the diagonal for one-hot weights, at this size: the last object back.
+  std::vector<double> one_hot(kTargets + 1, 0.0);
+  one_hot[kTargets] = 1;
+  const std::vector<mm::Vec3> p = blender.positions(one_hot);
+  double worst = 0;
+  for (size_t v = 0; v < p.size(); ++v) worst = std::max(worst, (p[v] - set().shapes[kTargets][v]).norm());
+  state.counters["one_hot_error"] = worst / mm::bounding_box({set().shapes[kTargets], set().triangles}).diagonal();
 }
 
 void BM_LinearBlender(benchmark::State& state) {
@@ -77,8 +84,8 @@ void BM_LinearBlender(benchmark::State& state) {
   }
 }
 
-// The base's pinned Laplacian factored by CHOLMOD directly (supernodal, METIS), and 3 random
-// right-hand sides.
+// The base's pinned Laplacian factored by CHOLMOD directly (supernodal, METIS, least_fill's
+// amalgamation), and 3 random right-hand sides.
 struct PoissonFactor {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
@@ -94,6 +101,9 @@ struct PoissonFactor {
     common.nmethods = 1;
     common.method[0].ordering = CHOLMOD_METIS;
     common.supernodal = CHOLMOD_SUPERNODAL;
+    common.zrelax[0] = 0.2;  // SparseCholesky's least_fill amalgamation (param/laplacian.cpp)
+    common.zrelax[1] = 0.02;
+    common.zrelax[2] = 0.01;
     cholmod_sparse view{};
     view.nrow = view.ncol = n;
     view.nzmax = A.nonZeros();

@@ -34,11 +34,13 @@ struct TriangleDeformation {
   bool collapsed = false;
 };
 
-// The same as each blend reads it, in single precision and with S's symmetry: 36 bytes per object
+// The same as each blend reads it, in single precision and with S's symmetry: 9 floats per object
 // and triangle, the most of a blend's reads (their rounding, 6e-8 relative, is far below the
-// solve's tolerance). Laid out as 9 floats: log R, then S − I as xx, yy, zz, xy, xz, yz.
-constexpr int kPackedSize = 9;
-using PackedDeformation = std::array<float, kPackedSize>;
+// solve's tolerance): log R, then S − I as xx, yy, zz, xy, xz, yz. Stored by blocks of kLanes
+// triangles, per object and entry one float per triangle of the block, so that a blend's sums and
+// the rotations after them are plain loops over the block that the compiler vectorizes.
+constexpr int kPackedSize = 9, kLanes = 16;
+using Lanes = std::array<float, kLanes>;  // one value per triangle of a block
 
 // What the packed layout leaves out of a collapsed triangle's map M: the vector a with [a]× = ½ (M − Mᵀ).
 struct CollapsedSkew {
@@ -58,9 +60,36 @@ bool triangle_frame(const Vec3& a, const Vec3& b, const Vec3& c, Mat3& frame) {
   return true;
 }
 
-// J = R S with R a proper rotation (det +1) and S symmetric (SVD; a reflected triangle gets the
-// closest rotation and a stretch with one negative eigenvalue).
+// J = R S with R a proper rotation (det +1) and S symmetric, by Higham's scaled Newton iteration
+// X ← ½ (γ X + X⁻ᵀ/γ) (Higham 1986, "Computing the polar decomposition"; X⁻ᵀ from the cofactors,
+// γ = (‖X⁻¹‖/‖X‖)^½ until X is near orthogonal), where the SVD was most of the preparation
+// (bench_rigid, 100k vertices × 8 objects: 1.45 s against 1.92 s). det J > 0 for every pair of
+// triangle_frame frames (their determinants are the triangles' doubled areas), so the limit is a
+// rotation. The SVD stays for a J the iteration does not settle on (nearly collapsed, not finite).
 void polar(const Mat3& J, Mat3& R, Mat3& S) {
+  if (J.determinant() > 0) {
+    Mat3 X = J;
+    bool scaled = true;
+    for (int step = 0; step < 30; ++step) {
+      Mat3 cofactor;
+      cofactor.col(0) = X.col(1).cross(X.col(2));
+      cofactor.col(1) = X.col(2).cross(X.col(0));
+      cofactor.col(2) = X.col(0).cross(X.col(1));
+      const double det = X.col(0).dot(cofactor.col(0));  // cofactor = det · X⁻ᵀ
+      if (!(det > 0) || !std::isfinite(det)) break;
+      const double gamma = scaled ? std::sqrt(cofactor.norm() / (det * X.norm())) : 1.0;
+      const Mat3 next = 0.5 * (gamma * X + cofactor / (gamma * det));
+      const double change = (next - X).norm();
+      X = next;
+      if (change < 1e-2) scaled = false;  // near orthogonal: plain Newton, quadratic from here
+      if (change < 1e-10) {               // the next step would change X by ~change², below rounding
+        R = X;
+        S = R.transpose() * J;
+        S = 0.5 * (S + S.transpose());
+        return;
+      }
+    }
+  }
   const Eigen::JacobiSVD<Mat3> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 U = svd.matrixU();
   Vec3 sigma = svd.singularValues();
@@ -94,13 +123,15 @@ Vec3 closest_branch(const Vec3& log, const Vec3& reference) {
 
 struct RigidBlender::Impl {
   int base = 0, objects = 0, vertices = 0, faces = 0;
-  std::vector<Vec3> centroids;            // #N vertex means (the blend's translation)
-  std::vector<PackedDeformation> deform;  // #F × (#N − 1), triangle-major, the base left out
-  std::vector<CollapsedSkew> collapsed;   // sorted by face; empty unless an object collapses a triangle
-  // Per corner 3f + k at vertex v = t[k]: Σ over the triangle's other corners j of ½ cot (the
-  // angle opposite edge v–j) (p_v − p_j) on the base, so that v's right-hand side is Σ T_f · this.
-  std::vector<Vec3> corner_edges;
-  std::vector<int> vertex_corner_offsets, vertex_corners;       // CSR: the corners 3f + k at each vertex
+  std::vector<Vec3> centroids;           // #N vertex means (the blend's translation)
+  int blocks = 0;                        // ⌈#F / kLanes⌉
+  std::vector<float> deform;             // per block, per object but the base, per entry: kLanes floats (zero past #F)
+  std::vector<CollapsedSkew> collapsed;  // sorted by face; empty unless an object collapses a triangle
+  // CSR over the vertices: the triangles f at each vertex v and, per such corner, Σ over the
+  // triangle's other corners j of ½ cot (the angle opposite edge v–j) (p_v − p_j) on the base, so
+  // that v's right-hand side is Σ T_f · this (single precision: read once per blend, in order).
+  std::vector<int> vertex_corner_offsets, corner_faces;
+  std::vector<Eigen::Vector3f> corner_edges;
   SparseCholesky solver{SparseCholesky::Ordering::least_fill};  // the cotangent Laplacian, vertex 0 pinned
 };
 
@@ -119,8 +150,6 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
   const std::vector<Vec3>& base_positions = set.shapes[base];
   const TriMesh base_mesh{base_positions, triangles};
   const MeshTopology topo = build_topology(base_mesh);
-  m.vertex_corner_offsets = topo.vertex_face_offsets;
-  m.vertex_corners = topo.vertex_faces;
   for (const auto& shape : set.shapes) {
     Vec3 c = Vec3::Zero();
     for (const Vec3& p : shape) c += p;
@@ -140,14 +169,17 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
       cot_half[f][c] = 0.5 * std::clamp(std::isfinite(cot) ? cot : 0.0, -1e5, 1e5);
     }
   });
-  m.corner_edges.resize(3 * static_cast<size_t>(m.faces));
-  tbb::parallel_for(0, m.faces, [&](int f) {
-    for (int c = 0; c < 3; ++c) {  // edge v–j is opposite corner c+2, edge v–l opposite corner c+1
-      const Vec3& v = base_positions[triangles[f][c]];
-      const Vec3& j = base_positions[triangles[f][(c + 1) % 3]];
-      const Vec3& l = base_positions[triangles[f][(c + 2) % 3]];
-      m.corner_edges[3 * f + c] = cot_half[f][(c + 2) % 3] * (v - j) + cot_half[f][(c + 1) % 3] * (v - l);
-    }
+  m.vertex_corner_offsets = topo.vertex_face_offsets;
+  m.corner_faces.resize(topo.vertex_faces.size());
+  m.corner_edges.resize(topo.vertex_faces.size());
+  tbb::parallel_for(0, static_cast<int>(topo.vertex_faces.size()), [&](int k) {
+    const int f = topo.vertex_faces[k] / 3, c = topo.vertex_faces[k] % 3;
+    // edge v–j is opposite corner c+2, edge v–l opposite corner c+1
+    const Vec3& v = base_positions[triangles[f][c]];
+    const Vec3& j = base_positions[triangles[f][(c + 1) % 3]];
+    const Vec3& l = base_positions[triangles[f][(c + 2) % 3]];
+    m.corner_faces[k] = f;
+    m.corner_edges[k] = (cot_half[f][(c + 2) % 3] * (v - j) + cot_half[f][(c + 1) % 3] * (v - l)).cast<float>();
   });
   // Their sums per edge make the Laplacian; vertex 0 is pinned (its row and column dropped).
   std::vector<double> edge_weights(topo.edges.size(), 0.0);
@@ -213,23 +245,19 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
     }
   });
 
-  m.deform.resize(static_cast<size_t>(m.faces) * (m.objects - 1));
+  m.blocks = (m.faces + kLanes - 1) / kLanes;
+  m.deform.assign(static_cast<size_t>(m.blocks) * (m.objects - 1) * kPackedSize * kLanes, 0.0f);
   tbb::parallel_for(0, m.faces, [&](int f) {
-    PackedDeformation* packed = &m.deform[static_cast<size_t>(f) * (m.objects - 1)];
+    float* packed = &m.deform[static_cast<size_t>(f / kLanes) * (m.objects - 1) * kPackedSize * kLanes + f % kLanes];
     for (int i = 0; i < m.objects; ++i) {
       if (i == base) continue;
       const TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
-      PackedDeformation& p = *packed++;
       const Mat3& M = d.stretch_minus_identity;
-      p = {static_cast<float>(d.log_rotation[0]),
-           static_cast<float>(d.log_rotation[1]),
-           static_cast<float>(d.log_rotation[2]),
-           static_cast<float>(M(0, 0)),
-           static_cast<float>(M(1, 1)),
-           static_cast<float>(M(2, 2)),
-           static_cast<float>(0.5 * (M(0, 1) + M(1, 0))),
-           static_cast<float>(0.5 * (M(0, 2) + M(2, 0))),
-           static_cast<float>(0.5 * (M(1, 2) + M(2, 1)))};
+      const std::array<double, kPackedSize> entries{
+          d.log_rotation[0],         d.log_rotation[1],         d.log_rotation[2],        M(0, 0), M(1, 1), M(2, 2),
+          0.5 * (M(0, 1) + M(1, 0)), 0.5 * (M(0, 2) + M(2, 0)), 0.5 * (M(1, 2) + M(2, 1))};
+      for (int q = 0; q < kPackedSize; ++q) packed[q * kLanes] = static_cast<float>(entries[q]);
+      packed += kPackedSize * kLanes;
     }
   });
   for (int f = 0; f < m.faces; ++f)
@@ -274,72 +302,76 @@ std::vector<Vec3> RigidBlender::positions_for_coefficients(std::span<const doubl
   for (int i = 0; i < m.objects; ++i)
     if (!std::isfinite(c[i])) throw InvalidInput("coefficient " + std::to_string(i) + " is not finite");
 
-  // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)), applied at
-  // once to its corners' edges (the right-hand side's terms).
+  // Each triangle's blended gradient T = exp(Σ c_i log R_i) (I + Σ c_i (S_i − I)).
   std::vector<float> others;  // the coefficients in deform's order, in the precision they are summed in
   for (int i = 0; i < m.objects; ++i)
     if (i != m.base) others.push_back(static_cast<float>(c[i]));
-  std::vector<Vec3> corner_terms(3 * static_cast<size_t>(m.faces));
-  tbb::parallel_for(tbb::blocked_range<int>(0, m.faces), [&](const tbb::blocked_range<int>& range) {
-    // A batch of triangles at a time, so that their rotations' sines and cosines are computed
-    // together (single precision, vectorized: scalar double sincos was a third of this pass).
-    constexpr int kBatch = 16;
-    using Batch = Eigen::Array<float, kPackedSize, kBatch>;
-    for (int first = range.begin(); first < range.end(); first += kBatch) {
-      const int count = std::min(kBatch, range.end() - first);
-      // Σ c_i (log R_i, S_i − I) per triangle in the packed layout (a few ulps of 6e-8 on top of
-      // the storage's own rounding).
-      Batch sum = Batch::Zero();
-      for (int j = 0; j < count; ++j) {
-        const PackedDeformation* d = &m.deform[static_cast<size_t>(first + j) * others.size()];
-        for (size_t i = 0; i < others.size(); ++i)
-          if (others[i] != 0.0f)
-            sum.col(j) += others[i] * Eigen::Map<const Eigen::Array<float, kPackedSize, 1>>(d[i].data());
-      }
-      Eigen::Array<float, 3, kBatch> skew = Eigen::Array<float, 3, kBatch>::Zero();  // Σ c_i a_i
+  std::vector<std::pair<int, float>> active;  // the non-zero ones: (index in deform's order, c_i)
+  for (int i = 0; i < static_cast<int>(others.size()); ++i)
+    if (others[i] != 0.0f) active.emplace_back(i, others[i]);
+  std::vector<Eigen::Matrix3f> gradients(m.faces);  // T per triangle
+  const size_t block_size = others.size() * kPackedSize * kLanes;
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.blocks), [&](const tbb::blocked_range<int>& range) {
+    for (int block = range.begin(); block < range.end(); ++block) {
+      const int first = block * kLanes, count = std::min(kLanes, m.faces - first);
+      // Σ c_i (log R_i, S_i − I) per entry of the packed layout (a few ulps of 6e-8 on top of the
+      // storage's own rounding).
+      std::array<Lanes, kPackedSize> sum{};
+      const float* d = &m.deform[block * block_size];
+      for (const auto& [i, ci] : active)
+        for (int q = 0; q < kPackedSize; ++q) {
+          const float* entry = d + (static_cast<size_t>(i) * kPackedSize + q) * kLanes;
+          for (int j = 0; j < kLanes; ++j) sum[q][j] += ci * entry[j];
+        }
+      std::array<Lanes, 3> skew{};  // Σ c_i a_i
       auto collapsed = std::lower_bound(m.collapsed.begin(), m.collapsed.end(), first,
                                         [](const CollapsedSkew& c, int face) { return c.face < face; });
       for (; collapsed != m.collapsed.end() && collapsed->face < first + count; ++collapsed)
-        skew.col(collapsed->face - first) += others[collapsed->other] * collapsed->skew.array();
-      // exp of the log as a unit quaternion (cos ½θ, sin ½θ · log/θ): no cancellation at small θ.
-      using Column = Eigen::Array<float, kBatch, 1>;  // one value per triangle of the batch
-      const Eigen::Array<float, kBatch, 3> log = sum.topRows<3>().transpose();
-      const Column angle = log.square().rowwise().sum().sqrt();
+        for (int k = 0; k < 3; ++k) skew[k][collapsed->face - first] += others[collapsed->other] * collapsed->skew[k];
+      // exp of the log as a unit quaternion (w, v) = (cos ½θ, sin ½θ · log/θ): no cancellation at
+      // small θ (single precision, vectorized: scalar double sincos was a third of this pass).
+      using Column = Eigen::Array<float, kLanes, 1>;
+      const Eigen::Map<const Column> lx(sum[0].data()), ly(sum[1].data()), lz(sum[2].data());
+      const Column angle = (lx.square() + ly.square() + lz.square()).sqrt();
       const Column half = 0.5f * angle;
       const Column w = half.cos();
       const Column scale = (angle > 1e-6f).select(half.sin() / angle, 0.5f);
-      for (int j = 0; j < count; ++j) {
-        const int f = first + j;
-        const Eigen::Quaternionf q(w[j], scale[j] * sum(0, j), scale[j] * sum(1, j), scale[j] * sum(2, j));
-        const auto s = sum.col(j).cast<double>();
-        const auto a = skew.col(j).cast<double>();
-        Mat3 S;                                   // I + the symmetric part + [a]×
-        S << 1 + s[3], s[6] - a[2], s[7] + a[1],  //
-            s[6] + a[2], 1 + s[4], s[8] - a[0],   //
-            s[7] - a[1], s[8] + a[0], 1 + s[5];
-        const Mat3 T = q.toRotationMatrix().cast<double>() * S;
-        for (int k = 0; k < 3; ++k) corner_terms[3 * f + k] = T * m.corner_edges[3 * f + k];
-      }
+      const Column x = scale * lx, y = scale * ly, z = scale * lz;
+      // T = R S, R from the quaternion, S = I + the symmetric part + [a]×.
+      const std::array<Column, 9> R{1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                                    2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                                    2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+      const auto lane = [](const Lanes& l) { return Eigen::Map<const Column>(l.data()); };
+      const Column s_xx = 1 + lane(sum[3]), s_yy = 1 + lane(sum[4]), s_zz = 1 + lane(sum[5]);
+      const Column s_xy = lane(sum[6]), s_xz = lane(sum[7]), s_yz = lane(sum[8]);
+      const Column a_x = lane(skew[0]), a_y = lane(skew[1]), a_z = lane(skew[2]);
+      const std::array<Column, 9> S{s_xx,       s_xy - a_z, s_xz + a_y, s_xy + a_z, s_yy,
+                                    s_yz - a_x, s_xz - a_y, s_yz + a_x, s_zz};  // by rows
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const Column t = R[3 * r] * S[c] + R[3 * r + 1] * S[3 + c] + R[3 * r + 2] * S[6 + c];
+          for (int j = 0; j < count; ++j) gradients[first + j](r, c) = t[j];
+        }
     }
   });
 
+  // The right-hand side: per vertex, Σ over its triangles of T times the corner's edge term.
   Eigen::MatrixXd b(m.vertices - 1, 3);
   tbb::parallel_for(1, m.vertices, [&](int v) {
     Vec3 sum = Vec3::Zero();
     for (int k = m.vertex_corner_offsets[v]; k < m.vertex_corner_offsets[v + 1]; ++k)
-      sum += corner_terms[m.vertex_corners[k]];
+      sum += (gradients[m.corner_faces[k]] * m.corner_edges[k]).cast<double>();
     b.row(v - 1) = sum.transpose();
   });
   const Eigen::MatrixXd x = m.solver.solve(b);
 
   // Vertex 0 was pinned at the origin: move the result so its centroid is the linear blend's.
-  Vec3 target = m.centroids[m.base], mean = Vec3::Zero();
+  Vec3 target = m.centroids[m.base];
   for (int i = 0; i < m.objects; ++i) target += c[i] * (m.centroids[i] - m.centroids[m.base]);
-  std::vector<Vec3> out(m.vertices, Vec3::Zero());
-  for (int v = 1; v < m.vertices; ++v) out[v] = x.row(v - 1).transpose();
-  for (const Vec3& p : out) mean += p;
-  const Vec3 shift = target - mean / m.vertices;
-  for (Vec3& p : out) p += shift;
+  const Vec3 shift = target - x.colwise().sum().transpose() / m.vertices;
+  std::vector<Vec3> out(m.vertices);
+  out[0] = shift;
+  for (int v = 1; v < m.vertices; ++v) out[v] = x.row(v - 1).transpose() + shift;
   return out;
 }
 

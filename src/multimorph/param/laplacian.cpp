@@ -81,6 +81,13 @@ struct SparseCholesky::Impl {
     if (ordering == Ordering::least_fill) {  // a slower analysis, a sparser factor: faster solves
       solver.cholmod().nmethods = 1;
       solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+      // Supernodes amalgamated with fewer explicit zeros than CHOLMOD's default (0.8, 0.1, 0.05 of
+      // a supernode's entries for < 4, < 16, < 48 columns): a substitution reads every zero, the
+      // factorization gains from large supernodes. On bench_rigid's 100k-vertex Laplacian: 5.9M
+      // entries against 6.6M, solves ~13 % faster, the factorization ~0.05 s slower.
+      solver.cholmod().zrelax[0] = 0.2;
+      solver.cholmod().zrelax[1] = 0.02;
+      solver.cholmod().zrelax[2] = 0.01;
       return;
     }
     // AMD ordering only. CHOLMOD's default tries AMD, then METIS when the fill looks high; on
