@@ -1,4 +1,6 @@
+#include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -175,6 +177,47 @@ TEST(Registration, ATrappedPullIsContinued) {
   const double error = registered_map_error(dino, copy, twist, {.refinements = 3});
   std::printf("twisted dino, registered map's error: %.3f %%\n", 100 * error);
   EXPECT_LT(error, 0.02);  // measured 0.80 %; with one try ten times weaker instead, 4.7 %
+}
+
+// OpenBLAS (CHOLMOD's BLAS) held to one thread while this lives, where the BLAS is OpenBLAS.
+class OneBlasThread {
+ public:
+  OneBlasThread()
+      : set_(reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))),
+        get_(reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"))) {
+    if (set_ && get_) saved_ = get_(), set_(1);
+  }
+  ~OneBlasThread() {
+    if (set_ && get_) set_(saved_);
+  }
+  OneBlasThread(const OneBlasThread&) = delete;
+  OneBlasThread& operator=(const OneBlasThread&) = delete;
+
+ private:
+  void (*set_)(int);
+  int (*get_)();
+  int saved_ = 1;
+};
+
+// A fitted registration lands in one basin whatever the core count: on one thread (TBB and
+// OpenBLAS) and on all, the twisted dino's registered map is as far from the truth. Their rounding
+// differs (the BLAS's blocking, the substitution's subtrees), so a fit whose outcome hangs on
+// rounding shows here: a target-to-source term from the first stage (SurfaceFitOptions::
+// symmetric_from 1) gave 0.82 % on two threads and 3.86 % on one.
+TEST(Registration, OneThreadAndAllThreadsAgree) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh " << file;
+  const TriMesh dino = read_mesh(file);
+  const truth::Deformation twist = truth::twist(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
+  const double all = registered_map_error(dino, copy, twist, {});
+  double one = 0;
+  {
+    const OneBlasThread blas;
+    tbb::task_arena(1).execute([&] { one = registered_map_error(dino, copy, twist, {}); });
+  }
+  std::printf("twisted dino, registered map's error: %.3f %% on all threads, %.3f %% on one\n", 100 * all, 100 * one);
+  EXPECT_NEAR(one, all, 0.002);  // measured 0.80 / 0.81 %
 }
 
 // The refinements (RegistrationOptions::refinements) bring the registered map of a twisted copy
