@@ -167,16 +167,22 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
 }
 
 // A twist the first pull of the map cannot follow (its coarse levels trapped: targets missed by
-// far) is reached by the continuation, a weak pull made stronger in steps.
+// far) is reached by the continuation, a weak pull made stronger in steps; a continuation that is
+// still trapped is tried once more from ten times weaker again.
 TEST(Registration, ATrappedPullIsContinued) {
   const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh " << file;
   const TriMesh dino = read_mesh(file);
   const truth::Deformation twist = truth::twist(dino, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
-  const double error = registered_map_error(dino, copy, twist, {.refinements = 3});
-  std::printf("twisted dino, registered map's error: %.3f %%\n", 100 * error);
-  EXPECT_LT(error, 0.02);  // measured 0.80 %; with one try ten times weaker instead, 4.7 %
+  const double error = registered_map_error(dino, copy, twist, {});
+  // From 0.03 of the pull, the continuation stays trapped (targets missed by 1.0 rad RMS); the
+  // second try, from 0.003, meets them.
+  const double retried = registered_map_error(dino, copy, twist, {.continuation_start = 0.03});
+  std::printf("twisted dino, registered map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n", 100 * error,
+              100 * retried);
+  EXPECT_LT(error, 0.02);    // measured 0.80 %; with one try ten times weaker instead, 4.7 %
+  EXPECT_LT(retried, 0.02);  // measured 0.81 %; without the second try, 6.6 %
 }
 
 // OpenBLAS (CHOLMOD's BLAS) held to one thread while this lives, where the BLAS is OpenBLAS.

@@ -515,18 +515,28 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // shows as targets missed by far or a map distorted beyond the bound. Then the map is made with
     // a pull a hundred times weaker and pulled harder in steps of ten, each from the map just made
     // (a continuation: on the correspondence benchmark's twisted dino the registered residual is
-    // 0.89 % of the diagonal, where one try ten times weaker left 3.6 %).
+    // 0.89 % of the diagonal, where one try ten times weaker left 3.6 %); where that stays trapped,
+    // once more from ten times weaker again (RegistrationOptions::continuation_start).
     const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
     const double strength = o.targets.strength;
     SphereMap reg = sphere_map(meshes[i], o);
     r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
     if (reg.report.target_rms >= kTrapped || r.distortion_ratio > options.max_distortion_ratio) {
-      o.targets.strength = 0.01 * strength;
-      reg = sphere_map(meshes[i], o);
-      o.max_iterations = 100;
-      for (const double step : {0.1, 1.0}) {
-        o.targets.strength = step * strength;
-        reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+      const auto continuation = [&](double start) {
+        SphereMapOptions c = o;
+        c.targets.strength = start * strength;
+        SphereMap m = sphere_map(meshes[i], c);
+        c.max_iterations = 100;
+        for (const double step : {0.1, 1.0}) {
+          c.targets.strength = step * strength;
+          m = improve_sphere_map(meshes[i], std::move(m.directions), c);
+        }
+        return m;
+      };
+      reg = continuation(options.continuation_start);
+      if (reg.report.target_rms >= kTrapped) {
+        SphereMap weaker = continuation(0.1 * options.continuation_start);
+        if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
       }
     }
     // One more round pulled 10x harder, from the map just made: it starts close to its answer.

@@ -48,6 +48,13 @@ struct RegistrationOptions {
   //! 1.34 / 1.12 / 0.96 %, the bent dino 1.95 / 1.56 / 1.25 / 1.03 %, the stretched G 2.32 / 1.97 /
   //! 1.82 / 1.76 %; each round about 0.3-0.6 s on those 4-8k-vertex copies.
   int refinements = 3;
+  //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
+  //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
+  //! harder in steps of ten (a continuation). Where that map still misses its targets by far, the
+  //! continuation is tried once more from ten times weaker again and the map that meets them better
+  //! is kept: where a weak pull lands is a matter of rounding (on the twisted dino a turn of the
+  //! alignment by 1e-11 rad decided between 0.02 and 0.35 rad RMS: 0.81 or 3.8 % mean error).
+  double continuation_start = 0.01;
   //! The non-rigid stage: each input's map remade with a data term. Without it, maps are only turned.
   bool warp = true;
   //! The warp is kept only where the correspondence is consistent: at most this share of the input's
