@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/make_compatible.h"
@@ -166,19 +167,37 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
   }
 }
 
+// CGAL's dino, a copy twisted by 60° and re-triangulated, and its registered map's error with the
+// default options, made once per test process (null without the CGAL data).
+struct TwistedDino {
+  TriMesh dino, copy;
+  truth::Deformation twist;
+  double default_error = 0;
+};
+const TwistedDino* twisted_dino() {
+  static const std::unique_ptr<TwistedDino> d = []() -> std::unique_ptr<TwistedDino> {
+    const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+    if (!std::filesystem::exists(file)) return nullptr;
+    auto out = std::make_unique<TwistedDino>();
+    out->dino = read_mesh(file);
+    out->twist = truth::twist(out->dino, 60);
+    out->copy = truth::isotropic_copy(truth::deformed(out->dino, out->twist), 0.012);
+    out->default_error = registered_map_error(out->dino, out->copy, out->twist, {});
+    return out;
+  }();
+  return d.get();
+}
+
 // A twist the first pull of the map cannot follow (its coarse levels trapped: targets missed by
 // far) is reached by the continuation, a weak pull made stronger in steps; a continuation that is
 // still trapped is tried once more from ten times weaker again.
 TEST(Registration, ATrappedPullIsContinued) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh " << file;
-  const TriMesh dino = read_mesh(file);
-  const truth::Deformation twist = truth::twist(dino, 60);
-  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
-  const double error = registered_map_error(dino, copy, twist, {});
+  const TwistedDino* d = twisted_dino();
+  if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const double error = d->default_error;
   // From 0.03 of the pull, the continuation stays trapped (targets missed by 1.0 rad RMS); the
   // second try, from 0.003, meets them.
-  const double retried = registered_map_error(dino, copy, twist, {.continuation_start = 0.03});
+  const double retried = registered_map_error(d->dino, d->copy, d->twist, {.continuation_start = 0.03});
   std::printf("twisted dino, registered map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n", 100 * error,
               100 * retried);
   EXPECT_LT(error, 0.02);    // measured 0.80 %; with one try ten times weaker instead, 4.7 %
@@ -211,16 +230,13 @@ class OneBlasThread {
 // rounding shows here: a target-to-source term from the first stage (SurfaceFitOptions::
 // symmetric_from 1) gave 0.82 % on two threads and 3.86 % on one.
 TEST(Registration, OneThreadAndAllThreadsAgree) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh " << file;
-  const TriMesh dino = read_mesh(file);
-  const truth::Deformation twist = truth::twist(dino, 60);
-  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, twist), 0.012);
-  const double all = registered_map_error(dino, copy, twist, {});
+  const TwistedDino* d = twisted_dino();
+  if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const double all = d->default_error;
   double one = 0;
   {
     const OneBlasThread blas;
-    tbb::task_arena(1).execute([&] { one = registered_map_error(dino, copy, twist, {}); });
+    tbb::task_arena(1).execute([&] { one = registered_map_error(d->dino, d->copy, d->twist, {}); });
   }
   std::printf("twisted dino, registered map's error: %.3f %% on all threads, %.3f %% on one\n", 100 * all, 100 * one);
   EXPECT_NEAR(one, all, 0.002);  // measured 0.80 / 0.81 %
