@@ -100,12 +100,14 @@ int run(int argc, char** argv) {
   std::printf("grid %s; error of vertex i as %% of the diagonal: mean / p95 / max\n\n", grid.c_str());
   if (landmarks > 0)
     std::printf(
-        "| shape | copy | registered + %d landmarks | registered | halfway blend's Hausdorff: with / without "
+        "| shape | copy | registered + %d landmarks (surface's mean) | registered | halfway blend's Hausdorff: with / "
+        "without "
         "(remesh alone) | landmarks: largest miss %% of diagonal, s (sphere maps s) |\n|---|---|---|---|---|---|\n",
         landmarks);
   else
     std::printf(
-        "| shape | copy | registered | own maps (`--align world`) | halfway blend's Hausdorff: registered / own maps "
+        "| shape | copy | registered (surface's mean) | own maps (`--align world`) | halfway blend's Hausdorff: "
+        "registered / own maps "
         "(remesh alone) | registration s (sphere maps s) |\n|---|---|---|---|---|---|\n");
   std::vector<std::vector<mm::LabelledTile>> rows;
   for (const std::string& s : shapes) {
@@ -141,14 +143,15 @@ int run(int argc, char** argv) {
         for (const auto& [stage, s] : in.stage_seconds)
           if (stage == "landmarks") landmark_seconds += s;
       std::printf(
-          landmarks > 0 ? "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
-                          "%.2g, %.2f (%.2f) |\n"
-                        : "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
-                          "%.2f (%.2f) |\n",
+          landmarks > 0
+              ? "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f (%.2f) | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
+                "%.2g, %.2f (%.2f) |\n"
+              : "| %s (%d v) | %s (%d v) | %.3f / %.3f / %.3f (%.2f) | %.3f / %.3f / %.3f | %.3f / %.3f (%.3f) | "
+                "%.2f (%.2f) |\n",
           name.c_str(), mesh.num_vertices(), c.name.c_str(), c.mesh.num_vertices(), 100 * errors[0].mean,
-          100 * errors[0].p95, 100 * errors[0].max, 100 * errors[1].mean, 100 * errors[1].p95, 100 * errors[1].max,
-          100 * hausdorff[0], 100 * hausdorff[1], 100 * r.inputs[0].hausdorff, first_column,
-          landmarks > 0 ? landmark_seconds : seconds_of(r, "sphere maps") - seconds_of(r, "registration"),
+          100 * errors[0].p95, 100 * errors[0].max, 100 * errors[0].area_mean, 100 * errors[1].mean,
+          100 * errors[1].p95, 100 * errors[1].max, 100 * hausdorff[0], 100 * hausdorff[1], 100 * r.inputs[0].hausdorff,
+          first_column, landmarks > 0 ? landmark_seconds : seconds_of(r, "sphere maps") - seconds_of(r, "registration"),
           seconds_of(r, "sphere maps") - seconds_of(r, "registration") - (landmarks > 0 ? landmark_seconds : 0));
       std::fflush(stdout);
       if (!picture.empty() && rows.empty()) {

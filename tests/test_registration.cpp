@@ -163,7 +163,7 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
     const truth::CorrespondenceError e = error_of(compatible(g, copy), d, g);
     const truth::CorrespondenceError before = error_of(compatible(g, copy, AlignMode::World), d, g);
     std::printf("%s G: mean %.3f %% (own maps %.3f %%)\n", d.name.c_str(), 100 * e.mean, 100 * before.mean);
-    EXPECT_LT(e.mean, 0.6 * before.mean) << d.name;  // measured 0.48x bent, 0.02x stretched
+    EXPECT_LT(e.mean, 0.6 * before.mean) << d.name;  // measured 0.46x bent, 0.02x stretched
   }
 }
 
@@ -195,13 +195,14 @@ TEST(Registration, ATrappedPullIsContinued) {
   const TwistedDino* d = twisted_dino();
   if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
   const double error = d->default_error;
-  // From 0.03 of the pull, the continuation stays trapped (targets missed by 1.0 rad RMS); the
-  // second try, from 0.003, meets them.
+  // The default continuation, from 0.01 of the pull, stays trapped (targets missed by 0.29 rad
+  // RMS; the first map by 1.7 rad) and the second try, from 0.001, meets them (0.022 rad); from 0.03
+  // the continuation misses them by 0.99 rad and the second try, from 0.003, meets them as well.
   const double retried = registered_map_error(d->dino, d->copy, d->twist, {.continuation_start = 0.03});
   std::printf("twisted dino, registered map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n", 100 * error,
               100 * retried);
-  EXPECT_LT(error, 0.02);    // measured 0.80 %; with one try ten times weaker instead, 4.7 %
-  EXPECT_LT(retried, 0.02);  // measured 0.81 %; without the second try, 6.6 %
+  EXPECT_LT(error, 0.02);    // measured 0.68 %
+  EXPECT_LT(retried, 0.02);  // measured 0.68 %; with the earlier fit stages and no second try, 6.6 %
 }
 
 // OpenBLAS (CHOLMOD's BLAS) held to one thread while this lives, where the BLAS is OpenBLAS.
@@ -227,8 +228,8 @@ class OneBlasThread {
 // A fitted registration lands in one basin whatever the core count: on one thread (TBB and
 // OpenBLAS) and on all, the twisted dino's registered map is as far from the truth. Their rounding
 // differs (the BLAS's blocking, the substitution's subtrees), so a fit whose outcome hangs on
-// rounding shows here: a target-to-source term from the first stage (SurfaceFitOptions::
-// symmetric_from 1) gave 0.82 % on two threads and 3.86 % on one.
+// rounding shows here: the fit's target-to-source term (SurfaceFitOptions::symmetric_from) gave
+// 0.82 % on two threads and 3.86 % on one until a still-trapped continuation was tried again.
 TEST(Registration, OneThreadAndAllThreadsAgree) {
   const TwistedDino* d = twisted_dino();
   if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
@@ -239,7 +240,7 @@ TEST(Registration, OneThreadAndAllThreadsAgree) {
     tbb::task_arena(1).execute([&] { one = registered_map_error(d->dino, d->copy, d->twist, {}); });
   }
   std::printf("twisted dino, registered map's error: %.3f %% on all threads, %.3f %% on one\n", 100 * all, 100 * one);
-  EXPECT_NEAR(one, all, 0.002);  // measured 0.80 / 0.81 %
+  EXPECT_NEAR(one, all, 0.002);  // measured 0.68 / 0.68 %
 }
 
 // The refinements (RegistrationOptions::refinements) bring the registered map of a twisted copy
@@ -255,7 +256,7 @@ TEST(Registration, RefinementsFollowATwist) {
   const double none = map_error(0), refined = map_error(3);
   std::printf("twisted G, registered map's error: %.3f %% without refinements, %.3f %% with 3\n", 100 * none,
               100 * refined);
-  EXPECT_LT(refined, 0.7 * none);  // measured 0.54x
+  EXPECT_LT(refined, 0.85 * none);  // measured 0.76x (0.54x with the earlier stages, whose first fit was poorer)
 }
 
 // A copy stretched along its long axis: the non-rigid fit, which resists stretching, starts from
@@ -269,7 +270,7 @@ TEST(Registration, AStretchIsMetByTheAffineStart) {
   const double similarity = registered_map_error(g, copy, stretch, {.affine_margin = 0});
   std::printf("stretched G, registered map's error: %.3f %% from the affine start, %.3f %% from the similarity\n",
               100 * affine, 100 * similarity);
-  EXPECT_LT(affine, 0.6 * similarity);  // measured 0.19x
+  EXPECT_LT(affine, 0.6 * similarity);  // measured 0.16x
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "multimorph/correspond/surface_fit.h"
+#include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
 #include "multimorph/shapes/shapes.h"
 #include "support/ground_truth.h"
@@ -28,7 +30,34 @@ TEST(SurfaceFit, TheTargetToSourceTermCoversTheTarget) {
   const double both = uncovered(1), one_way = uncovered(std::numeric_limits<double>::infinity());
   std::printf("bent G, farthest target point from the fit: %.3f %% with the term, %.3f %% without\n", 100 * both,
               100 * one_way);
-  EXPECT_LT(both, 0.7 * one_way);  // measured 0.41x
+  EXPECT_LT(both, 0.7 * one_way);  // measured 0.36x
+}
+
+// The fit's placed vertices against the truth: |fit_i - d(x_i)|, mean as a fraction of the diagonal.
+double fit_error(const TriMesh& source, const TriMesh& target, const truth::Deformation& d,
+                 const SurfaceFitOptions& o) {
+  const ClosestPointQuery on_target(target);
+  const std::vector<Vec3> fitted = fit_surface(source, source.positions, target, on_target, nullptr, o);
+  double sum = 0;
+  for (size_t v = 0; v < fitted.size(); ++v) sum += (fitted[v] - d.forward(source.positions[v])).norm();
+  return sum / static_cast<double>(fitted.size()) / bounding_box(source).diagonal();
+}
+
+// Stiff stages first, in small steps (SurfaceFitOptions::stages): CGAL's dino fitted onto a copy
+// bent by 60° and re-triangulated, from where it stands. Letting the stiffness go in bigger steps
+// from a weaker start lets the parts settle on the nearest surface before the whole has turned.
+// (The same on the camel, bent and twisted: 2.61 / 1.61 % against 3.34 / 1.86 %; the man: 2.39 /
+// 1.17 % against 2.88 / 1.48 %.)
+TEST(SurfaceFit, StiffStagesFirstFollowABend) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const truth::Deformation bend = truth::bend(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  const double fine = fit_error(dino, copy, bend, {});
+  const double coarse = fit_error(dino, copy, bend, {.stages = {0.01, 0.05, 0.2, 1, 5, 20}});
+  std::printf("bent dino, fit's error: %.3f %% (stages {0.01, 0.05, ..., 20}: %.3f %%)\n", 100 * fine, 100 * coarse);
+  EXPECT_LT(fine, 0.75 * coarse);  // measured 0.93 / 1.63 %
 }
 
 }  // namespace

@@ -192,6 +192,10 @@ CorrespondenceError correspondence_error(const CompatibleSet& set, int original,
   double sum = 0;
   for (double x : e) sum += x;
   r.mean = sum / static_cast<double>(e.size());
+  const std::vector<double> area = vertex_areas(TriMesh{set.shapes[original], set.triangles});
+  double weighted = 0, total = 0;
+  for (size_t i = 0; i < e.size(); ++i) weighted += area[i] * e[i], total += area[i];
+  r.area_mean = total > 0 ? weighted / total : r.mean;
   std::sort(e.begin(), e.end());
   r.p95 = e[std::min(e.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(e.size())))];
   r.max = e.back();

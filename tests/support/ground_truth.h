@@ -45,9 +45,12 @@ struct Deformation {
 [[nodiscard]] TriMesh deformed(TriMesh mesh, const Deformation& d);
 
 //! Per-vertex error of a compatible set's correspondence: shape `copy` mapped back through
-//! `copy_to_original` against shape `original`, as fractions of `diagonal`.
+//! `copy_to_original` against shape `original`, as fractions of `diagonal`: over the output
+//! vertices, and the mean weighted by each vertex's area on the original's output (the surface's
+//! mean: an adaptive grid puts many vertices where the maps disagree, which the plain mean counts
+//! many times).
 struct CorrespondenceError {
-  double mean = 0, p95 = 0, max = 0;
+  double mean = 0, p95 = 0, max = 0, area_mean = 0;
 };
 [[nodiscard]] CorrespondenceError correspondence_error(const CompatibleSet& set, int original, int copy,
                                                        const Deformation& copy_deformation, double diagonal);

@@ -2,7 +2,6 @@
 //! Non-rigid ICP: one surface deformed onto another as rigidly as possible, so that closest points
 //! become correspondences also for bent, twisted or stretched shapes (Amberg, Romdhani & Vetter 2007,
 //! with the as-rigid-as-possible energy of Sorkine & Alexa 2007 as the stiffness).
-#include <limits>
 #include <vector>
 
 #include "multimorph/core/tri_mesh.h"
@@ -12,19 +11,25 @@ namespace mm {
 
 struct SurfaceFitOptions {
   //! The data term's weight relative to the stiffness, stage by stage (low: nearly rigid, so the
-  //! shape as a whole finds its place first; high: every part settles on the surface).
-  std::vector<double> stages = {0.01, 0.05, 0.2, 1, 5, 20};
+  //! shape as a whole finds its place first; high: every part settles on the surface), in steps of
+  //! about 3. Measured against {0.01, 0.05, 0.2, 1, 5, 20} (correspondence benchmark, the 12 bent,
+  //! twisted and stretched copies, mean error with the target-to-source term from 1 in both): 2.26
+  //! against 2.34 %; the fit alone (its placed vertices against the truth) on the man bent 3.96 →
+  //! 1.73 %, the camel bent 2.22 → 1.50 % and twisted 1.32 → 0.74 % (a hind leg no longer slides to
+  //! where the other one was). Three or four iterations per stage instead of five fit worse (the man
+  //! bent 2.4 %).
+  std::vector<double> stages = {0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10, 30};
   int iterations = 5;  //!< closest points, rotations and a solve, per stage
   //! From the stage of this data weight on, the source is also pulled towards every target vertex
   //! (at its closest point on the source, found once per stage and carried with its face), so that
   //! it covers the whole target: closest points one way let a part stop short of where it should
-  //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Off by default: it makes
-  //! the fit's outcome hang on rounding. Measured (correspondence benchmark, the 12 bent, twisted
-  //! and stretched copies, mean error, from registration's affine start): from 1: 2.34 % against
-  //! 2.52 % without (the twisted camel 6.07 → 4.62 %), but the twisted dino's registered map is
-  //! 0.82 % off with two threads and 3.86 % with one (from 5: 3.01 / 4.25 %; from 20: 0.80 /
-  //! 3.50 %; without: 0.80 / 0.81 %). From the first stage: 3.19 % (the twisted dino 11.7 %).
-  double symmetric_from = std::numeric_limits<double>::infinity();
+  //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Measured with the stages
+  //! {0.01, 0.05, 0.2, 1, 5, 20} (correspondence benchmark, the 12 bent, twisted and stretched
+  //! copies, mean error): 2.34 % against 2.52 % without (the twisted camel 6.07 → 4.62 %, the man
+  //! bent 4.07 → 3.65 %). From the first stage: 3.19 % (the twisted dino 11.7 %). It made the twisted
+  //! dino's registered map hang on the thread count (0.82 / 3.86 %) until a still-trapped
+  //! continuation was tried again (RegistrationOptions::continuation_start): now 0.82 / 0.82 %.
+  double symmetric_from = 1;
 };
 
 //! Minimizes Σ_ij w_ij |(y_i - y_j) - R_i (x_i - x_j)|² + μ Σ_i a_i |y_i - q_i|² over the positions y
