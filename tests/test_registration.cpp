@@ -189,20 +189,21 @@ const TwistedDino* twisted_dino() {
 }
 
 // A twist the first pull of the map cannot follow (its coarse levels trapped: targets missed by
-// far) is reached by the continuation, a weak pull made stronger in steps; a continuation that is
-// still trapped is tried once more from ten times weaker again.
+// far) is reached by the continuation, a weak pull made stronger in steps, made from two starts at
+// once (RegistrationOptions::continuation_start and ten times weaker), the one that meets its
+// targets better kept.
 TEST(Registration, ATrappedPullIsContinued) {
   const TwistedDino* d = twisted_dino();
   if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
   const double error = d->default_error;
-  // The default continuation, from 0.01 of the pull, stays trapped (targets missed by 0.29 rad
-  // RMS; the first map by 1.7 rad) and the second try, from 0.001, meets them (0.022 rad); from 0.03
-  // the continuation misses them by 0.99 rad and the second try, from 0.003, meets them as well.
-  const double retried = registered_map_error(d->dino, d->copy, d->twist, {.continuation_start = 0.03});
+  // The first map misses its targets by 1.7 rad (RMS). From 0.01 of the pull the continuation
+  // ends 0.11 rad from them (0.024 rad on one thread), from 0.001 at 0.022 rad; from 0.03 it ends
+  // at 0.66 rad, from 0.003 at 0.022 rad.
+  const double weaker = registered_map_error(d->dino, d->copy, d->twist, {.continuation_start = 0.03});
   std::printf("twisted dino, registered map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n", 100 * error,
-              100 * retried);
-  EXPECT_LT(error, 0.02);    // measured 0.68 %
-  EXPECT_LT(retried, 0.02);  // measured 0.68 %; with the earlier fit stages and no second try, 6.6 %
+              100 * weaker);
+  EXPECT_LT(error, 0.01);   // measured 0.68 %; 1.17 % with the continuation from 0.01 alone
+  EXPECT_LT(weaker, 0.01);  // measured 0.69 %
 }
 
 // OpenBLAS (CHOLMOD's BLAS) held to one thread while this lives, where the BLAS is OpenBLAS.
@@ -228,8 +229,8 @@ class OneBlasThread {
 // A fitted registration lands in one basin whatever the core count: on one thread (TBB and
 // OpenBLAS) and on all, the twisted dino's registered map is as far from the truth. Their rounding
 // differs (the BLAS's blocking, the substitution's subtrees), so a fit whose outcome hangs on
-// rounding shows here: the fit's target-to-source term (SurfaceFitOptions::symmetric_from) gave
-// 0.82 % on two threads and 3.86 % on one until a still-trapped continuation was tried again.
+// rounding shows here: with the continuation from one start (RegistrationOptions::
+// continuation_start) the map was 1.17 % off on two threads and 0.69 % on one.
 TEST(Registration, OneThreadAndAllThreadsAgree) {
   const TwistedDino* d = twisted_dino();
   if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";

@@ -9,6 +9,7 @@
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/progress.h"
+#include "multimorph/core/rotation.h"
 #include "multimorph/core/sphere_predicates.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/core/topology.h"

@@ -6,7 +6,6 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
@@ -16,14 +15,13 @@
 
 #include "multimorph/blend/detail/blend_checks.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/core/rotation.h"
 #include "multimorph/core/topology.h"
 #include "multimorph/param/laplacian.h"
 
 namespace mm {
 
 namespace {
-
-using Mat3 = Eigen::Matrix3d;
 
 // One object's deformation of one triangle relative to the base: log R (axis × angle) and the
 // symmetric stretch S, stored as S − I (zero for the base). A triangle the object collapses has
@@ -58,48 +56,6 @@ bool triangle_frame(const Vec3& a, const Vec3& b, const Vec3& c, Mat3& frame) {
   frame.col(1) = e2;
   frame.col(2) = n / area2;
   return true;
-}
-
-// J = R S with R a proper rotation (det +1) and S symmetric, by Higham's scaled Newton iteration
-// X ← ½ (γ X + X⁻ᵀ/γ) (Higham 1986, "Computing the polar decomposition"; X⁻ᵀ from the cofactors,
-// γ = (‖X⁻¹‖/‖X‖)^½ until X is near orthogonal), where the SVD was most of the preparation
-// (bench_rigid, 100k vertices × 8 objects: 1.45 s against 1.92 s). det J > 0 for every pair of
-// triangle_frame frames (their determinants are the triangles' doubled areas), so the limit is a
-// rotation. The SVD stays for a J the iteration does not settle on (nearly collapsed, not finite).
-void polar(const Mat3& J, Mat3& R, Mat3& S) {
-  if (J.determinant() > 0) {
-    Mat3 X = J;
-    bool scaled = true;
-    for (int step = 0; step < 30; ++step) {
-      Mat3 cofactor;
-      cofactor.col(0) = X.col(1).cross(X.col(2));
-      cofactor.col(1) = X.col(2).cross(X.col(0));
-      cofactor.col(2) = X.col(0).cross(X.col(1));
-      const double det = X.col(0).dot(cofactor.col(0));  // cofactor = det · X⁻ᵀ
-      if (!(det > 0) || !std::isfinite(det)) break;
-      const double gamma = scaled ? std::sqrt(cofactor.norm() / (det * X.norm())) : 1.0;
-      const Mat3 next = 0.5 * (gamma * X + cofactor / (gamma * det));
-      const double change = (next - X).norm();
-      X = next;
-      if (change < 1e-2) scaled = false;  // near orthogonal: plain Newton, quadratic from here
-      if (change < 1e-10) {               // the next step would change X by ~change², below rounding
-        R = X;
-        S = R.transpose() * J;
-        S = 0.5 * (S + S.transpose());
-        return;
-      }
-    }
-  }
-  const Eigen::JacobiSVD<Mat3> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 U = svd.matrixU();
-  Vec3 sigma = svd.singularValues();
-  const Mat3& V = svd.matrixV();
-  if ((U * V.transpose()).determinant() < 0) {
-    U.col(2) = -U.col(2);
-    sigma(2) = -sigma(2);
-  }
-  R = U * V.transpose();
-  S = V * sigma.asDiagonal() * V.transpose();
 }
 
 Vec3 rotation_log(const Mat3& R) {
@@ -208,8 +164,8 @@ RigidBlender::RigidBlender(const CompatibleSet& set, int base) : impl_(std::make
         d.collapsed = true;
         continue;
       }
-      Mat3 R, S;
-      polar(frame * inverse0, R, S);
+      Mat3 S;
+      const Mat3 R = closest_rotation(frame * inverse0, &S);  // det > 0: the frames' determinants are doubled areas
       TriangleDeformation& d = deform[static_cast<size_t>(f) * m.objects + i];
       d.log_rotation = rotation_log(R);
       d.stretch_minus_identity = S - Mat3::Identity();

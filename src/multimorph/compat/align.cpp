@@ -1,12 +1,12 @@
 #include "multimorph/compat/align.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <cmath>
 #include <complex>
 
 #include "multimorph/compat/landmark_warp.h"
 #include "multimorph/core/errors.h"
+#include "multimorph/core/rotation.h"
 #include "multimorph/core/sphere_predicates.h"
 
 namespace mm {
@@ -108,10 +108,7 @@ ShapeFrame principal_frame(const TriMesh& mesh) {
 Mat3 fit_rotation(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const std::vector<double>& weights) {
   Mat3 h = Mat3::Zero();
   for (size_t i = 0; i < from.size(); ++i) h += weights[i] * from[i] * to[i].transpose();
-  Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 d = Mat3::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixV() * d * svd.matrixU().transpose();
+  return closest_rotation(h.transpose());  // Kabsch: h = U Σ Vᵀ gives V D Uᵀ
 }
 
 std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& directions, AlignFrame mode) {

@@ -4,12 +4,11 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "multimorph/core/rotation.h"
 #include "multimorph/core/tri_mesh.h"
 #include "multimorph/param/sphere_map.h"
 
 namespace mm {
-
-using Mat3 = Eigen::Matrix3d;
 
 //! Area-weighted principal axes of the surface as the rows of a rotation (det = +1), largest
 //! variance first; each axis's sign chosen so the surface's third moment along it is positive,

@@ -1,6 +1,7 @@
 #include "multimorph/correspond/registration.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <array>
@@ -514,9 +515,8 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // (a few vertices cannot all reach targets far apart: the man's limbs, a twisted dino), which
     // shows as targets missed by far or a map distorted beyond the bound. Then the map is made with
     // a pull a hundred times weaker and pulled harder in steps of ten, each from the map just made
-    // (a continuation: on the correspondence benchmark's twisted dino the registered residual is
-    // 0.89 % of the diagonal, where one try ten times weaker left 3.6 %); where that stays trapped,
-    // once more from ten times weaker again (RegistrationOptions::continuation_start).
+    // (a continuation), and at the same time once more from ten times weaker again; the one that
+    // meets its targets better is kept (RegistrationOptions::continuation_start).
     const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
     const double strength = o.targets.strength;
     SphereMap reg = sphere_map(meshes[i], o);
@@ -533,11 +533,10 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
         }
         return m;
       };
-      reg = continuation(options.continuation_start);
-      if (reg.report.target_rms >= kTrapped) {
-        SphereMap weaker = continuation(0.1 * options.continuation_start);
-        if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
-      }
+      SphereMap weaker;
+      tbb::parallel_invoke([&] { reg = continuation(options.continuation_start); },
+                           [&] { weaker = continuation(0.1 * options.continuation_start); });
+      if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
     }
     // One more round pulled 10x harder, from the map just made: it starts close to its answer.
     // (More rounds fit the vertices better but make the map jagged where targets disagree.)

@@ -50,10 +50,11 @@ struct RegistrationOptions {
   int refinements = 3;
   //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
   //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
-  //! harder in steps of ten (a continuation). Where that map still misses its targets by far, the
-  //! continuation is tried once more from ten times weaker again and the map that meets them better
-  //! is kept: where a weak pull lands is a matter of rounding (on the twisted dino a turn of the
-  //! alignment by 1e-11 rad decided between 0.02 and 0.35 rad RMS: 0.81 or 3.8 % mean error).
+  //! harder in steps of ten (a continuation); a second continuation from ten times weaker again
+  //! runs beside it, and the map that meets its targets better is kept. Where a weak pull lands is
+  //! a matter of rounding: on the twisted dino the continuation from 0.01 ended 0.024 rad (RMS) from
+  //! its targets on one thread and 0.11 rad on two (registered map 0.69 or 1.17 % off the truth);
+  //! the one from 0.001 ended at 0.022 rad on both.
   double continuation_start = 0.01;
   //! The non-rigid stage: each input's map remade with a data term. Without it, maps are only turned.
   bool warp = true;

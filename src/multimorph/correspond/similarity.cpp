@@ -1,11 +1,11 @@
 #include "multimorph/correspond/similarity.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "multimorph/core/errors.h"
+#include "multimorph/core/rotation.h"
 
 namespace mm {
 
@@ -43,12 +43,10 @@ Similarity fit_similarity(const std::vector<Vec3>& from, const std::vector<Vec3>
     h += weights[i] * b * a.transpose();
     var += weights[i] * a.squaredNorm();
   }
-  Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 d = Mat3::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
   Similarity s;
-  s.rotation = svd.matrixU() * d * svd.matrixV().transpose();
-  s.scale = with_scale && var > 0 ? (svd.singularValues().asDiagonal() * d).trace() / var : 1.0;
+  Mat3 stretch;
+  s.rotation = closest_rotation(h, &stretch);
+  s.scale = with_scale && var > 0 ? stretch.trace() / var : 1.0;  // Umeyama 1991: tr(D Σ) / var
   if (!(s.scale > 0)) s.scale = 1.0;  // degenerate (all points on one spot or a reflection): keep the size
   s.translation = ct - s.scale * (s.rotation * cf);
   return s;

@@ -2,12 +2,12 @@
 
 #include <tbb/parallel_for.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 
 #include "multimorph/compat/align.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
+#include "multimorph/core/rotation.h"
 #include "multimorph/core/topology.h"
 #include "multimorph/param/laplacian.h"
 
@@ -66,10 +66,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
         // Local step: the rotation that best turns the rest ring into the current one.
         Mat3 cov = Mat3::Zero();
         for (const auto& [u, wu] : ring[v]) cov += wu * (y[v] - y[u]) * (start[v] - start[u]).transpose();
-        Eigen::JacobiSVD<Mat3> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        Mat3 d = Mat3::Identity();
-        if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
-        rotation[v] = svd.matrixU() * d * svd.matrixV().transpose();
+        rotation[v] = closest_rotation(cov);
         // Data: the closest target point where the normals agree.
         Vec3 q = y[v];
         if (guided) {

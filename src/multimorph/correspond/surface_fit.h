@@ -26,9 +26,9 @@ struct SurfaceFitOptions {
   //! reach (a twisted neck, a bent leg's end), since nothing pulls it on. Measured with the stages
   //! {0.01, 0.05, 0.2, 1, 5, 20} (correspondence benchmark, the 12 bent, twisted and stretched
   //! copies, mean error): 2.34 % against 2.52 % without (the twisted camel 6.07 → 4.62 %, the man
-  //! bent 4.07 → 3.65 %). From the first stage: 3.19 % (the twisted dino 11.7 %). It made the twisted
-  //! dino's registered map hang on the thread count (0.82 / 3.86 %) until a still-trapped
-  //! continuation was tried again (RegistrationOptions::continuation_start): now 0.82 / 0.82 %.
+  //! bent 4.07 → 3.65 %). From the first stage: 3.19 % (the twisted dino 11.7 %). With the
+  //! registration's continuation from one start it made the twisted dino's registered map hang on
+  //! the thread count (0.82 / 3.86 %); with two (RegistrationOptions::continuation_start) it does not.
   double symmetric_from = 1;
 };
 
