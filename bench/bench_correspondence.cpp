@@ -8,8 +8,11 @@
 // With --landmarks K, both runs are registered and the first also gets K ground-truth landmarks
 // (farthest points of the original and their images on the copy): the yardstick is then
 // registration without them, and the landmarks' largest miss and time are printed.
-//   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...
-// (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.)
+//   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] SHAPE|MESH.off ...
+// (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.) With
+// --stages, a second table says where each case's error arises: registration's fit and its
+// registered map, at the registered input's own vertices, against the output's.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -17,7 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "multimorph/compat/detail/methods.h"
 #include "multimorph/compat/make_compatible.h"
+#include "multimorph/compat/remesh.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/io/write_mesh.h"
 #include "multimorph/measure/distance.h"
@@ -72,14 +77,52 @@ mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& 
   return half;
 }
 
+// Mean and 95th percentile of `e`, as % strings "m / p".
+std::string mean_p95(std::vector<double> e) {
+  double sum = 0;
+  for (double x : e) sum += x;
+  std::sort(e.begin(), e.end());
+  char text[48];
+  std::snprintf(text, sizeof text, "%.3f / %.3f", 100 * sum / static_cast<double>(e.size()),
+                100 * e[std::min(e.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(e.size())))]);
+  return text;
+}
+
+// Where the error arises, at the vertices of the input registered to the other (compat's maps and
+// registration, made again as compat makes them): its fit (registration's placed vertices) and its
+// registered map (each vertex carried onto the reference's surface through the two maps), against
+// the truth, in the original's frame, as fractions of `diagonal`. Empty when it was not registered.
+std::string stage_errors(const mm::TriMesh& mesh, const Case& c, double diagonal, const mm::CompatOptions& options) {
+  const std::vector<mm::TriMesh> meshes{mesh, c.mesh};
+  mm::CompatReport report;
+  report.inputs.resize(2);
+  const mm::detail::InputMaps in =
+      mm::detail::input_maps(meshes, {}, options, mm::default_angle_weight(options.method), report);
+  if (in.reference < 0 || in.placed[1 - in.reference].empty()) return "";
+  const int ref = in.reference, other = 1 - ref;
+  const mm::SphereLocator locator(meshes[ref].triangles, in.maps[ref]);
+  const std::vector<mm::Vec3> carried = mm::sample_surface({&meshes[ref], &in.maps[ref]}, locator, in.maps[other]);
+  // Points on the reference's surface, into the original's frame, against where they belong.
+  const auto error = [&](const std::vector<mm::Vec3>& on_ref) {
+    std::vector<double> e;
+    for (size_t v = 0; v < on_ref.size(); ++v)
+      e.push_back(ref == 0 ? (on_ref[v] - c.deformation.inverse(c.mesh.positions[v])).norm() / diagonal
+                           : (c.deformation.inverse(on_ref[v]) - mesh.positions[v]).norm() / diagonal);
+    return e;
+  };
+  return mean_p95(error(in.placed[other])) + " | " + mean_p95(error(carried));
+}
+
 }  // namespace
 
 constexpr const char* kUsage =
-    "usage: bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] SHAPE|MESH.off ...\n";
+    "usage: bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] "
+    "SHAPE|MESH.off ...\n";
 
 int run(int argc, char** argv) {
   std::string grid = mm::RemeshOptions{}.grid.name, picture, copies_dir;
   int landmarks = 0;
+  bool stages = false;
   std::vector<std::string> shapes;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "-g") && i + 1 < argc)
@@ -90,6 +133,8 @@ int run(int argc, char** argv) {
       landmarks = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--copies") && i + 1 < argc)
       copies_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--stages"))
+      stages = true;
     else if (argv[i][0] == '-') {
       std::fputs(kUsage, stderr);
       return 2;
@@ -110,6 +155,7 @@ int run(int argc, char** argv) {
         "registered / own maps "
         "(remesh alone) | registration s (sphere maps s) |\n|---|---|---|---|---|---|\n");
   std::vector<std::vector<mm::LabelledTile>> rows;
+  std::vector<std::string> stage_rows;
   for (const std::string& s : shapes) {
     const bool file = s.find('.') != std::string::npos;
     const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
@@ -154,6 +200,16 @@ int run(int argc, char** argv) {
           first_column, landmarks > 0 ? landmark_seconds : seconds_of(r, "sphere maps") - seconds_of(r, "registration"),
           seconds_of(r, "sphere maps") - seconds_of(r, "registration") - (landmarks > 0 ? landmark_seconds : 0));
       std::fflush(stdout);
+      if (stages) {
+        mm::CompatOptions options;
+        options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
+        const std::string split = stage_errors(mesh, c, diag, options);
+        char row[256];
+        std::snprintf(row, sizeof row, "| %s | %s | %s | %.3f / %.3f (%.2f) |", name.c_str(), c.name.c_str(),
+                      split.empty() ? "not registered | -" : split.c_str(), 100 * errors[0].mean, 100 * errors[0].p95,
+                      100 * errors[0].area_mean);
+        stage_rows.push_back(row);
+      }
       if (!picture.empty() && rows.empty()) {
         auto label = [](const char* what, double h) {
           char text[64];
@@ -167,6 +223,13 @@ int run(int argc, char** argv) {
              {halfway(runs[0].set, c.deformation), label("halfway, registered", hausdorff[0])}});
       }
     }
+  }
+  if (!stage_rows.empty()) {
+    std::printf(
+        "\nwhere the error arises (mean / p95 %% of the diagonal): at the registered input's vertices, "
+        "registration's fit and its registered map; the output's vertices (surface's mean)\n\n"
+        "| shape | copy | fit | registered map | output |\n|---|---|---|---|---|\n");
+    for (const std::string& r : stage_rows) std::printf("%s\n", r.c_str());
   }
   if (!picture.empty() && !rows.empty()) {
     mm::SheetOptions sheet;
