@@ -18,7 +18,8 @@ file(GLOB MM_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/multimo
      ${PROJECT_SOURCE_DIR}/src/multimorph/anim/*.cpp ${PROJECT_SOURCE_DIR}/src/multimorph/blend/*.cpp)
 set(MM_CORE ${PROJECT_SOURCE_DIR}/src/multimorph/core)
 add_library(mm_fuzz_io STATIC ${MM_FUZZ_IO_SOURCES} ${MM_CORE}/tri_mesh.cpp ${MM_CORE}/weld.cpp ${MM_CORE}/topology.cpp
-                              ${MM_CORE}/compatible_set.cpp ${PROJECT_SOURCE_DIR}/apps/multimorph/view/api_requests.cpp
+                              ${MM_CORE}/compatible_set.cpp ${MM_CORE}/rotation.cpp
+                              ${PROJECT_SOURCE_DIR}/apps/multimorph/view/api_requests.cpp
                               ${PROJECT_SOURCE_DIR}/src/multimorph/param/laplacian.cpp
                               ${PROJECT_SOURCE_DIR}/src/multimorph/param/detail/supernodal_solve.cpp)
 target_compile_features(mm_fuzz_io PUBLIC cxx_std_20)
