@@ -12,12 +12,12 @@
 // (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.) With
 // --stages, a second table says where each case's error arises: registration's fit and its
 // registered map, at the registered input's own vertices, against the output's.
-#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multimorph/compat/detail/methods.h"
@@ -77,14 +77,11 @@ mm::TriMesh halfway(const mm::CompatibleSet& set, const mm::truth::Deformation& 
   return half;
 }
 
-// Mean and 95th percentile of `e`, as % strings "m / p".
+// Mean and 95th percentile of per-vertex errors, as "m / p" in % of the diagonal.
 std::string mean_p95(std::vector<double> e) {
-  double sum = 0;
-  for (double x : e) sum += x;
-  std::sort(e.begin(), e.end());
+  const mm::truth::CorrespondenceError r = mm::truth::error_statistics(std::move(e));
   char text[48];
-  std::snprintf(text, sizeof text, "%.3f / %.3f", 100 * sum / static_cast<double>(e.size()),
-                100 * e[std::min(e.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(e.size())))]);
+  std::snprintf(text, sizeof text, "%.3f / %.3f", 100 * r.mean, 100 * r.p95);
   return text;
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <utility>
 
 namespace mm::truth {
 namespace {
@@ -181,25 +182,29 @@ TriMesh deformed(TriMesh mesh, const Deformation& d) {
   return mesh;
 }
 
+CorrespondenceError error_statistics(std::vector<double> errors, const std::vector<double>& weights) {
+  CorrespondenceError r;
+  if (errors.empty()) return r;
+  double sum = 0, weighted = 0, total = 0;
+  for (size_t i = 0; i < errors.size(); ++i) {
+    sum += errors[i];
+    if (!weights.empty()) weighted += weights[i] * errors[i], total += weights[i];
+  }
+  r.mean = sum / static_cast<double>(errors.size());
+  r.area_mean = total > 0 ? weighted / total : r.mean;
+  std::sort(errors.begin(), errors.end());
+  r.p95 = errors[std::min(errors.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(errors.size())))];
+  r.max = errors.back();
+  return r;
+}
+
 CorrespondenceError correspondence_error(const CompatibleSet& set, int original, int copy,
                                          const Deformation& copy_deformation, double diagonal) {
   std::vector<double> e;
   e.reserve(set.num_vertices());
   for (int i = 0; i < set.num_vertices(); ++i)
     e.push_back((copy_deformation.inverse(set.shapes[copy][i]) - set.shapes[original][i]).norm() / diagonal);
-  CorrespondenceError r;
-  if (e.empty()) return r;
-  double sum = 0;
-  for (double x : e) sum += x;
-  r.mean = sum / static_cast<double>(e.size());
-  const std::vector<double> area = vertex_areas(TriMesh{set.shapes[original], set.triangles});
-  double weighted = 0, total = 0;
-  for (size_t i = 0; i < e.size(); ++i) weighted += area[i] * e[i], total += area[i];
-  r.area_mean = total > 0 ? weighted / total : r.mean;
-  std::sort(e.begin(), e.end());
-  r.p95 = e[std::min(e.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(e.size())))];
-  r.max = e.back();
-  return r;
+  return error_statistics(std::move(e), vertex_areas(TriMesh{set.shapes[original], set.triangles}));
 }
 
 std::vector<int> farthest_point_samples(const TriMesh& mesh, int count) {

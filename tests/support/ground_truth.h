@@ -54,6 +54,9 @@ struct CorrespondenceError {
 };
 [[nodiscard]] CorrespondenceError correspondence_error(const CompatibleSet& set, int original, int copy,
                                                        const Deformation& copy_deformation, double diagonal);
+//! Mean, 95th percentile and max of per-point errors, and their mean weighted by `weights` (one per
+//! error; empty: area_mean is the plain mean).
+[[nodiscard]] CorrespondenceError error_statistics(std::vector<double> errors, const std::vector<double>& weights = {});
 
 //! `count` vertices spread over `mesh` (farthest-point order from vertex 0): landmarks for tests.
 [[nodiscard]] std::vector<int> farthest_point_samples(const TriMesh& mesh, int count);
