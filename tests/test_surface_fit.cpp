@@ -7,6 +7,7 @@
 #include "multimorph/correspond/surface_fit.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
+#include "multimorph/param/sphere_map.h"
 #include "multimorph/shapes/shapes.h"
 #include "support/ground_truth.h"
 
@@ -35,9 +36,9 @@ TEST(SurfaceFit, TheTargetToSourceTermCoversTheTarget) {
 
 // The fit's placed vertices against the truth: |fit_i - d(x_i)|, mean as a fraction of the diagonal.
 double fit_error(const TriMesh& source, const TriMesh& target, const truth::Deformation& d,
-                 const SurfaceFitOptions& o) {
+                 const SurfaceFitOptions& o, const CoarseSource* coarse = nullptr) {
   const ClosestPointQuery on_target(target);
-  const std::vector<Vec3> fitted = fit_surface(source, source.positions, target, on_target, nullptr, o);
+  const std::vector<Vec3> fitted = fit_surface(source, source.positions, target, on_target, nullptr, o, coarse);
   double sum = 0;
   for (size_t v = 0; v < fitted.size(); ++v) sum += (fitted[v] - d.forward(source.positions[v])).norm();
   return sum / static_cast<double>(fitted.size()) / bounding_box(source).diagonal();
@@ -58,6 +59,28 @@ TEST(SurfaceFit, StiffStagesFirstFollowABend) {
   const double coarse = fit_error(dino, copy, bend, {.stages = {0.01, 0.05, 0.2, 1, 5, 20}});
   std::printf("bent dino, fit's error: %.3f %% (stages {0.01, 0.05, ..., 20}: %.3f %%)\n", 100 * fine, 100 * coarse);
   EXPECT_LT(fine, 0.75 * coarse);  // measured 0.93 / 1.63 %
+}
+
+// The stiff stages on a copy simplified to a quarter of the vertices (coarse_source), the last
+// ones on the source, started from the coarse fit carried to every vertex: as good as every stage
+// at full resolution.
+TEST(SurfaceFit, StiffStagesOnACoarseCopyFitAsWell) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const CoarseSource coarse = coarse_source(dino, sphere_map(dino).directions, 1000);
+  const int nc = static_cast<int>(coarse.vertices.size());
+  EXPECT_NEAR(nc, 1000, 50);
+  EXPECT_EQ(static_cast<int>(coarse.triangles.size()), 2 * nc - 4);  // closed, genus 0
+  for (const Tri& t : coarse.triangles)
+    for (int k : t) ASSERT_TRUE(k >= 0 && k < nc);
+  const truth::Deformation bend = truth::bend(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  const double full = fit_error(dino, copy, bend, {});
+  const double two_level = fit_error(dino, copy, bend, {}, &coarse);
+  std::printf("bent dino, fit's error: %.3f %% with the stiff stages on %d vertices, %.3f %% on all %d\n",
+              100 * two_level, nc, 100 * full, dino.num_vertices());
+  EXPECT_LT(two_level, 1.2 * full);
 }
 
 }  // namespace

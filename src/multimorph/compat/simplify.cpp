@@ -61,7 +61,7 @@ class Collapser {
     }
   }
 
-  void run(const SimplifyOptions& options, SimplifyReport& report) {
+  void run(const SimplifyOptions& options, SimplifyReport& report, std::vector<int>* kept) {
     keep_ = &options.keep;
     int alive = set_.num_vertices();
     report.vertices_before = alive;
@@ -81,7 +81,7 @@ class Collapser {
       report.worst_error = std::max(report.worst_error, error);
       --alive;
     }
-    compact();
+    compact(kept);
     report.vertices_after = set_.num_vertices();
   }
 
@@ -188,11 +188,15 @@ class Collapser {
     return true;
   }
 
-  void compact() {
+  void compact(std::vector<int>* kept) {
     std::vector<int> index(set_.num_vertices(), -1);
     int n = 0;
+    if (kept) kept->clear();
     for (int v = 0; v < set_.num_vertices(); ++v)
-      if (vertex_alive_[v]) index[v] = n++;
+      if (vertex_alive_[v]) {
+        index[v] = n++;
+        if (kept) kept->push_back(v);
+      }
     std::vector<Tri> tris;
     for (size_t f = 0; f < set_.triangles.size(); ++f)
       if (face_alive_[f])
@@ -223,13 +227,13 @@ class Collapser {
 }  // namespace
 
 void simplify_compatible(CompatibleSet& set, std::vector<Vec3>& directions, const SimplifyOptions& options,
-                         SimplifyReport* report) {
+                         SimplifyReport* report, std::vector<int>* kept) {
   if (static_cast<int>(directions.size()) != set.num_vertices())
     throw InvalidInput("simplify: one sphere direction per vertex is needed");
   if (!options.keep.empty() && static_cast<int>(options.keep.size()) != set.num_vertices())
     throw InvalidInput("simplify: the vertices to keep need one flag per vertex");
   SimplifyReport r;
-  Collapser(set, directions).run(options, r);
+  Collapser(set, directions).run(options, r, kept);
   if (report) *report = r;
 }
 

@@ -27,8 +27,9 @@ struct SimplifyReport {
   double worst_error = 0;  //!< the largest error of a collapse made (same unit as max_error)
 };
 
-//! Simplifies `set` and its sphere map `directions` (#V, one per vertex) in place.
+//! Simplifies `set` and its sphere map `directions` (#V, one per vertex) in place. With `kept`: each
+//! vertex after, its index before (a collapse keeps the positions of the vertex it keeps).
 void simplify_compatible(CompatibleSet& set, std::vector<Vec3>& directions, const SimplifyOptions& options = {},
-                         SimplifyReport* report = nullptr);
+                         SimplifyReport* report = nullptr, std::vector<int>* kept = nullptr);
 
 }  // namespace mm

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/point_location.h"
@@ -405,8 +406,11 @@ double distortion_energy(const TriMesh& mesh, const std::vector<Vec3>& map, Sphe
   return improve_sphere_map(mesh, map, o).report.energy;
 }
 
-// Targets missed by this much (RMS, radians) after the coarse-to-fine map: its coarse levels were trapped.
-constexpr double kTrapped = 0.2;
+// Targets missed by this much (RMS, radians) after the coarse-to-fine map: its coarse levels were
+// trapped. Measured on the correspondence benchmark's copies: maps that meet their targets 0.002-0.005
+// rad; the twisted G's trapped one 0.13 rad (its refinements then followed it: 23.9 % off), the
+// man's 0.9-1.7 rad.
+constexpr double kTrapped = 0.05;
 
 std::string percent(double fraction) {
   char text[32];
@@ -498,7 +502,14 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       std::vector<Vec3> stretched = affine_icp(meshes[i], placed, input.area, reference, 20, affine_score);
       if (affine_score < options.affine_margin * a.score) start = std::move(stretched);
     }
-    std::vector<Vec3> fitted = one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query);
+    // A large input fits its stiff stages on a simplified copy (RegistrationOptions::coarse_fit_vertices).
+    const int nc = options.coarse_fit_vertices;
+    std::optional<CoarseSource> coarse;
+    if (!one_surface && nc > 0 && meshes[i].num_vertices() >= 2 * nc)
+      coarse = coarse_source(meshes[i], maps[i], nc);
+    const CoarseSource* coarse_fit = coarse ? &*coarse : nullptr;
+    std::vector<Vec3> fitted =
+        one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, {}, coarse_fit);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -521,7 +532,9 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     const double strength = o.targets.strength;
     SphereMap reg = sphere_map(meshes[i], o);
     r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
-    if (reg.report.target_rms >= kTrapped || r.distortion_ratio > options.max_distortion_ratio) {
+    const bool distorted = r.distortion_ratio > options.max_distortion_ratio;
+    if (reg.report.target_rms >= kTrapped || distorted) {
+      SphereMap first = std::move(reg);
       const auto continuation = [&](double start) {
         SphereMapOptions c = o;
         c.targets.strength = start * strength;
@@ -537,6 +550,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       tbb::parallel_invoke([&] { reg = continuation(options.continuation_start); },
                            [&] { weaker = continuation(0.1 * options.continuation_start); });
       if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
+      if (!distorted && first.report.target_rms < reg.report.target_rms) reg = std::move(first);
     }
     // One more round pulled 10x harder, from the map just made: it starts close to its answer.
     // (More rounds fit the vertices better but make the map jagged where targets disagree.)
@@ -549,7 +563,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
-      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide);
+      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, {}, coarse_fit);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
       o.targets.strength = 10 * strength;
       reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);

@@ -3,8 +3,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "multimorph/compat/align.h"
+#include "multimorph/compat/simplify.h"
 #include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/rotation.h"
@@ -12,13 +14,15 @@
 #include "multimorph/param/laplacian.h"
 
 namespace mm {
+namespace {
 
-std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start, const TriMesh& target,
-                              const ClosestPointQuery& query, const std::vector<Vec3>* guide,
-                              const SurfaceFitOptions& options) {
-  const int nv = source.num_vertices();
-  if (static_cast<int>(start.size()) != nv) throw InvalidInput("fit_surface: one start position per vertex is needed");
-  const TriMesh rest{start, source.triangles};
+// Stages [first_stage, end_stage) of the fit of `rest` (the source's triangles at its start
+// positions), from positions y and rotations R, both updated.
+void run_stages(const TriMesh& rest, const TriMesh& target, const ClosestPointQuery& query,
+                const std::vector<Vec3>* guide, const SurfaceFitOptions& options, size_t first_stage, size_t end_stage,
+                std::vector<Vec3>& y, std::vector<Mat3>& rotation) {
+  const int nv = rest.num_vertices();
+  const std::vector<Vec3>& start = rest.positions;
   const MeshTopology topo = build_topology(rest);
   std::vector<double> w = cotangent_weights(rest, topo);
   (void)clamp_weights(w, 1e-3);
@@ -38,8 +42,6 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   const std::vector<Vec3> target_vertex_normals = vertex_normals(target);
   const std::vector<double> target_area = vertex_areas(target);
 
-  std::vector<Vec3> y = start;
-  std::vector<Mat3> rotation(nv, Mat3::Identity());
   // Each vertex's last closest point: its distance from the moved vertex bounds the next search.
   std::vector<Vec3> last(nv);
   std::vector<char> known(nv, 0);
@@ -51,7 +53,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   std::vector<int> face(nt, -1);
   std::vector<Vec3> bary(nt);
   std::vector<double> weight(nv, 0.0);
-  for (size_t stage = 0; stage < options.stages.size(); ++stage) {
+  for (size_t stage = first_stage; stage < end_stage; ++stage) {
     const double mu_rel = options.stages[stage];
     const bool guided = guide && stage == 0;
     const double mu = mu_rel * unit;
@@ -60,7 +62,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
     const bool symmetric = !guided && mu_rel >= options.symmetric_from;
     if (!symmetric) solver.factorize(A);
     // The normals that gate closest points, once per stage (they change little within one).
-    const std::vector<Vec3> normals = vertex_normals(TriMesh{y, source.triangles});
+    const std::vector<Vec3> normals = vertex_normals(TriMesh{y, rest.triangles});
     for (int it = 0; it < options.iterations; ++it) {
       tbb::parallel_for(0, nv, [&](int v) {
         // Local step: the rotation that best turns the rest ring into the current one.
@@ -93,7 +95,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
         // that face's corners k by μ a_j b_jk |y_k + t_j - p_j|² (lumped: the corners moved together
         // carry p_j onto t_j), so the stage keeps one factor.
         if (it == 0) {
-          const TriMesh moving{y, source.triangles};
+          const TriMesh moving{y, rest.triangles};
           const ClosestPointQuery on_source(moving);
           const std::vector<Vec3> moving_normals = face_normals(moving);
           tbb::parallel_for(size_t{0}, nt, [&](size_t j) {
@@ -107,7 +109,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
           std::fill(weight.begin(), weight.end(), 0.0);
           for (size_t j = 0; j < nt; ++j)
             if (face[j] >= 0)
-              for (int k = 0; k < 3; ++k) weight[source.triangles[face[j]][k]] += mu * target_area[j] * bary[j][k];
+              for (int k = 0; k < 3; ++k) weight[rest.triangles[face[j]][k]] += mu * target_area[j] * bary[j][k];
           Eigen::SparseMatrix<double> B = A;
           for (int v = 0; v < nv; ++v) B.coeffRef(v, v) += weight[v];
           solver.factorize(B);
@@ -115,7 +117,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
         for (int v = 0; v < nv; ++v) rhs.row(v) += (weight[v] * y[v]).transpose();
         for (size_t j = 0; j < nt; ++j) {
           if (face[j] < 0) continue;
-          const Tri& f = source.triangles[face[j]];
+          const Tri& f = rest.triangles[face[j]];
           const Vec3 gap = target.positions[j] - (bary[j][0] * y[f[0]] + bary[j][1] * y[f[1]] + bary[j][2] * y[f[2]]);
           for (int k = 0; k < 3; ++k) rhs.row(f[k]) += (mu * target_area[j] * bary[j][k] * gap).transpose();
         }
@@ -124,6 +126,62 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
       for (int v = 0; v < nv; ++v) y[v] = sol.row(v).transpose();
     }
   }
+}
+
+}  // namespace
+
+CoarseSource coarse_source(const TriMesh& mesh, const std::vector<Vec3>& map, int vertices) {
+  CompatibleSet set;
+  set.triangles = mesh.triangles;
+  set.shapes = {mesh.positions};
+  std::vector<Vec3> directions = map;
+  CoarseSource coarse;
+  SimplifyOptions o;
+  o.target_vertices = vertices;
+  o.max_error = std::numeric_limits<double>::infinity();
+  simplify_compatible(set, directions, o, nullptr, &coarse.vertices);
+  coarse.triangles = std::move(set.triangles);
+  return coarse;
+}
+
+std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start, const TriMesh& target,
+                              const ClosestPointQuery& query, const std::vector<Vec3>* guide,
+                              const SurfaceFitOptions& options, const CoarseSource* coarse) {
+  const int nv = source.num_vertices();
+  if (static_cast<int>(start.size()) != nv) throw InvalidInput("fit_surface: one start position per vertex is needed");
+  if (guide && static_cast<int>(guide->size()) != nv) throw InvalidInput("fit_surface: one guide point per vertex is needed");
+  const size_t stages = options.stages.size();
+  std::vector<Vec3> y = start;
+  std::vector<Mat3> rotation(nv, Mat3::Identity());
+  size_t first_fine = 0;
+  if (coarse && stages > static_cast<size_t>(std::max(options.fine_stages, 0))) {
+    first_fine = stages - options.fine_stages;
+    // The stiff stages on the coarse source, at its vertices' start positions (and guide points)...
+    const size_t nc = coarse->vertices.size();
+    TriMesh coarse_rest{std::vector<Vec3>(nc), coarse->triangles};
+    std::vector<Vec3> coarse_guide(guide ? nc : 0);
+    for (size_t k = 0; k < nc; ++k) {
+      const int v = coarse->vertices.at(k);
+      if (v < 0 || v >= nv) throw InvalidInput("fit_surface: a coarse vertex is not a source vertex");
+      coarse_rest.positions[k] = start[v];
+      if (guide) coarse_guide[k] = (*guide)[v];
+    }
+    std::vector<Vec3> yc = coarse_rest.positions;
+    std::vector<Mat3> rc(nc, Mat3::Identity());
+    run_stages(coarse_rest, target, query, guide ? &coarse_guide : nullptr, options, 0, first_fine, yc, rc);
+    // ... carried to every source vertex: each corner of its closest coarse face (at rest) places it
+    // by that corner's rotation, y_v = Σ_k b_k (y_k + R_k (x_v - x_k)).
+    const ClosestPointQuery on_coarse(coarse_rest);
+    tbb::parallel_for(0, nv, [&](int v) {
+      const auto hit = on_coarse.closest(start[v]);
+      const Tri& f = coarse->triangles[hit.face];
+      const Vec3 b = face_barycentric(coarse_rest, hit.face, hit.point);
+      Vec3 p = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) p += b[k] * (yc[f[k]] + rc[f[k]] * (start[v] - coarse_rest.positions[f[k]]));
+      y[v] = p;
+    });
+  }
+  run_stages(TriMesh{start, source.triangles}, target, query, guide, options, first_fine, stages, y, rotation);
   return y;
 }
 

@@ -30,7 +30,23 @@ struct SurfaceFitOptions {
   //! registration's continuation from one start it made the twisted dino's registered map hang on
   //! the thread count (0.82 / 3.86 %); with two (RegistrationOptions::continuation_start) it does not.
   double symmetric_from = 1;
+  //! With a coarse source: the last this many stages run on the source itself, the others on the
+  //! coarse one. Measured (correspondence benchmark, registration with coarse sources of 2000
+  //! vertices; mean error of the 12 bent, twisted and stretched copies): 2 stages 1.82 %, 3 stages
+  //! 1.90 %, every stage at full resolution 2.35 %.
+  int fine_stages = 2;
 };
+
+//! A coarser copy of a fit's source (e.g. from simplify_compatible): triangles over a subset of the
+//! source's vertices, coarse vertex k being source vertex `vertices[k]`.
+struct CoarseSource {
+  std::vector<Tri> triangles;
+  std::vector<int> vertices;
+};
+
+//! `mesh` simplified to about `vertices` vertices by quadric error (simplify_compatible: no triangle
+//! folds in the shape or in its bijective sphere map `map`), for fit_surface's stiff stages.
+[[nodiscard]] CoarseSource coarse_source(const TriMesh& mesh, const std::vector<Vec3>& map, int vertices);
 
 //! Minimizes Σ_ij w_ij |(y_i - y_j) - R_i (x_i - x_j)|² + μ Σ_i a_i |y_i - q_i|² over the positions y
 //! and per-vertex rotations R_i, with x = `start` (the source, aligned), w the cotangent weights
@@ -39,10 +55,12 @@ struct SurfaceFitOptions {
 //! over the target's vertices t_j and their closest points p_j on the moving source. With `guide`
 //! (#V points on the target, e.g. a first correspondence from sphere maps), the first stage pulls
 //! towards them instead: the fit then follows a bend that closest points from a rigid start would
-//! not find. Returns y. \pre `start` has #V positions of `source`.
+//! not find. With `coarse`, all but the last `fine_stages` stages run on it, and its positions and
+//! rotations are carried to every source vertex for the last ones. Returns y. \pre `start` has #V positions of `source`.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
-                                            const SurfaceFitOptions& options = {});
+                                            const SurfaceFitOptions& options = {},
+                                            const CoarseSource* coarse = nullptr);
 
 }  // namespace mm
