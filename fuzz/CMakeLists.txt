@@ -3,8 +3,9 @@
 # the Assimp path (read_mesh_from_memory), and one per other parser (parser_fuzzer.cpp: set files,
 # settings, masks, CSV, landmarks, the viewer's blend request).
 #
-# They link `mm_fuzz_io`, a static copy of the io, anim and blend sources, the core sources they
-# use, param/laplacian.cpp and param/detail/supernodal_solve.cpp (the rigid blend's solver) and
+# They link `mm_fuzz_io`, a static copy of the io, anim, blend and core sources (all of core, so a
+# new dependency on a core file cannot break only this build; the linker takes what is used),
+# param/laplacian.cpp and param/detail/supernodal_solve.cpp (the rigid blend's solver) and
 # the viewer's request parser, built with -fsanitize=fuzzer-no-link,address,undefined:
 # the shared library and the other stages need no fuzzer flags and are not rebuilt (no top-level
 # flags are needed).
@@ -15,18 +16,16 @@ endif()
 set(MM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 file(GLOB MM_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/multimorph/io/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/multimorph/anim/*.cpp ${PROJECT_SOURCE_DIR}/src/multimorph/blend/*.cpp)
-set(MM_CORE ${PROJECT_SOURCE_DIR}/src/multimorph/core)
-add_library(mm_fuzz_io STATIC ${MM_FUZZ_IO_SOURCES} ${MM_CORE}/tri_mesh.cpp ${MM_CORE}/weld.cpp ${MM_CORE}/topology.cpp
-                              ${MM_CORE}/compatible_set.cpp ${MM_CORE}/rotation.cpp
-                              ${PROJECT_SOURCE_DIR}/apps/multimorph/view/api_requests.cpp
+     ${PROJECT_SOURCE_DIR}/src/multimorph/anim/*.cpp ${PROJECT_SOURCE_DIR}/src/multimorph/blend/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/multimorph/core/*.cpp)
+add_library(mm_fuzz_io STATIC ${MM_FUZZ_IO_SOURCES} ${PROJECT_SOURCE_DIR}/apps/multimorph/view/api_requests.cpp
                               ${PROJECT_SOURCE_DIR}/src/multimorph/param/laplacian.cpp
                               ${PROJECT_SOURCE_DIR}/src/multimorph/param/detail/supernodal_solve.cpp)
 target_compile_features(mm_fuzz_io PUBLIC cxx_std_20)
 target_include_directories(mm_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps/multimorph)
 # TinyGLTF before Assimp, as src/CMakeLists.txt says why (Draco's copy of tinygltf).
 target_link_libraries(mm_fuzz_io PUBLIC Eigen3::Eigen TinyGLTF::TinyGLTF assimp::assimp nlohmann_json::nlohmann_json
-                                        pugixml::pugixml TBB::tbb SuiteSparse::CHOLMOD)
+                                        pugixml::pugixml TBB::tbb SuiteSparse::CHOLMOD CGAL::CGAL)
 target_compile_options(mm_fuzz_io PRIVATE ${MM_SANITIZERS} -fsanitize=fuzzer-no-link)
 
 foreach(format obj ply off stl wrl ase assimp)
