@@ -50,10 +50,11 @@ struct RegistrationOptions {
   int refinements = 3;
   //! Inputs with at least twice this many vertices run the fit's stiff stages on a copy simplified
   //! to this many (SurfaceFitOptions::fine_stages; 0: every stage at full resolution). Measured
-  //! (correspondence benchmark, the 12 bent, twisted and stretched copies; 9 of them have ≥ 4000
-  //! vertices): mean error 2.35 → 1.82 % (the twisted camel 6.39 → 1.88 %, the man bent 3.90 →
-  //! 2.77 %; worse: the bent G 4.39 → 4.55 %, the twisted dino 1.73 → 1.88 %); registration of the
-  //! bent camel 2.87 → 1.52 s, of the bent man 6.09 → 4.86 s.
+  //! (correspondence benchmark, the 12 bent, twisted and stretched copies, 11 of whose registered
+  //! inputs have ≥ 4000 vertices): mean error 2.35 → 1.82 % (the twisted camel 6.39 → 1.88 %, the
+  //! man bent 3.90 → 2.77 %; worse: the bent G 4.39 → 4.55 %, the twisted dino 1.73 → 1.88 %);
+  //! registration of the bent camel 2.87 → 1.52 s, of the bent man 6.09 → 4.86 s. Coarse copies of
+  //! 1000 vertices: 1.79 %, of 3000: 1.82 % (different cases gain; the bent dino 0.69 / 0.58 %).
   int coarse_fit_vertices = 2000;
   //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
   //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
