@@ -262,6 +262,22 @@ TEST(Registration, RefinementsFollowATwist) {
   EXPECT_LT(refined, 0.95 * none);
 }
 
+// A first map that misses its targets by a little where the others meet theirs (0.13 rad RMS
+// against 0.002-0.005) is trapped too: made again by the continuations, the first kept only if it
+// meets them better. The bench's twisted G, fitted with three stages at full resolution instead of
+// two, gives such a map (on this project's machines; elsewhere rounding may let it meet its
+// targets): with the old bound of 0.2 rad the refinements followed it, 7.2 % off.
+TEST(Registration, AMapThatMissesItsTargetsByALittleIsContinued) {
+  const TriMesh g = make_shape("letter_g", {.resolution = 48});
+  const truth::Deformation twist = truth::twist(g, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.012);
+  RegistrationOptions options;
+  options.fit.fine_stages = 3;
+  const double error = registered_map_error(g, copy, twist, options);
+  std::printf("twisted G (fine stages 3), registered map's error: %.3f %%\n", 100 * error);
+  EXPECT_LT(error, 0.015);
+}
+
 // A copy stretched along its long axis: the non-rigid fit, which resists stretching, starts from
 // the affine map that meets it (RegistrationOptions::affine_margin); without that start the fit
 // leaves the stretch half-met and the correspondence slides.

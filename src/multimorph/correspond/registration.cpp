@@ -509,7 +509,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       coarse = coarse_source(meshes[i], maps[i], nc);
     const CoarseSource* coarse_fit = coarse ? &*coarse : nullptr;
     std::vector<Vec3> fitted =
-        one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, {}, coarse_fit);
+        one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, options.fit, coarse_fit);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -563,7 +563,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
-      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, {}, coarse_fit);
+      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, options.fit, coarse_fit);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
       o.targets.strength = 10 * strength;
       reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);

@@ -13,6 +13,7 @@
 #include "multimorph/core/progress.h"
 #include "multimorph/core/tri_mesh.h"
 #include "multimorph/correspond/similarity.h"
+#include "multimorph/correspond/surface_fit.h"
 #include "multimorph/param/sphere_map.h"
 namespace mm {
 
@@ -75,6 +76,8 @@ struct RegistrationOptions {
   double max_distortion_ratio = 12;
   //! How every map is made; the data term (targets) is set by registration.
   SphereMapOptions sphere_map;
+  //! How the non-rigid fit runs (its coarse source is set by coarse_fit_vertices).
+  SurfaceFitOptions fit;
 };
 
 struct InputRegistration {
