@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "multimorph/core/errors.h"
 #include "multimorph/correspond/surface_fit.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
@@ -81,6 +82,17 @@ TEST(SurfaceFit, StiffStagesOnACoarseCopyFitAsWell) {
   std::printf("bent dino, fit's error: %.3f %% with the stiff stages on %d vertices, %.3f %% on all %d\n",
               100 * two_level, nc, 100 * full, dino.num_vertices());
   EXPECT_LT(two_level, 1.2 * full);
+}
+
+// A coarse source that names a vertex the source lacks, or a triangle over a vertex it lacks, is
+// refused before anything is fitted.
+TEST(SurfaceFit, ACoarseSourceNotOverTheSourcesVerticesIsRefused) {
+  const TriMesh g = make_shape("letter_g", {.resolution = 8});
+  const ClosestPointQuery on_g(g);
+  const CoarseSource wrong_vertex{{{0, 1, 2}, {0, 2, 1}}, {0, 1, g.num_vertices()}};
+  const CoarseSource wrong_triangle{{{0, 1, 3}, {0, 3, 1}}, {0, 1, 2}};
+  EXPECT_THROW((void)fit_surface(g, g.positions, g, on_g, nullptr, {}, &wrong_vertex), InvalidInput);
+  EXPECT_THROW((void)fit_surface(g, g.positions, g, on_g, nullptr, {}, &wrong_triangle), InvalidInput);
 }
 
 }  // namespace

@@ -166,6 +166,9 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
       coarse_rest.positions[k] = start[v];
       if (guide) coarse_guide[k] = (*guide)[v];
     }
+    for (const Tri& t : coarse->triangles)
+      for (int k : t)
+        if (k < 0 || k >= static_cast<int>(nc)) throw InvalidInput("fit_surface: a coarse triangle names no coarse vertex");
     std::vector<Vec3> yc = coarse_rest.positions;
     std::vector<Mat3> rc(nc, Mat3::Identity());
     run_stages(coarse_rest, target, query, guide ? &coarse_guide : nullptr, options, 0, first_fine, yc, rc);
