@@ -327,6 +327,11 @@ CompatibleSet decode_set_glb(std::string_view bytes, std::string_view name_for_e
 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
+  // A set needs no images: they are left undecoded (tinygltf's stb_image overreads the heap on
+  // malformed ones; found by fuzz_parse_set_glb).
+  loader.SetImageLoader([](tinygltf::Image*, int, std::string*, std::string*, int, int, const unsigned char*, int,
+                           void*) { return true; },
+                        nullptr);
   std::string err, warn;
   bool ok = false;
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
