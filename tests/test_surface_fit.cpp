@@ -36,8 +36,8 @@ TEST(SurfaceFit, TheTargetToSourceTermCoversTheTarget) {
 }
 
 // The fit's placed vertices against the truth: |fit_i - d(x_i)|, mean as a fraction of the diagonal.
-double fit_error(const TriMesh& source, const TriMesh& target, const truth::Deformation& d,
-                 const SurfaceFitOptions& o, const CoarseSource* coarse = nullptr) {
+double fit_error(const TriMesh& source, const TriMesh& target, const truth::Deformation& d, const SurfaceFitOptions& o,
+                 const CoarseSource* coarse = nullptr) {
   const ClosestPointQuery on_target(target);
   const std::vector<Vec3> fitted = fit_surface(source, source.positions, target, on_target, nullptr, o, coarse);
   double sum = 0;

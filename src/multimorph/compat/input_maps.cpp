@@ -40,7 +40,9 @@ InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::
     Stopwatch watch;
     std::vector<SphereMapReport> reports;
     for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
-    Registration reg = register_maps(meshes, maps, reports, {.sphere_map = map_options}, progress.prefixed(""));
+    RegistrationOptions registration;
+    registration.sphere_map = map_options;
+    Registration reg = register_maps(meshes, maps, reports, registration, progress.prefixed(""));
     out.placed = std::move(reg.placed);
     for (size_t i = 0; i < n; ++i) {
       if (reg.inputs[i].reference) out.reference = static_cast<int>(i);

@@ -505,11 +505,11 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // A large input fits its stiff stages on a simplified copy (RegistrationOptions::coarse_fit_vertices).
     const int nc = options.coarse_fit_vertices;
     std::optional<CoarseSource> coarse;
-    if (!one_surface && nc > 0 && meshes[i].num_vertices() >= 2 * nc)
-      coarse = coarse_source(meshes[i], maps[i], nc);
+    if (!one_surface && nc > 0 && meshes[i].num_vertices() >= 2 * nc) coarse = coarse_source(meshes[i], maps[i], nc);
     const CoarseSource* coarse_fit = coarse ? &*coarse : nullptr;
     std::vector<Vec3> fitted =
-        one_surface ? placed : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, options.fit, coarse_fit);
+        one_surface ? placed
+                    : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, options.fit, coarse_fit);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -527,7 +527,8 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // shows as targets missed by far or a map distorted beyond the bound. Then the map is made with
     // a pull a hundred times weaker and pulled harder in steps of ten, each from the map just made
     // (a continuation), and at the same time once more from ten times weaker again; the one that
-    // meets its targets better is kept (RegistrationOptions::continuation_start).
+    // meets its targets better is kept (RegistrationOptions::continuation_start), or the first map
+    // where it meets them better still and was not over-distorted.
     const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
     const double strength = o.targets.strength;
     SphereMap reg = sphere_map(meshes[i], o);

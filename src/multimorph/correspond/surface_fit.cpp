@@ -149,7 +149,8 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
                               const SurfaceFitOptions& options, const CoarseSource* coarse) {
   const int nv = source.num_vertices();
   if (static_cast<int>(start.size()) != nv) throw InvalidInput("fit_surface: one start position per vertex is needed");
-  if (guide && static_cast<int>(guide->size()) != nv) throw InvalidInput("fit_surface: one guide point per vertex is needed");
+  if (guide && static_cast<int>(guide->size()) != nv)
+    throw InvalidInput("fit_surface: one guide point per vertex is needed");
   const size_t stages = options.stages.size();
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
@@ -168,7 +169,8 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
     }
     for (const Tri& t : coarse->triangles)
       for (int k : t)
-        if (k < 0 || k >= static_cast<int>(nc)) throw InvalidInput("fit_surface: a coarse triangle names no coarse vertex");
+        if (k < 0 || k >= static_cast<int>(nc))
+          throw InvalidInput("fit_surface: a coarse triangle names no coarse vertex");
     std::vector<Vec3> yc = coarse_rest.positions;
     std::vector<Mat3> rc(nc, Mat3::Identity());
     run_stages(coarse_rest, target, query, guide ? &coarse_guide : nullptr, options, 0, first_fine, yc, rc);

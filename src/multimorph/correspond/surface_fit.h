@@ -56,7 +56,9 @@ struct CoarseSource {
 //! (#V points on the target, e.g. a first correspondence from sphere maps), the first stage pulls
 //! towards them instead: the fit then follows a bend that closest points from a rigid start would
 //! not find. With `coarse`, all but the last `fine_stages` stages run on it, and its positions and
-//! rotations are carried to every source vertex for the last ones. Returns y. \pre `start` has #V positions of `source`.
+//! rotations are carried to every source vertex for the last ones. Returns y.
+//! \pre `start` has #V positions of `source`. \throw InvalidInput for a guide or coarse source that
+//! does not fit the source.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
