@@ -244,15 +244,12 @@ TEST(SetGlb, TinygltfIsLibtinygltfsNotDracosCopy) {
 }
 
 // A .glb whose embedded image is malformed (fuzz_parse_set_glb found it): tinygltf's image decoder
-// (stb_image) read past its buffer. A set's images are never decoded, so it reads as any other
-// file: a clean error here, under the sanitizers too.
+// (stb_image) read past its buffer. A set's images are never decoded, so its mesh reads as a set of
+// one (a cube's 24 corners), under the sanitizers too.
 TEST(SetGlb, AMalformedEmbeddedImageIsNotDecoded) {
-  try {
-    const CompatibleSet s = read_set_glb(fs::path(MM_TEST_DATA_DIR) / "fuzz/set_glb-malformed-image.glb");
-    EXPECT_EQ(s.shapes.size(), s.names.size());
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("set_glb-malformed-image.glb"), std::string::npos) << e.what();
-  }
+  const CompatibleSet s = read_set_glb(fs::path(MM_TEST_DATA_DIR) / "fuzz/set_glb-malformed-image.glb");
+  EXPECT_EQ(s.num_objects(), 1);
+  EXPECT_EQ(s.num_vertices(), 24);
 }
 
 TEST(SetGlb, WriteRejectsBadSetsAndIsAtomic) {

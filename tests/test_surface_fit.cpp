@@ -95,5 +95,17 @@ TEST(SurfaceFit, ACoarseSourceNotOverTheSourcesVerticesIsRefused) {
   EXPECT_THROW((void)fit_surface(g, g.positions, g, on_g, nullptr, {}, &wrong_triangle), InvalidInput);
 }
 
+// A negative count of fine stages counts as none: every stage on the coarse source, the result
+// carried to the source's vertices (no stage past the last is run).
+TEST(SurfaceFit, NegativeFineStagesRunEveryStageOnTheCoarseSource) {
+  const TriMesh g = make_shape("letter_g", {.resolution = 8});
+  const ClosestPointQuery on_g(g);
+  const CoarseSource coarse = coarse_source(g, sphere_map(g).directions, g.num_vertices() / 2);
+  const auto none = fit_surface(g, g.positions, g, on_g, nullptr, {.fine_stages = 0}, &coarse);
+  const auto negative = fit_surface(g, g.positions, g, on_g, nullptr, {.fine_stages = -2}, &coarse);
+  ASSERT_EQ(none.size(), negative.size());
+  for (size_t v = 0; v < none.size(); ++v) EXPECT_EQ(none[v], negative[v]);
+}
+
 }  // namespace
 }  // namespace mm

@@ -154,9 +154,10 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
   const size_t stages = options.stages.size();
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
+  const size_t fine_stages = static_cast<size_t>(std::max(options.fine_stages, 0));
   size_t first_fine = 0;
-  if (coarse && stages > static_cast<size_t>(std::max(options.fine_stages, 0))) {
-    first_fine = stages - options.fine_stages;
+  if (coarse && stages > fine_stages) {
+    first_fine = stages - fine_stages;
     // The stiff stages on the coarse source, at its vertices' start positions (and guide points)...
     const size_t nc = coarse->vertices.size();
     TriMesh coarse_rest{std::vector<Vec3>(nc), coarse->triangles};
