@@ -126,11 +126,12 @@ TEST(Registration, TheOrderOfTheInputsDoesNotMatter) {
 
 // The registered map's error: each copy vertex's reference point at its map direction against the
 // point it came from, mean as a fraction of the original's diagonal (whichever input is the reference).
+// The maps: angle weight 10 unless told (the adaptive grid's default_angle_weight).
 double registered_map_error(const TriMesh& original, const TriMesh& copy, const truth::Deformation& d,
-                            RegistrationOptions options) {
+                            RegistrationOptions options, double angle_weight = 10.0) {
   const std::vector<TriMesh> meshes{original, copy};
   SphereMapOptions map_options;
-  map_options.angle_weight = 10.0;
+  map_options.angle_weight = angle_weight;
   std::vector<std::vector<Vec3>> maps;
   std::vector<SphereMapReport> reports;
   for (const TriMesh& m : meshes) {
@@ -188,22 +189,48 @@ const TwistedDino* twisted_dino() {
   return d.get();
 }
 
-// A twist the first pull of the map cannot follow (its coarse levels trapped: targets missed by
-// far) is reached by the continuation, a weak pull made stronger in steps, made from two starts at
-// once (RegistrationOptions::continuation_start and ten times weaker), the one that meets its
-// targets better kept.
+// A twist the first pull of a map made coarse to fine cannot follow (its coarse levels trapped:
+// targets missed by far) is reached by the continuation, a weak pull made stronger in steps, made
+// from two starts at once (RegistrationOptions::continuation_start and ten times weaker), the one
+// that meets its targets better kept. (By default the dino's targets are untangled instead.)
 TEST(Registration, ATrappedPullIsContinued) {
   const TwistedDino* d = twisted_dino();
   if (!d) GTEST_SKIP() << "no CGAL data mesh dino.off";
-  const double error = d->default_error;
   // The first map misses its targets by 1.7 rad (RMS). From 0.01 of the pull the continuation
   // ends 0.11 rad from them (0.024 rad on one thread), from 0.001 at 0.022 rad; from 0.03 it ends
   // at 0.66 rad, from 0.003 at 0.022 rad.
-  const double weaker = registered_map_error(d->dino, d->copy, d->twist, {.continuation_start = 0.03});
-  std::printf("twisted dino, registered map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n", 100 * error,
-              100 * weaker);
-  EXPECT_LT(error, 0.01);   // measured 0.68 %; 1.17 % with the continuation from 0.01 alone
-  EXPECT_LT(weaker, 0.01);  // measured 0.69 %
+  const double error = registered_map_error(d->dino, d->copy, d->twist, {.untangle = false});
+  const double weaker =
+      registered_map_error(d->dino, d->copy, d->twist, {.untangle = false, .continuation_start = 0.03});
+  std::printf("twisted dino, coarse-to-fine map's error: %.3f %% (continued from 0.03 of the pull: %.3f %%)\n",
+              100 * error, 100 * weaker);
+  EXPECT_LT(error, 0.01);   // measured 0.74 %; 1.17 % with the continuation from 0.01 alone
+  EXPECT_LT(weaker, 0.01);  // measured 0.74 %
+}
+
+// A re-triangulated copy with a thin part (CGAL's dino, its tail): a map made coarse to fine with
+// the targets stays trapped there, while the targets untangled where they fold meet them. The
+// adaptive grid (the default) puts a quarter of its vertices on the tail, so the outputs show it.
+TEST(Registration, UntangledTargetsMeetAThinPartThatTrapsACoarseToFineMap) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const TriMesh copy = truth::isotropic_copy(dino, 0.012);
+  CompatOptions options;
+  options.measure = false;
+  const auto output_error = [&](bool untangle) {
+    options.registration.untangle = untangle;
+    const CompatResult r = make_compatible({dino, copy}, {"dino", "copy"}, options);
+    const InputRegistration& g = r.report.inputs[r.report.inputs[0].registration.reference ? 1 : 0].registration;
+    EXPECT_TRUE(g.registered);
+    EXPECT_EQ(g.untangled, untangle);
+    return error_of(r, truth::identity(), dino).mean;
+  };
+  const double untangled = output_error(true), coarse_to_fine = output_error(false);
+  std::printf("re-triangulated dino, outputs' error: %.3f %% untangled, %.3f %% coarse to fine\n", 100 * untangled,
+              100 * coarse_to_fine);
+  EXPECT_LT(untangled, 0.006);
+  EXPECT_LT(untangled, 0.5 * coarse_to_fine);
 }
 
 // OpenBLAS (CHOLMOD's BLAS) held to one thread while this lives, where the BLAS is OpenBLAS.
@@ -262,7 +289,7 @@ TEST(Registration, RefinementsFollowATwist) {
   EXPECT_LT(refined, 0.95 * none);
 }
 
-// A first map that misses its targets by a little where the others meet theirs (0.13 rad RMS
+// A first map made coarse to fine that misses its targets by a little where the others meet theirs (0.13 rad RMS
 // against 0.002-0.005) is trapped too: made again by the continuations, the first kept only if it
 // meets them better. The bench's twisted G, fitted with three stages at full resolution instead of
 // two, gives such a map (on this project's machines; elsewhere rounding may let it meet its
@@ -272,6 +299,7 @@ TEST(Registration, AMapThatMissesItsTargetsByALittleIsContinued) {
   const truth::Deformation twist = truth::twist(g, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.012);
   RegistrationOptions options;
+  options.untangle = false;
   options.fit.fine_stages = 3;
   const double error = registered_map_error(g, copy, twist, options);
   std::printf("twisted G (fine stages 3), registered map's error: %.3f %%\n", 100 * error);

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -304,6 +305,64 @@ TEST(SphereMap, ImproveKeepsBijectivityAndLowersEnergy) {
   std::vector<Vec3> mirrored = start.directions;
   for (Vec3& u : mirrored) u.x() = -u.x();
   EXPECT_THROW((void)improve_sphere_map(mesh, mirrored), InvalidInput);
+}
+
+// Folds opened where they are and the rest of the map left as it was: an icosphere's own map with
+// three vertices far apart each pushed across a neighbour (its fan overlaps itself) comes back
+// bijective, every vertex beyond the untangled rings (at most 4 growths of 2) exactly in place.
+TEST(SphereMap, UntangleOpensFoldsAndLeavesTheRest) {
+  const TriMesh m = icosphere(4);
+  std::vector<Vec3> u = m.positions;
+  for (Vec3& d : u) d.normalize();
+  std::vector<int> dist(m.num_vertices(), -1), front;
+  for (const int f : {0, m.num_faces() / 3, 2 * m.num_faces() / 3}) {
+    const Tri t = m.triangles[f];
+    u[t[0]] = (u[t[1]] * 1.2 - 0.2 * u[t[0]]).normalized();
+  }
+  for (const Tri& t : m.triangles)
+    if (orientation_on_sphere(u[t[0]], u[t[1]], u[t[2]]) <= 0)
+      for (int x : t) dist[x] = 0, front.push_back(x);
+  ASSERT_FALSE(front.empty());
+  // Rings around the folded faces' corners (breadth first over the faces).
+  for (int ring = 1; !front.empty(); ++ring) {
+    std::vector<int> next;
+    for (const Tri& t : m.triangles)
+      for (int k = 0; k < 3; ++k)
+        if (dist[t[k]] == ring - 1)
+          for (int x : t)
+            if (dist[x] < 0) dist[x] = ring, next.push_back(x);
+    front = std::move(next);
+  }
+  const std::optional<SphereMap> out = untangle_sphere_map(m, u);
+  ASSERT_TRUE(out.has_value());
+  EXPECT_TRUE(check_sphere_map(m.triangles, out->directions).bijective());
+  EXPECT_EQ(out->report.method, "untangle");
+  int far = 0;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (dist[v] > 9) {
+      ++far;
+      EXPECT_EQ(out->directions[v], u[v].normalized()) << v;  // normalized once more, as every input
+    }
+  EXPECT_GT(far, m.num_vertices() / 2);
+}
+
+// A bijective map is returned as it is; a map inside out as a whole comes back bijective or not at
+// all, never folded; bad sizes and directions are refused.
+TEST(SphereMap, UntangleReturnsOnlyBijectiveMaps) {
+  const TriMesh m = icosphere(2);
+  std::vector<Vec3> unit = m.positions;
+  for (Vec3& d : unit) d.normalize();
+  const std::optional<SphereMap> same = untangle_sphere_map(m, unit);
+  ASSERT_TRUE(same.has_value());
+  for (size_t v = 0; v < unit.size(); ++v) EXPECT_EQ(same->directions[v], unit[v].normalized()) << v;
+  std::vector<Vec3> mirrored = unit;
+  for (Vec3& p : mirrored) p.x() = -p.x();
+  const std::optional<SphereMap> opened = untangle_sphere_map(m, mirrored);
+  if (opened) EXPECT_TRUE(check_sphere_map(m.triangles, opened->directions).bijective());
+  EXPECT_THROW((void)untangle_sphere_map(m, std::vector<Vec3>(3, Vec3::UnitZ())), InvalidInput);
+  std::vector<Vec3> zero = m.positions;
+  zero[5] = Vec3::Zero();
+  EXPECT_THROW((void)untangle_sphere_map(m, zero), InvalidInput);
 }
 
 // ---- the stateful form ------------------------------------------------------------------------

@@ -40,6 +40,7 @@ nlohmann::json registration_json(const InputRegistration& g) {
           {"to_reference", similarity_json(g.to_reference)},
           {"alike", g.alike},
           {"warped", g.registered},
+          {"map_untangled", g.untangled},
           {"kept_because", g.kept_because},
           {"targets_folded_percent", 100 * g.targets_folded},
           {"distortion_ratio", g.distortion_ratio},

@@ -28,6 +28,7 @@ py::dict to_dict(const InputRegistration& g) {
   d["reference"] = g.reference, d["to_reference"] = to_dict(g.to_reference);
   d["orientation_deg"] = g.orientation_deg, d["orientation_score"] = g.orientation_score;
   d["runner_up_score"] = g.runner_up_score, d["alike"] = g.alike, d["registered"] = g.registered;
+  d["untangled"] = g.untangled;
   d["kept_because"] = g.kept_because, d["targets_folded"] = g.targets_folded;
   d["distortion_ratio"] = g.distortion_ratio, d["residual_before"] = g.residual_before;
   d["residual"] = g.residual, d["seconds"] = g.seconds;

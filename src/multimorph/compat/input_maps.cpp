@@ -40,7 +40,7 @@ InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::
     Stopwatch watch;
     std::vector<SphereMapReport> reports;
     for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
-    RegistrationOptions registration;
+    RegistrationOptions registration = options.registration;
     registration.sphere_map = map_options;
     Registration reg = register_maps(meshes, maps, reports, registration, progress.prefixed(""));
     out.placed = std::move(reg.placed);

@@ -86,6 +86,8 @@ struct CompatOptions {
   //! How each input is mapped. angle_weight unset: default_angle_weight(method). `progress` and
   //! `targets` must be left empty (progress goes to CompatOptions::progress; registration sets targets).
   SphereMapOptions sphere_map;
+  //! How registration runs (AlignMode::Auto); its sphere_map is replaced by the one above.
+  RegistrationOptions registration;
   ProgressCallback progress;
 };
 

@@ -522,19 +522,29 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       r.seconds = watch.lap();
       return;
     }
-    // The map remade coarse to fine with the data term. A strong pull can trap the coarse levels
-    // (a few vertices cannot all reach targets far apart: the man's limbs, a twisted dino), which
-    // shows as targets missed by far or a map distorted beyond the bound. Then the map is made with
-    // a pull a hundred times weaker and pulled harder in steps of ten, each from the map just made
-    // (a continuation), and at the same time once more from ten times weaker again; the one that
-    // meets its targets better is kept (RegistrationOptions::continuation_start), or the first map
-    // where it meets them better still and was not over-distorted.
+    // The map is first the targets themselves, untangled where they fold (untangle_sphere_map):
+    // it meets them everywhere else, where a map made coarse to fine can stay trapped on a thin
+    // part (the dino's tail against its remesh: 1.96 % off the truth, untangled 0.32 %). Where the
+    // folds do not open, or the untangled map is distorted beyond the bound, the map is remade coarse
+    // to fine with the data term. A strong pull can trap its coarse levels (a few vertices cannot all
+    // reach targets far apart: the man's limbs, a twisted dino), which shows as targets missed by
+    // far or a map distorted beyond the bound. Then the map is made with a pull a hundred times
+    // weaker and pulled harder in steps of ten, each from the map just made (a continuation), and
+    // at the same time once more from ten times weaker again; the one that meets its targets better
+    // is kept (RegistrationOptions::continuation_start), or the first map where it meets them
+    // better still and was not over-distorted.
     const double own_distortion = distortion_energy(meshes[i], maps[i], options.sphere_map);
     const double strength = o.targets.strength;
-    SphereMap reg = sphere_map(meshes[i], o);
-    r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
+    const auto distortion_ratio = [&](const SphereMap& m) {
+      return distortion_energy(meshes[i], m.directions, options.sphere_map) / own_distortion;
+    };
+    std::optional<SphereMap> untangled;
+    if (options.untangle) untangled = untangle_sphere_map(meshes[i], o.targets.directions, o);
+    if (untangled && distortion_ratio(*untangled) > options.max_distortion_ratio) untangled.reset();
+    SphereMap reg = untangled ? *untangled : sphere_map(meshes[i], o);
+    r.distortion_ratio = distortion_ratio(reg);
     const bool distorted = r.distortion_ratio > options.max_distortion_ratio;
-    if (reg.report.target_rms >= kTrapped || distorted) {
+    if (!untangled && (reg.report.target_rms >= kTrapped || distorted)) {
       SphereMap first = std::move(reg);
       const auto continuation = [&](double start) {
         SphereMapOptions c = o;
@@ -567,15 +577,25 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, options.fit, coarse_fit);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
       o.targets.strength = 10 * strength;
+      // A map not untangled yet tries again with the new targets (the twisted camel's first
+      // targets do not open; its second do: 1.98 → 0.48 % off the truth).
+      if (options.untangle && !untangled) {
+        SphereMapOptions u = o;
+        u.targets.strength = strength;
+        untangled = untangle_sphere_map(meshes[i], o.targets.directions, u);
+        if (untangled && distortion_ratio(*untangled) > options.max_distortion_ratio) untangled.reset();
+        if (untangled) reg = std::move(*untangled);
+      }
       reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
     }
-    r.distortion_ratio = distortion_energy(meshes[i], reg.directions, options.sphere_map) / own_distortion;
+    r.distortion_ratio = distortion_ratio(reg);
     if (r.distortion_ratio > options.max_distortion_ratio) {
       char why[96];
       std::snprintf(why, sizeof why, "the match would distort its map %.0fx", r.distortion_ratio);
       r.kept_because = why;
     } else {
       r.registered = true;
+      r.untangled = untangled.has_value();
       r.residual = residual(input, fitted, sample(reference, ref_locator, reg.directions), reference);
       maps[i] = std::move(reg.directions);
       reports[i] = std::move(reg.report);

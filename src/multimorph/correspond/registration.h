@@ -57,6 +57,12 @@ struct RegistrationOptions {
   //! registration of the bent camel 2.87 → 1.52 s, of the bent man 6.09 → 4.86 s. Coarse copies of
   //! 1000 vertices: 1.79 %, of 3000: 1.82 % (different cases gain; the bent dino 0.69 / 0.58 %).
   int coarse_fit_vertices = 2000;
+  //! Each warped map is first its targets themselves, untangled where they fold
+  //! (untangle_sphere_map); the map is made coarse to fine with the targets (below) only where the
+  //! folds do not open. Measured (correspondence benchmark, mean error): the 12 re-triangulated and
+  //! turned copies 0.16-2.16 → 0.14-0.52 % (the dino's remesh 1.96 → 0.32 %, the man's decimated copy
+  //! 2.16 → 0.16 %), the 12 bent, twisted and stretched ones 1.82 → 0.94 % on average.
+  bool untangle = true;
   //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
   //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
   //! harder in steps of ten (a continuation); a second continuation from ten times weaker again
@@ -89,6 +95,7 @@ struct InputRegistration {
   bool alike = false;            //!< alike in shape: its map was turned to the reference, and a warp tried
   bool registered = false;       //!< its map was warped (else its own map, turned, was kept)
   std::string kept_because;      //!< why a warp was not kept (empty: it was, or none was tried)
+  bool untangled = false;        //!< its warped map began as its targets, untangled (else coarse to fine)
   double targets_folded = 0;     //!< share of its triangles that fold with every vertex at its target
   double distortion_ratio = 1;   //!< the warped map's distortion energy over the own map's
   //! RMS distance between its vertices, fitted onto the reference, and the reference points their map

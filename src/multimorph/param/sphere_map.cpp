@@ -356,4 +356,32 @@ SphereMap improve_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions, 
   return result;
 }
 
+std::optional<SphereMap> untangle_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions,
+                                             const SphereMapOptions& options) {
+  require_sphere_mappable(mesh);
+  if (static_cast<int>(directions.size()) != mesh.num_vertices())
+    throw InvalidInput("untangle_sphere_map: " + std::to_string(directions.size()) + " directions for " +
+                       std::to_string(mesh.num_vertices()) + " vertices");
+  check_targets(options.targets, directions.size());
+  for (const Vec3& d : directions)
+    if (!d.allFinite() || !(d.norm() > 0)) throw InvalidInput("untangle_sphere_map: a direction is not a unit vector");
+  const Compaction compact(mesh.triangles, mesh.num_vertices());
+  const TriMesh m = compact.mesh(mesh.positions);
+  std::vector<Vec3> u = compact.mesh(directions).positions;
+  SphereMapOptions o = options;
+  if (!o.targets.empty() && !compact.identity) o.targets = compact_targets(o.targets, compact.to_full);
+  for (Vec3& x : u) x.normalize();
+  Stopwatch clock;
+  if (!detail::untangle_stretch(m, u, stretch_options(o)) || !check_sphere_map(m.triangles, u).bijective())
+    return std::nullopt;
+  SphereMap result;
+  result.report.stage_seconds.emplace_back("untangling", clock.lap());
+  result.report.method = "untangle";
+  fill_distortion(result.report, m, u);
+  if (!o.targets.empty()) result.report.target_rms = target_rms(u, o.targets);
+  result.report.stage_seconds.emplace_back("check and report", clock.lap());
+  result.directions = compact.expand(std::move(u), mesh.num_vertices());
+  return result;
+}
+
 }  // namespace mm

@@ -138,6 +138,16 @@ struct BijectivityCheck {
 [[nodiscard]] SphereMap improve_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions,
                                            const SphereMapOptions& options = {});
 
+//! A bijective map near `directions`, which may fold (a correspondence's targets put on the mesh):
+//! the vertices of its folded triangles and a few rings around them are untangled under the
+//! distortion energy plus the targets' data term, the rest stays where it is; the result is
+//! checked exactly. Returns nothing when the folds do not open or the result does not cover the
+//! sphere once (a region mapped inside out as a whole); then make the map coarse to fine with the
+//! targets (sphere_map) instead.
+//! \pre as sphere_map. \throw TopologyError for a bad mesh, InvalidInput for bad options or sizes.
+[[nodiscard]] std::optional<SphereMap> untangle_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions,
+                                                           const SphereMapOptions& options = {});
+
 //! Maps many meshes of one connectivity (animation frames, the shapes of a CompatibleSet): keeps
 //! the validation, the edge topology, the collapse hierarchy (its order is chosen from the first
 //! geometry; it is valid for any) and the sparse Cholesky analyses. One map() at a time.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 
 #include "multimorph/core/sphere_predicates.h"
@@ -73,6 +74,24 @@ void Stretch::face_rep(int f) {
 
 Stretch::Kernel Stretch::kernel(double w, double a, double k) const {
   if (!(k > 0)) return {0, 0, 0, 0, 0};  // a face that stands for no surface
+  if (untangle > 0) {
+    // χ(a, ε) and its derivatives; for a < 0 written without cancellation: ε² / (2 (√(ε² + a²) - a)).
+    const double eps = untangle * k, r = std::hypot(eps, a);
+    const double chi = a >= 0 ? 0.5 * (a + r) : 0.5 * eps * eps / (r - a);
+    const double d1 = chi / r, d2 = 0.5 * eps * eps / (r * r * r);
+    if (area_kind_) {
+      // (α k w + k² + a²) / χ: Garanzha et al.'s (det² + 1) / χ with the angle term; its a² part
+      // sums to a constant on a bijective map, but here it keeps faces from growing without cost
+      // while their neighbours stay inside out.
+      const double n = alpha_ * k * w + k * k + a * a, ic = 1 / chi;
+      const double e = n * ic, n_a = 2 * a;
+      const double e_a = n_a * ic - n * d1 * ic * ic;
+      const double e_aa = 2 * ic - 2 * n_a * d1 * ic * ic - n * d2 * ic * ic + 2 * n * d1 * d1 * ic * ic * ic;
+      return {e, alpha_ * k * ic, e_a, -alpha_ * k * d1 * ic * ic, e_aa};
+    }
+    const Kernel q = barrier(w, chi, k);
+    return {q.e, q.e_w, q.e_a * d1, q.e_wa * d1, q.e_aa * d1 * d1 + q.e_a * d2};
+  }
   // Below det J = kDetFloor (or where a rounds to <= 0 while the exact predicate says positive)
   // the barrier continues as its second-order Taylor polynomial: finite, so one such face
   // neither freezes its vertices nor stops the optimization, and still decreasing in a, so
@@ -199,7 +218,7 @@ bool Stretch::newton(int i) {
   for (int tries = 0; tries < 20; ++tries, t *= 0.5) {
     const Vec3 x = (xi + t * step).normalized();
     if (x == xi) return false;
-    if (!(vertex_energy(i, x) <= e0 + 1e-4 * t * slope) || !positive_at(i, x)) continue;
+    if (!(vertex_energy(i, x) <= e0 + 1e-4 * t * slope) || (untangle == 0 && !positive_at(i, x))) continue;
     X[i] = x;
     return (x - xi).squaredNorm() > kMoved * reach;
   }
@@ -312,12 +331,12 @@ void Stretch::prepare_global(const std::vector<int>& verts, const std::vector<in
   for (int f : faces) {
     const Tri& t = tris[f];
     for (int s = 0; s < 3; ++s) {
+      // A vertex outside `verts` (pinned: untangle_stretch's region border) is a fixed boundary.
       const int a = G.index[t[(s + 1) % 3]], b = G.index[t[(s + 2) % 3]];
       const double w = cot[f][s];
-      trip.emplace_back(std::max(a, b), std::min(a, b), -w);
-      diag[a] += w;
-      diag[b] += w;
-      trace += 2 * w;
+      if (a >= 0 && b >= 0) trip.emplace_back(std::max(a, b), std::min(a, b), -w);
+      if (a >= 0) diag[a] += w, trace += w;
+      if (b >= 0) diag[b] += w, trace += w;
     }
   }
   for (int x : verts) m += mass[x];
@@ -359,7 +378,7 @@ bool Stretch::global_step(const std::vector<int>& verts, const std::vector<int>&
     tbb::parallel_for(size_t{0}, n,
                       [&](size_t k) { X[verts[k]] = (G.backup[k] + t * Vec3(d.row(k).transpose())).normalized(); });
     const double e_new = energy(verts, faces);
-    if (e_new <= e + 1e-4 * t * slope && all_positive(faces)) {
+    if (e_new <= e + 1e-4 * t * slope && (untangle > 0 || all_positive(faces))) {
       G.step = t;
       e = e_new;
       return true;
@@ -444,6 +463,101 @@ StretchStats optimize_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const S
   stats.final_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   u = std::move(st.X);
   return stats;
+}
+
+bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOptions& opt) {
+  constexpr int kGrowths = 4;  // a region that will not open grows by kRings rings, this many times
+  constexpr int kRings = 2;
+  constexpr int kRounds = 30;  // ε updates per region
+  // Folds multiply while ε is large and the region flows; once ε is below kStallEpsilon, kStall
+  // rounds without fewer folded faces mean the region is too small to open (then it grows).
+  constexpr int kStall = 3;
+  constexpr double kStallEpsilon = 1e-4;
+  constexpr int kSweeps = 4;   // local sweeps per ε (10: as good, 1.1-1.3x the time)
+  // ε starts at det J = 1 (the area-equalized face) and falls at least by half a round (the
+  // paper's σ >= 0.1 took 30 rounds to fall from 25 to 2 on the camel's targets, unopened).
+  constexpr double kStartEpsilon = 1, kMinDecrease = 0.5;
+  Stretch st(mesh, opt);
+  init_full(st, mesh, u);
+  set_targets(st, opt);
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  std::vector<int> all_verts(nv), all_faces(nf);
+  for (int x = 0; x < nv; ++x) all_verts[x] = x;
+  for (int f = 0; f < nf; ++f) all_faces[f] = f;
+  st.recompute(all_verts, all_faces);
+  const auto positive = [&](int f) {
+    const Tri& t = st.tris[f];
+    return orientation_on_sphere(st.X[t[0]], st.X[t[1]], st.X[t[2]]) > 0;
+  };
+  const auto chi = [](double a, double eps) {
+    const double r = std::hypot(eps, a);
+    return a >= 0 ? 0.5 * (a + r) : 0.5 * eps * eps / (r - a);
+  };
+  std::vector<char> in_region(nv, 0), active(nv, 0), moved(nv, 0);
+  for (int growth = 0; growth < kGrowths; ++growth) {
+    // The region: the corners of the folded faces (added to the last region), and kRings rings.
+    bool folded = false;
+    for (int f = 0; f < nf; ++f)
+      if (!positive(f)) {
+        folded = true;
+        for (int x : st.tris[f]) in_region[x] = 1;
+      }
+    if (!folded) break;
+    for (int ring = 0; ring < kRings; ++ring) {
+      const std::vector<char> before = in_region;
+      for (int x = 0; x < nv; ++x)
+        if (before[x])
+          for (int f : st.vf[x])
+            for (int y : st.tris[f]) in_region[y] = 1;
+    }
+    std::vector<int> verts, faces;
+    for (int x = 0; x < nv; ++x)
+      if (in_region[x]) verts.push_back(x);
+    for (int f = 0; f < nf; ++f) {
+      const Tri& t = st.tris[f];
+      if (in_region[t[0]] || in_region[t[1]] || in_region[t[2]]) faces.push_back(f);
+    }
+    st.pinned.assign(nv, 1);
+    for (int x : verts) st.pinned[x] = 0;
+    const auto classes = st.colour(verts);
+    Stretch::Global global;
+    st.prepare_global(verts, faces, global);
+    const auto folded_count = [&] {
+      return static_cast<int>(std::count_if(faces.begin(), faces.end(), [&](int f) { return !positive(f); }));
+    };
+    const auto smallest_det = [&] {  // over the region, of det J = a / k
+      double d = std::numeric_limits<double>::infinity();
+      for (int f : faces) {
+        const Tri& t = st.tris[f];
+        const double k = st.scale * st.rep[f];
+        if (k > 0) d = std::min(d, 0.5 * st.X[t[0]].dot(st.X[t[1]].cross(st.X[t[2]])) / k);
+      }
+      return d;
+    };
+    st.untangle = kStartEpsilon;
+    int fewest = folded_count(), since = 0;
+    for (int round = 0; round < kRounds && since < kStall; ++round) {
+      const double e_before = st.energy(verts, faces);
+      double e = e_before;
+      st.global_step(verts, faces, global, e);
+      for (int x : verts) active[x] = 1;
+      for (int s = 0; s < kSweeps && std::any_of(verts.begin(), verts.end(), [&](int x) { return active[x] != 0; }); ++s)
+        st.sweep(classes, verts, active, moved);
+      const int now = folded_count();
+      if (now == 0) break;
+      since = now < fewest || st.untangle > kStallEpsilon ? 0 : since + 1;
+      fewest = std::min(fewest, now);
+      // ε so that the most inside-out face's χ falls by the energy's relative decrease (at least
+      // kMinDecrease): χ(d, ε) = μ when ε = 2 √(μ (μ - d)).
+      const double d_min = smallest_det();
+      const double sigma = std::max(1 - st.energy(verts, faces) / e_before, kMinDecrease);
+      const double mu = (1 - sigma) * chi(d_min, st.untangle);
+      st.untangle = d_min < mu ? std::max(2 * std::sqrt(mu * (mu - d_min)), 1e-12) : 1e-12;
+    }
+  }
+  const bool untangled = std::all_of(all_faces.begin(), all_faces.end(), positive);
+  if (untangled) u = std::move(st.X);
+  return untangled;
 }
 
 }  // namespace mm::detail

@@ -72,6 +72,10 @@ class Stretch {
   std::vector<Vec3> target;  // empty: no data term
   std::vector<double> pull;
   std::vector<char> pinned;  // vertices that never move (empty: none)
+  // Untangling (untangle_stretch): > 0 replaces the map area a by χ(a, ε) = (a + √(ε² + a²)) / 2 with
+  // ε = untangle x the face's reference area, finite and decreasing in a for every a, and moves
+  // are no longer checked for positivity, so that folded faces can open.
+  double untangle = 0;
 
   void init_storage(int nv, int nf);
 
@@ -176,6 +180,14 @@ void init_full(Stretch& st, const TriMesh& mesh, const std::vector<Vec3>& u);
 
 //! Flip-free sweeps of the stretch energy from a bijective map of the full mesh.
 StretchStats optimize_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOptions& options);
+
+//! Untangles a map that folds (a correspondence's targets put on the mesh): the vertices of its
+//! non-positive faces and a few rings around them move, minimizing the energy with the map area
+//! regularized (Garanzha, Kaporin, Kudryavtseva, Protais, Ray & Sokolov 2021, "Foldover-free maps
+//! in 50 lines of code": ε lowered as the smallest det J rises), the rest stays. Rings grow when a
+//! region will not open. Returns whether every face is positive (exact predicate); `u` is then
+//! that map. The caller checks that it covers the sphere once.
+bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOptions& options);
 
 //! Optimizer thresholds shared by every caller.
 inline constexpr double kLevelTolerance = 3e-3;     // of the excess energy
