@@ -538,36 +538,55 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     const auto distortion_ratio = [&](const SphereMap& m) {
       return distortion_energy(meshes[i], m.directions, options.sphere_map) / own_distortion;
     };
-    std::optional<SphereMap> untangled;
-    if (options.untangle) untangled = untangle_sphere_map(meshes[i], o.targets.directions, o);
-    if (untangled && distortion_ratio(*untangled) > options.max_distortion_ratio) untangled.reset();
-    SphereMap reg = untangled ? *untangled : sphere_map(meshes[i], o);
-    r.distortion_ratio = distortion_ratio(reg);
-    const bool distorted = r.distortion_ratio > options.max_distortion_ratio;
-    if (!untangled && (reg.report.target_rms >= kTrapped || distorted)) {
-      SphereMap first = std::move(reg);
-      const auto continuation = [&](double start) {
-        SphereMapOptions c = o;
-        c.targets.strength = start * strength;
-        SphereMap m = sphere_map(meshes[i], c);
-        c.max_iterations = 100;
-        for (const double step : {0.1, 1.0}) {
-          c.targets.strength = step * strength;
-          m = improve_sphere_map(meshes[i], std::move(m.directions), c);
-        }
-        return m;
-      };
-      SphereMap weaker;
-      tbb::parallel_invoke([&] { reg = continuation(options.continuation_start); },
-                           [&] { weaker = continuation(0.1 * options.continuation_start); });
-      if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
-      if (!distorted && first.report.target_rms < reg.report.target_rms) reg = std::move(first);
+    // Each map ends with one more round pulled 10x harder, from the map just made: it starts
+    // close to its answer. (More rounds fit the vertices better but make the map jagged where
+    // targets disagree.)
+    SphereMapOptions pull = o;
+    pull.max_iterations = 100;
+    pull.targets.strength = 10 * strength;
+    // The targets untangled and pulled, or nothing where they do not open or distort the map beyond
+    // the bound (an untangled region is near-degenerate until that pull smooths it).
+    const auto untangled_map = [&](const SphereMapOptions& with) -> std::optional<SphereMap> {
+      SphereMapOptions u = with;
+      u.targets.strength = strength;
+      std::optional<SphereMap> m = untangle_sphere_map(meshes[i], with.targets.directions, u);
+      if (!m) return std::nullopt;
+      SphereMap pulled = improve_sphere_map(meshes[i], std::move(m->directions), with);
+      if (distortion_ratio(pulled) > options.max_distortion_ratio) return std::nullopt;
+      return pulled;
+    };
+    std::optional<SphereMap> first_untangled;
+    if (options.untangle) first_untangled = untangled_map(pull);
+    bool untangled = first_untangled.has_value();
+    SphereMap reg;
+    if (untangled) {
+      reg = std::move(*first_untangled);
+    } else {
+      reg = sphere_map(meshes[i], o);
+      r.distortion_ratio = distortion_ratio(reg);
+      const bool distorted = r.distortion_ratio > options.max_distortion_ratio;
+      if (reg.report.target_rms >= kTrapped || distorted) {
+        SphereMap first = std::move(reg);
+        const auto continuation = [&](double start) {
+          SphereMapOptions c = o;
+          c.targets.strength = start * strength;
+          SphereMap m = sphere_map(meshes[i], c);
+          c.max_iterations = 100;
+          for (const double step : {0.1, 1.0}) {
+            c.targets.strength = step * strength;
+            m = improve_sphere_map(meshes[i], std::move(m.directions), c);
+          }
+          return m;
+        };
+        SphereMap weaker;
+        tbb::parallel_invoke([&] { reg = continuation(options.continuation_start); },
+                             [&] { weaker = continuation(0.1 * options.continuation_start); });
+        if (weaker.report.target_rms < reg.report.target_rms) reg = std::move(weaker);
+        if (!distorted && first.report.target_rms < reg.report.target_rms) reg = std::move(first);
+      }
+      reg = improve_sphere_map(meshes[i], std::move(reg.directions), pull);
     }
-    // One more round pulled 10x harder, from the map just made: it starts close to its answer.
-    // (More rounds fit the vertices better but make the map jagged where targets disagree.)
-    o.max_iterations = 100;
-    o.targets.strength = 10 * strength;
-    reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
+    o = pull;
     // Refinements of a fitted input: the registered correspondence (each vertex's reference point at
     // its new map direction) guides a new non-rigid fit, which follows more of a bend than closest
     // points from the first start did, and the map is pulled onto that fit's closest points.
@@ -579,14 +598,14 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       o.targets.strength = 10 * strength;
       // A map not untangled yet tries again with the new targets (the twisted camel's first
       // targets do not open; its second do: 1.98 → 0.48 % off the truth).
-      if (options.untangle && !untangled) {
-        SphereMapOptions u = o;
-        u.targets.strength = strength;
-        untangled = untangle_sphere_map(meshes[i], o.targets.directions, u);
-        if (untangled && distortion_ratio(*untangled) > options.max_distortion_ratio) untangled.reset();
-        if (untangled) reg = std::move(*untangled);
+      std::optional<SphereMap> m;
+      if (options.untangle && !untangled) m = untangled_map(o);
+      if (m) {
+        reg = std::move(*m);
+        untangled = true;
+      } else {
+        reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
       }
-      reg = improve_sphere_map(meshes[i], std::move(reg.directions), o);
     }
     r.distortion_ratio = distortion_ratio(reg);
     if (r.distortion_ratio > options.max_distortion_ratio) {
@@ -595,7 +614,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
       r.kept_because = why;
     } else {
       r.registered = true;
-      r.untangled = untangled.has_value();
+      r.untangled = untangled;
       r.residual = residual(input, fitted, sample(reference, ref_locator, reg.directions), reference);
       maps[i] = std::move(reg.directions);
       reports[i] = std::move(reg.report);

@@ -59,9 +59,11 @@ struct RegistrationOptions {
   int coarse_fit_vertices = 2000;
   //! Each warped map is first its targets themselves, untangled where they fold
   //! (untangle_sphere_map); the map is made coarse to fine with the targets (below) only where the
-  //! folds do not open. Measured (correspondence benchmark, mean error): the 12 re-triangulated and
-  //! turned copies 0.16-2.16 → 0.14-0.52 % (the dino's remesh 1.96 → 0.32 %, the man's decimated copy
-  //! 2.16 → 0.16 %), the 12 bent, twisted and stretched ones 1.82 → 0.94 % on average.
+  //! folds do not open or the map would be distorted beyond max_distortion_ratio. Measured
+  //! (correspondence benchmark, mean error): the 12 re-triangulated and turned copies 0.16-2.16 →
+  //! 0.16-0.52 % (mean 0.89 → 0.31 %; the dino's remesh 1.96 → 0.32 %, the man's decimated copy
+  //! 2.16 → 0.16 %), the 12 bent, twisted and stretched ones 1.82 → 1.10 % on average (the twisted
+  //! camel 1.88 → 0.48 %, the man bent 2.77 → 1.19 %; the bent G 4.55 → 4.87 %).
   bool untangle = true;
   //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
   //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
