@@ -263,6 +263,7 @@ Alignment surface_icp(const Shape& input, const SurfaceSamples& in, const Shape&
 // the input as it stands; each is refined by a short ICP on few samples, the best few by a longer
 // one. The input as it stands wins unless another is clearly better.
 Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions& options, InputRegistration& r) {
+  constexpr int kFinalIterations = 50;
   const double size = std::sqrt(ref.total_area / std::max(input.total_area, 1e-300));
   auto start = [&](const Mat3& rot) {
     Similarity s;
@@ -278,43 +279,49 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
   const SurfaceSamples ref_exact = surface_samples(*ref.mesh, ref.area, 500);
   const double diag = ref.diagonal;
   const Alignment as_is = surface_icp(input, in_exact, ref, ref_exact, start(Mat3::Identity()), 20);
-  if (!options.orientation_search) {
-    r.orientation_score = as_is.score;
-    return as_is;
-  }
-  std::vector<Similarity> starts;
-  for (int flip = 0; flip < 4; ++flip) {
-    Mat3 d = Mat3::Identity();
-    if (flip & 1) d(0, 0) = -1, d(2, 2) = -1;
-    if (flip & 2) d(1, 1) = -1, d(2, 2) *= -1;
-    starts.push_back(start(ref.frame.axes.transpose() * d * input.frame.axes));
-  }
-  for (const Mat3& q : cube_rotations())
-    if (!q.isIdentity()) starts.push_back(start(q));
-  std::vector<Alignment> coarse(starts.size());
-  tbb::parallel_for(size_t{0}, starts.size(), [&](size_t k) { coarse[k] = icp(in_few, ref_few, diag, starts[k], 10); });
-  std::sort(coarse.begin(), coarse.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
-  auto apart = [](const Alignment& x, const Alignment& y) {
-    return Similarity{x.similarity.rotation * y.similarity.rotation.transpose()}.angle_deg() > 20;
-  };
-  // The best two orientations apart from the frame as it stands and from each other, refined and
-  // scored as the frame as it stands was (surface ICP), so that the scores compare.
-  std::vector<Alignment> fine;
-  for (const Alignment& c : coarse) {
-    if (fine.size() == 2) break;
-    bool near = !apart(c, as_is);
-    for (const Alignment& f : fine) near |= !apart(c, f);
-    if (!near) fine.push_back(surface_icp(input, in_exact, ref, ref_exact, c.similarity, 15));
-  }
-  std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
   Alignment best = as_is;
-  double runner_up = fine.empty() ? 0.0 : fine.front().score;
-  if (!fine.empty() && fine.front().score < options.orientation_margin * as_is.score &&
-      fine.front().score <= options.max_shape_residual && apart(fine.front(), as_is)) {
-    best = fine.front();
-    runner_up = as_is.score;
-    if (fine.size() > 1) runner_up = std::min(runner_up, fine[1].score);
+  double runner_up = 0;
+  if (options.orientation_search) {
+    std::vector<Similarity> starts;
+    for (int flip = 0; flip < 4; ++flip) {
+      Mat3 d = Mat3::Identity();
+      if (flip & 1) d(0, 0) = -1, d(2, 2) = -1;
+      if (flip & 2) d(1, 1) = -1, d(2, 2) *= -1;
+      starts.push_back(start(ref.frame.axes.transpose() * d * input.frame.axes));
+    }
+    for (const Mat3& q : cube_rotations())
+      if (!q.isIdentity()) starts.push_back(start(q));
+    std::vector<Alignment> coarse(starts.size());
+    tbb::parallel_for(size_t{0}, starts.size(),
+                      [&](size_t k) { coarse[k] = icp(in_few, ref_few, diag, starts[k], 10); });
+    std::sort(coarse.begin(), coarse.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
+    auto apart = [](const Alignment& x, const Alignment& y) {
+      return Similarity{x.similarity.rotation * y.similarity.rotation.transpose()}.angle_deg() > 20;
+    };
+    // The best two orientations apart from the frame as it stands and from each other, refined and
+    // scored as the frame as it stands was (surface ICP), so that the scores compare.
+    std::vector<Alignment> fine;
+    for (const Alignment& c : coarse) {
+      if (fine.size() == 2) break;
+      bool near = !apart(c, as_is);
+      for (const Alignment& f : fine) near |= !apart(c, f);
+      if (!near) fine.push_back(surface_icp(input, in_exact, ref, ref_exact, c.similarity, 15));
+    }
+    std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
+    runner_up = fine.empty() ? 0.0 : fine.front().score;
+    if (!fine.empty() && fine.front().score < options.orientation_margin * as_is.score &&
+        fine.front().score <= options.max_shape_residual && apart(fine.front(), as_is)) {
+      best = fine.front();
+      runner_up = as_is.score;
+      if (fine.size() > 1) runner_up = std::min(runner_up, fine[1].score);
+    }
   }
+  // A copy that may be one surface with the reference is aligned to the end: its placed vertices
+  // are its correspondence when it is taken for one surface. Measured: the turned G's and man's
+  // residual 0.084 → 0.049 % and 0.39 → 0.067 % (the man's then needs no fit: 2.6 → 0.7 s), the
+  // turned G's output 0.52 → 0.40 % off the truth (its surface's mean 0.37 → 0.11 %).
+  if (best.score <= 4 * options.one_surface_residual)
+    best = surface_icp(input, in_exact, ref, ref_exact, best.similarity, kFinalIterations);
   r.orientation_deg = best.similarity.angle_deg();
   r.orientation_score = best.score;
   r.runner_up_score = runner_up;

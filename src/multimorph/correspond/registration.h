@@ -32,8 +32,9 @@ struct RegistrationOptions {
   //! Inputs at most this far from the reference after the best similarity (RMS, a fraction of its
   //! diagonal) are taken for one surface: their closest points are the correspondence, without the
   //! non-rigid fit (fit_surface) that bent, twisted or stretched copies need. Measured on the
-  //! correspondence benchmark's copies: re-triangulated and turned ones 0.03-0.11 % (the man turned
-  //! 137°: 0.39 %, the fit runs), bent, twisted and stretched ones 1.2-2.9 %.
+  //! correspondence benchmark's copies: re-triangulated and turned ones 0.03-0.11 % (an alignment
+  //! within four times this is refined by 50 more iterations: the man turned 137° 0.39 → 0.067 %),
+  //! bent, twisted and stretched ones 1.2-2.9 %.
   double one_surface_residual = 0.0025;
   //! Inputs that need the non-rigid fit start it from the best affine map of their aligned shape
   //! onto the reference when that map's residual is below this share of the similarity's (a shape

@@ -473,7 +473,7 @@ bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOp
   // rounds without fewer folded faces mean the region is too small to open (then it grows).
   constexpr int kStall = 3;
   constexpr double kStallEpsilon = 1e-4;
-  constexpr int kSweeps = 4;   // local sweeps per ε (10: as good, 1.1-1.3x the time)
+  constexpr int kSweeps = 4;  // local sweeps per ε (10: as good, 1.1-1.3x the time)
   // ε starts at det J = 1 (the area-equalized face) and falls at least by half a round (the
   // paper's σ >= 0.1 took 30 rounds to fall from 25 to 2 on the camel's targets, unopened).
   constexpr double kStartEpsilon = 1, kMinDecrease = 0.5;
@@ -541,7 +541,8 @@ bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOp
       double e = e_before;
       st.global_step(verts, faces, global, e);
       for (int x : verts) active[x] = 1;
-      for (int s = 0; s < kSweeps && std::any_of(verts.begin(), verts.end(), [&](int x) { return active[x] != 0; }); ++s)
+      for (int s = 0; s < kSweeps && std::any_of(verts.begin(), verts.end(), [&](int x) { return active[x] != 0; });
+           ++s)
         st.sweep(classes, verts, active, moved);
       const int now = folded_count();
       if (now == 0) break;
