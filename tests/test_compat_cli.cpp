@@ -349,6 +349,10 @@ TEST_F(CompatCli, RegisterAndMethodOptions) {
   EXPECT_LT(worst, 0.002 * bounding_box(a).diagonal()) << rigid.out << rigid.err;
   const auto j = nlohmann::json::parse(slurp(dir_ / "rigid" / "report.json"));
   EXPECT_NEAR(j["inputs"][1]["registration"]["orientation_deg"].get<double>(), 2.0 * 180 / 3.14159265358979, 5.0);
+  // Its map began as its targets, untangled where they fold; the summary says so.
+  EXPECT_TRUE(j["inputs"][1]["registration"]["warped"].get<bool>());
+  EXPECT_TRUE(j["inputs"][1]["registration"]["map_untangled"].get<bool>());
+  EXPECT_NE(rigid.out.find("warped (targets untangled)"), std::string::npos) << rigid.out;
   for (const std::string& bad : {"--method overlay -g ico:3", "--method overlay --crease-angle 10",
                                  "--schedule pairwise", "--register sideways", "--align upright"}) {
     const CliResult r =

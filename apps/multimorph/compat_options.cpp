@@ -183,8 +183,11 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     }
     std::printf("  registration: %s turned %.0f° (residual %.2f%%, runner-up %.2f%%), %s\n", r.name.c_str(),
                 g.orientation_deg, 100 * g.orientation_score, 100 * g.runner_up_score,
-                g.registered ? ("warped: " + fmt_percent(g.residual_before) + " -> " + fmt_percent(g.residual)).c_str()
-                             : ("own map kept: " + g.kept_because).c_str());
+                g.registered
+                    ? (std::string(g.untangled ? "warped (targets untangled): " : "warped (coarse to fine): ") +
+                       fmt_percent(g.residual_before) + " -> " + fmt_percent(g.residual))
+                          .c_str()
+                    : ("own map kept: " + g.kept_because).c_str());
     if (r.follow.matched > 0)
       std::printf("  correspondence: %s follows the reference's remesh, %d of %d matched vertices all the way\n",
                   r.name.c_str(), r.follow.reached, r.follow.matched);

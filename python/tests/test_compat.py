@@ -45,6 +45,8 @@ def test_report_matches_report_json(py_set, cli_compat):
         assert mine["hausdorff"] * 100 == pytest.approx(theirs["hausdorff_percent"], rel=1e-12)
         assert mine["sphere_map"]["mean_log_area_ratio"] == theirs["sphere_map"]["mean_log_area_ratio"]
         assert 0 < mine["hausdorff"] < 0.2
+        g, h = mine["registration"], theirs["registration"]
+        assert g["registered"] == h["warped"] and g["untangled"] == h["map_untangled"]
 
 
 def test_one_mesh_on_a_grid_has_the_grids_size():
