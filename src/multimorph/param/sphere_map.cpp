@@ -327,61 +327,71 @@ SphereMap sphere_map(const TriMesh& mesh, const SphereMapOptions& options) {
   return mapper.run(mesh.positions);
 }
 
+namespace {
+
+// A given map of `mesh` on the mesh without its unused vertices, the directions normalized and the
+// targets renumbered to match (improve_sphere_map, untangle_sphere_map).
+struct GivenMap {
+  Compaction compact;
+  TriMesh mesh;
+  std::vector<Vec3> u;
+  SphereMapOptions options;
+
+  //! \throw InvalidInput "<what>: ..." for a wrong count of directions or bad targets.
+  GivenMap(const char* what, const TriMesh& full, const std::vector<Vec3>& directions, const SphereMapOptions& o)
+      : compact(full.triangles, full.num_vertices()), options(o) {
+    if (static_cast<int>(directions.size()) != full.num_vertices())
+      throw InvalidInput(std::string(what) + ": " + std::to_string(directions.size()) + " directions for " +
+                         std::to_string(full.num_vertices()) + " vertices");
+    check_targets(options.targets, directions.size());
+    mesh = compact.mesh(full.positions);
+    u = compact.mesh(directions).positions;
+    if (!options.targets.empty() && !compact.identity)
+      options.targets = compact_targets(options.targets, compact.to_full);
+    for (Vec3& x : u) x.normalize();
+  }
+
+  // The result for the full mesh, with its distortion and target report.
+  SphereMap result(SphereMapReport report, Stopwatch& clock, int num_vertices) {
+    fill_distortion(report, mesh, u);
+    if (!options.targets.empty()) report.target_rms = target_rms(u, options.targets);
+    report.stage_seconds.emplace_back("check and report", clock.lap());
+    return {compact.expand(std::move(u), num_vertices), std::move(report)};
+  }
+};
+
+}  // namespace
+
 SphereMap improve_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions, const SphereMapOptions& options) {
   require_sphere_mappable(mesh);
-  if (static_cast<int>(directions.size()) != mesh.num_vertices())
-    throw InvalidInput("improve_sphere_map: " + std::to_string(directions.size()) + " directions for " +
-                       std::to_string(mesh.num_vertices()) + " vertices");
-  check_targets(options.targets, directions.size());
-  const Compaction compact(mesh.triangles, mesh.num_vertices());
-  const TriMesh m = compact.mesh(mesh.positions);
-  std::vector<Vec3> u = compact.mesh(directions).positions;
-  SphereMapOptions o = options;
-  if (!o.targets.empty() && !compact.identity) o.targets = compact_targets(o.targets, compact.to_full);
-  for (Vec3& x : u) x.normalize();
-  if (!check_sphere_map(m.triangles, u).bijective())
+  GivenMap g("improve_sphere_map", mesh, directions, options);
+  if (!check_sphere_map(g.mesh.triangles, g.u).bijective())
     throw InvalidInput("improve_sphere_map: the given directions are not a bijective map of the mesh");
   Stopwatch clock;
-  SphereMap result;
-  const detail::StretchStats s = detail::optimize_stretch(m, u, stretch_options(o));
-  result.report.stage_seconds.emplace_back("area balancing", clock.lap());
-  result.report.method = "improve";
-  result.report.sweeps = s.iterations;
-  result.report.energy = s.energy;
-  require_bijective(m.triangles, u, "the improved map");
-  fill_distortion(result.report, m, u);
-  if (!o.targets.empty()) result.report.target_rms = target_rms(u, o.targets);
-  result.report.stage_seconds.emplace_back("check and report", clock.lap());
-  result.directions = compact.expand(std::move(u), mesh.num_vertices());
-  return result;
+  SphereMapReport report;
+  const detail::StretchStats s = detail::optimize_stretch(g.mesh, g.u, stretch_options(g.options));
+  report.stage_seconds.emplace_back("area balancing", clock.lap());
+  report.method = "improve";
+  report.sweeps = s.iterations;
+  report.energy = s.energy;
+  require_bijective(g.mesh.triangles, g.u, "the improved map");
+  return g.result(std::move(report), clock, mesh.num_vertices());
 }
 
 std::optional<SphereMap> untangle_sphere_map(const TriMesh& mesh, std::vector<Vec3> directions,
                                              const SphereMapOptions& options) {
   require_sphere_mappable(mesh);
-  if (static_cast<int>(directions.size()) != mesh.num_vertices())
-    throw InvalidInput("untangle_sphere_map: " + std::to_string(directions.size()) + " directions for " +
-                       std::to_string(mesh.num_vertices()) + " vertices");
-  check_targets(options.targets, directions.size());
+  GivenMap g("untangle_sphere_map", mesh, directions, options);
   for (const Vec3& d : directions)
     if (!d.allFinite() || !(d.norm() > 0)) throw InvalidInput("untangle_sphere_map: a direction is not a unit vector");
-  const Compaction compact(mesh.triangles, mesh.num_vertices());
-  const TriMesh m = compact.mesh(mesh.positions);
-  std::vector<Vec3> u = compact.mesh(directions).positions;
-  SphereMapOptions o = options;
-  if (!o.targets.empty() && !compact.identity) o.targets = compact_targets(o.targets, compact.to_full);
-  for (Vec3& x : u) x.normalize();
   Stopwatch clock;
-  if (!detail::untangle_stretch(m, u, stretch_options(o)) || !check_sphere_map(m.triangles, u).bijective())
+  if (!detail::untangle_stretch(g.mesh, g.u, stretch_options(g.options)) ||
+      !check_sphere_map(g.mesh.triangles, g.u).bijective())
     return std::nullopt;
-  SphereMap result;
-  result.report.stage_seconds.emplace_back("untangling", clock.lap());
-  result.report.method = "untangle";
-  fill_distortion(result.report, m, u);
-  if (!o.targets.empty()) result.report.target_rms = target_rms(u, o.targets);
-  result.report.stage_seconds.emplace_back("check and report", clock.lap());
-  result.directions = compact.expand(std::move(u), mesh.num_vertices());
-  return result;
+  SphereMapReport report;
+  report.stage_seconds.emplace_back("untangling", clock.lap());
+  report.method = "untangle";
+  return g.result(std::move(report), clock, mesh.num_vertices());
 }
 
 }  // namespace mm

@@ -30,6 +30,13 @@ void tangent_basis(const Vec3& x, Vec3& t1, Vec3& t2) {
   t2 = x.cross(t1);
 }
 
+//! χ(a, ε) = (a + √(ε² + a²)) / 2, the regularized map area of untangling (Stretch::untangle); for
+//! a < 0 written without cancellation: ε² / (2 (√(ε² + a²) - a)).
+double regularized_area(double a, double eps) {
+  const double r = std::hypot(eps, a);
+  return a >= 0 ? 0.5 * (a + r) : 0.5 * eps * eps / (r - a);
+}
+
 }  // namespace
 
 void Stretch::init_storage(int nv, int nf) {
@@ -75,9 +82,9 @@ void Stretch::face_rep(int f) {
 Stretch::Kernel Stretch::kernel(double w, double a, double k) const {
   if (!(k > 0)) return {0, 0, 0, 0, 0};  // a face that stands for no surface
   if (untangle > 0) {
-    // χ(a, ε) and its derivatives; for a < 0 written without cancellation: ε² / (2 (√(ε² + a²) - a)).
+    // χ(a, ε) and its first two derivatives in a.
     const double eps = untangle * k, r = std::hypot(eps, a);
-    const double chi = a >= 0 ? 0.5 * (a + r) : 0.5 * eps * eps / (r - a);
+    const double chi = regularized_area(a, eps);
     const double d1 = chi / r, d2 = 0.5 * eps * eps / (r * r * r);
     if (area_kind_) {
       // (α k w + k² + a²) / χ: Garanzha et al.'s (det² + 1) / χ with the angle term; its a² part
@@ -489,10 +496,6 @@ bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOp
     const Tri& t = st.tris[f];
     return orientation_on_sphere(st.X[t[0]], st.X[t[1]], st.X[t[2]]) > 0;
   };
-  const auto chi = [](double a, double eps) {
-    const double r = std::hypot(eps, a);
-    return a >= 0 ? 0.5 * (a + r) : 0.5 * eps * eps / (r - a);
-  };
   std::vector<char> in_region(nv, 0), active(nv, 0), moved(nv, 0);
   for (int growth = 0; growth < kGrowths; ++growth) {
     // The region: the corners of the folded faces (added to the last region), and kRings rings.
@@ -552,11 +555,11 @@ bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOp
       // kMinDecrease): χ(d, ε) = μ when ε = 2 √(μ (μ - d)).
       const double d_min = smallest_det();
       const double sigma = std::max(1 - st.energy(verts, faces) / e_before, kMinDecrease);
-      const double mu = (1 - sigma) * chi(d_min, st.untangle);
+      const double mu = (1 - sigma) * regularized_area(d_min, st.untangle);
       st.untangle = d_min < mu ? std::max(2 * std::sqrt(mu * (mu - d_min)), 1e-12) : 1e-12;
     }
   }
-  const bool untangled = std::all_of(all_faces.begin(), all_faces.end(), positive);
+  const bool untangled = st.all_positive(all_faces);
   if (untangled) u = std::move(st.X);
   return untangled;
 }
