@@ -66,6 +66,25 @@ TEST(FollowReference, FarMatchesAreNone) {
   EXPECT_EQ(s.positions, before);
 }
 
+// A match is taken by distance alone: where the placed input crumples (every third vertex slid 6°
+// round the pole, more than a grid edge, so that many placed faces turn inward), each reference
+// vertex still gets its nearest placed point, and the grid stays valid.
+TEST(FollowReference, CrumpledPlacedFacesStillMatch) {
+  Fixture s;
+  std::vector<Vec3> placed = s.input.positions;
+  for (size_t v = 0; v < placed.size(); v += 3)
+    placed[v] = Eigen::AngleAxisd(6 * M_PI / 180, Vec3::UnitZ()) * placed[v];
+  int inward = 0;
+  for (const Tri& t : s.input.triangles)
+    inward += (placed[t[1]] - placed[t[0]]).cross(placed[t[2]] - placed[t[0]]).dot(placed[t[0]]) < 0;
+  ASSERT_GT(inward, 100);
+  const std::vector<Vec3> reference = s.positions;
+  const FollowReport r = follow_reference(s.surface, s.locator, s.grid.triangles, placed, reference, 0.05, 0.05,
+                                          s.directions, s.positions);
+  EXPECT_EQ(r.matched, static_cast<int>(s.directions.size()));
+  EXPECT_TRUE(all_positive(s.grid.triangles, s.directions));
+}
+
 // Targets that cannot all be met (half the vertices turned 40° the other way round the pole, a
 // shear across many grid edges) are met as far as the grid stays a valid triangulation.
 TEST(FollowReference, NeverFlipsAGridTriangle) {

@@ -27,7 +27,6 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   // re-triangulated copy 0.295 → 0.273 %), the remeshes' mean Hausdorff 0.351 → 0.347 %; the small
   // steps without the inner points took the bent and stretched camel's remeshes to 0.39–0.41 %.
   constexpr int kSteps = 7;
-  constexpr double kNormalCosine = 0.5;
   // A move is checked at a few points of each face only, so the faces it leaves at the full
   // tolerance stray further between them: ¾ of it keeps the remesh as close as before (measured).
   constexpr double kToleranceShare = 0.75;
@@ -35,8 +34,6 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   const std::vector<Vec3>& map = *surface.directions;
   const TriMesh on_reference{placed, input.triangles};
   const ClosestPointQuery query(on_reference);
-  const std::vector<Vec3> placed_normals = face_normals(on_reference);
-  const std::vector<Vec3> reference_normals = vertex_normals(TriMesh{reference_positions, triangles});
   const int nv = static_cast<int>(directions.size());
 
   // Each vertex's target: the map direction of the input point placed nearest the reference's vertex.
@@ -44,9 +41,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   tbb::parallel_for(0, nv, [&](int v) {
     if (!pinned.empty() && pinned[v]) return;
     const auto hit = query.closest(reference_positions[v]);
-    if (!(hit.distance <= max_distance) ||
-        !(reference_normals[v].dot(placed_normals[hit.face].normalized()) >= kNormalCosine))
-      return;
+    if (!(hit.distance <= max_distance)) return;
     const Tri& t = input.triangles[hit.face];
     const Vec3 bary = face_barycentric(on_reference, hit.face, hit.point);
     const Vec3 d = bary[0] * map[t[0]] + bary[1] * map[t[1]] + bary[2] * map[t[2]];

@@ -17,12 +17,13 @@ struct FollowReport {
 //! a small patch of sphere the difference is a large part of that part. So the correspondence of a
 //! grid vertex is taken from the surfaces instead: the point of the input that registration placed
 //! nearest the reference's remesh vertex (`placed`: the input's vertices on the reference's surface;
-//! a match further than `max_distance` or with normals more than 60° apart is none) is where the
-//! input's vertex should be. Each vertex moves towards it in this input's copy of the grid
-//! directions, all the way or as far as it can (Gauss-Seidel rounds) without flipping a grid
-//! triangle (exact test: the grid stays a valid spherical triangulation on a bijective map), making
-//! a remesh face degenerate, folding more of its faces, or taking its faces further from the surface
-//! than ¾ of `tolerance` or than they were. `pinned` vertices (the landmarks; empty: none) never move.
+//! a match further than `max_distance` is none) is where the input's vertex should be. Normals are
+//! not compared: that test refused 4-9 % of the camel's grid vertices, and the correspondence
+//! benchmark is more accurate without it while the checks below keep the remesh as it was. Each
+//! vertex moves towards it in this input's copy of the grid directions, all the way or as far as it
+//! can (Gauss-Seidel rounds) without flipping a grid triangle (exact test: the grid stays a valid
+//! spherical triangulation on a bijective map), making a remesh face degenerate, folding more of its
+//! faces, or taking its faces further from the surface than ¾ of `tolerance` or than they were. `pinned` vertices (the landmarks; empty: none) never move.
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
                               const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,

@@ -92,6 +92,13 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
         follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
                          tolerance * bounding_box(meshes[i]).diagonal(), out[i].directions, out[i].positions, pinned);
     r.stage_seconds.push_back({"follow reference", watch.lap()});
+    if (method.repair_folds) {  // the grid moved: folds that did not open before may open now
+      r.repair_moves +=
+          repair_folds(surfaces[i], *locators[i], grid.triangles, tolerance * bounding_box(meshes[i]).diagonal(),
+                       out[i].directions, out[i].positions, pinned)
+              .moved;
+      r.stage_seconds.push_back({"fold repair after following", watch.lap()});
+    }
   });
   CompatibleSet set;
   set.triangles = grid.triangles;
