@@ -95,5 +95,35 @@ TEST(Align, ManyLandmarksTurnedTogetherAreMetByTheRotation) {
   EXPECT_THROW((void)fit_landmarks(g.mesh(), g.directions, {999999}, {Vec3(1, 0, 0)}), std::exception);
 }
 
+// A map that corresponds already (registered) and misses its landmarks a little, each its own way:
+// from LandmarkStart::AsIs only the landmarks' surroundings move; a rotation fitted to the misses
+// (LandmarkStart::Align) would turn the whole map with them.
+TEST(Align, AMapThatCorrespondsAlreadyMovesOnlyNearItsLandmarks) {
+  const SphereGrid g = ico_grid(4);
+  const std::vector<int> lm = {0, 5, 9, 40, 77, 120};
+  std::vector<Vec3> targets;
+  for (size_t k = 0; k < lm.size(); ++k) {
+    const Vec3 d = g.directions[lm[k]];
+    const Vec3 axis = Eigen::AngleAxisd(1.0 + k, d) * d.unitOrthogonal();
+    targets.push_back(Eigen::AngleAxisd(0.03, axis) * d);
+  }
+  const auto far_moved = [&](const LandmarkFit& fit) {
+    double most = 0;
+    for (size_t x = 0; x < g.directions.size(); ++x) {
+      double nearest = -1;
+      for (int v : lm) nearest = std::max(nearest, g.directions[x].dot(g.directions[v]));
+      if (nearest < std::cos(0.8)) most = std::max(most, (fit.directions[x] - g.directions[x]).norm());
+    }
+    return most;
+  };
+  const LandmarkFit as_is = fit_landmarks(g.mesh(), g.directions, lm, targets, LandmarkStart::AsIs);
+  EXPECT_TRUE(as_is.exact) << as_is.max_error;
+  EXPECT_EQ(flips(g.triangles, as_is.directions), 0);
+  EXPECT_LT(far_moved(as_is), 1e-12);
+  const LandmarkFit aligned = fit_landmarks(g.mesh(), g.directions, lm, targets, LandmarkStart::Align);
+  EXPECT_TRUE(aligned.exact);
+  EXPECT_GT(far_moved(aligned), 1e-3);
+}
+
 }  // namespace
 }  // namespace mm

@@ -129,7 +129,7 @@ std::vector<Vec3> align_to_shape(const TriMesh& mesh, const std::vector<Vec3>& d
 }
 
 LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions, const std::vector<int>& landmarks,
-                          const std::vector<Vec3>& targets, const SphereMapOptions& relaxation,
+                          const std::vector<Vec3>& targets, LandmarkStart start, const SphereMapOptions& relaxation,
                           const ProgressCallback& progress) {
   const std::vector<Tri>& triangles = mesh.triangles;
   if (landmarks.size() != targets.size() || landmarks.empty())
@@ -142,15 +142,18 @@ LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directio
     from.push_back(directions[v]);
   }
   // 1. Rotation (one landmark: the shortest rotation; more: least squares).
-  const Mat3 r = landmarks.size() == 1 ? rotation_between(from[0], targets[0].normalized())
-                                       : fit_rotation(from, targets, std::vector<double>(from.size(), 1.0));
+  const bool align = start == LandmarkStart::Align;
   LandmarkFit fit;
-  fit.directions.resize(directions.size());
-  for (size_t v = 0; v < directions.size(); ++v) fit.directions[v] = (r * directions[v]).normalized();
+  fit.directions = directions;
+  if (align) {
+    const Mat3 r = landmarks.size() == 1 ? rotation_between(from[0], targets[0].normalized())
+                                         : fit_rotation(from, targets, std::vector<double>(from.size(), 1.0));
+    for (Vec3& d : fit.directions) d = (r * d).normalized();
+  }
 
   // 2. Two or three landmarks: a Möbius transformation matches them exactly, in a frame whose
   // projection pole is far from every landmark and target.
-  if (landmarks.size() == 2 || landmarks.size() == 3) {
+  if (align && (landmarks.size() == 2 || landmarks.size() == 3)) {
     std::vector<Vec3> pts;
     for (size_t i = 0; i < landmarks.size(); ++i)
       pts.push_back(fit.directions[landmarks[i]]), pts.push_back(targets[i].normalized());

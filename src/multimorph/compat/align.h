@@ -43,15 +43,25 @@ struct LandmarkFit {
   double max_distortion = 1.0;   //!< the warp's largest distortion of a map triangle (LandmarkWarp)
 };
 
+//! Where fit_landmarks starts.
+enum class LandmarkStart {
+  //! The map in its own frame: a rotation (one landmark: the shortest; more: least squares), for
+  //! two or three landmarks a Möbius transformation that matches them (taken only as far as it
+  //! keeps every triangle positive), then the warp.
+  Align,
+  //! The map corresponds already (registered to the targets' map): the warp alone, since a rotation
+  //! or a Möbius fitted to the landmarks' misses would move the whole correspondence with them.
+  AsIs,
+};
+
 //! `--landmarks`: moves the map so that the directions of `landmarks` (vertex indices of `mesh`)
-//! land exactly on `targets` (unit vectors, e.g. the reference input's landmark directions): a
-//! rotation (one landmark: the shortest; more: least squares), for two or three landmarks a Möbius
-//! transformation that matches them (taken only as far as it keeps every triangle positive), then
-//! warp_to_landmarks for what is left (`relaxation`: the energy of its relaxations). The result is
-//! always bijective; exact unless the warp stalled.
+//! land exactly on `targets` (unit vectors, e.g. the reference input's landmark directions), from
+//! `start`, then by warp_to_landmarks for what is left (`relaxation`: the energy of its
+//! relaxations). The result is always bijective; exact unless the warp stalled.
 //! \throw InvalidInput on a bad index, a count mismatch or a repeated landmark.
 [[nodiscard]] LandmarkFit fit_landmarks(const TriMesh& mesh, const std::vector<Vec3>& directions,
                                         const std::vector<int>& landmarks, const std::vector<Vec3>& targets,
+                                        LandmarkStart start = LandmarkStart::Align,
                                         const SphereMapOptions& relaxation = {}, const ProgressCallback& progress = {});
 
 }  // namespace mm

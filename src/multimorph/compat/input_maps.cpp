@@ -62,7 +62,8 @@ InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::
     tbb::parallel_for(size_t{0}, n, [&](size_t i) {
       if (i == reference) return;
       Stopwatch watch;
-      LandmarkFit fit = fit_landmarks(meshes[i], maps[i], landmarks[i], targets, map_options,
+      const LandmarkStart start = report.inputs[i].registration.alike ? LandmarkStart::AsIs : LandmarkStart::Align;
+      LandmarkFit fit = fit_landmarks(meshes[i], maps[i], landmarks[i], targets, start, map_options,
                                       progress.prefixed(report.inputs[i].name + ": "));
       maps[i] = std::move(fit.directions);
       report.inputs[i].landmark_error_deg = fit.max_error * 180.0 / std::numbers::pi;
