@@ -84,6 +84,41 @@ TEST(SurfaceFit, StiffStagesOnACoarseCopyFitAsWell) {
   EXPECT_LT(two_level, 1.2 * full);
 }
 
+// Pins (landmarks and their matches) carry the fit where closest points do not: the dino fitted
+// onto its bent copy with 8 of its vertices pinned to their true places, at full resolution and with
+// the stiff stages on a coarse copy (whose vertices need not include the pinned ones). A pin on no
+// source vertex is refused.
+TEST(SurfaceFit, PinnedVerticesCarryTheFit) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const truth::Deformation bend = truth::bend(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  const ClosestPointQuery on_copy(copy);
+  const double diag = bounding_box(dino).diagonal();
+  std::vector<FitPin> pins;
+  for (int v : truth::farthest_point_samples(dino, 8)) pins.push_back({v, bend.forward(dino.positions[v])});
+  const CoarseSource coarse = coarse_source(dino, sphere_map(dino).directions, 1000);
+  const auto error = [&](const std::vector<FitPin>& p, const CoarseSource* c) {
+    const std::vector<Vec3> y = fit_surface(dino, dino.positions, copy, on_copy, nullptr, {}, c, p);
+    double sum = 0, pinned = 0;
+    for (size_t v = 0; v < y.size(); ++v) sum += (y[v] - bend.forward(dino.positions[v])).norm();
+    for (const FitPin& pin : p) pinned = std::max(pinned, (y[pin.vertex] - pin.point).norm());
+    return std::pair{sum / static_cast<double>(y.size()) / diag, pinned / diag};
+  };
+  for (const CoarseSource* c : {static_cast<const CoarseSource*>(nullptr), &coarse}) {
+    const auto [free, unused] = error({}, c);
+    const auto [pinned, miss] = error(pins, c);
+    std::printf("bent dino%s, fit's error: %.3f %% with 8 pins (largest miss %.3f %%), %.3f %% without\n",
+                c ? " (coarse stages)" : "", 100 * pinned, 100 * miss, 100 * free);
+    EXPECT_LT(pinned, 0.8 * free);
+    EXPECT_LT(miss, 0.002);
+  }
+  EXPECT_THROW((void)fit_surface(dino, dino.positions, copy, on_copy, nullptr, {}, nullptr,
+                                 {{dino.num_vertices(), Vec3::Zero()}}),
+               InvalidInput);
+}
+
 // A coarse source that names a vertex the source lacks, or a triangle over a vertex it lacks, is
 // refused before anything is fitted.
 TEST(SurfaceFit, ACoarseSourceNotOverTheSourcesVerticesIsRefused) {

@@ -42,6 +42,7 @@ InputMaps input_maps(const std::vector<TriMesh>& meshes, const std::vector<std::
     for (const CompatInputReport& r : report.inputs) reports.push_back(r.sphere_map);
     RegistrationOptions registration = options.registration;
     registration.sphere_map = map_options;
+    registration.landmarks = landmarks;
     Registration reg = register_maps(meshes, maps, reports, registration, progress.prefixed(""));
     out.placed = std::move(reg.placed);
     for (size_t i = 0; i < n; ++i) {

@@ -514,9 +514,13 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     std::optional<CoarseSource> coarse;
     if (!one_surface && nc > 0 && meshes[i].num_vertices() >= 2 * nc) coarse = coarse_source(meshes[i], maps[i], nc);
     const CoarseSource* coarse_fit = coarse ? &*coarse : nullptr;
-    std::vector<Vec3> fitted =
-        one_surface ? placed
-                    : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr, options.fit, coarse_fit);
+    std::vector<FitPin> pins;
+    if (!options.landmarks.empty())
+      for (size_t k = 0; k < options.landmarks[i].size(); ++k)
+        pins.push_back({options.landmarks[i][k], meshes[ref].positions[options.landmarks[ref][k]]});
+    std::vector<Vec3> fitted = one_surface ? placed
+                                           : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr,
+                                                         options.fit, coarse_fit, pins);
     SphereMapOptions o = options.sphere_map;
     o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
     const BijectivityCheck consistency = check_sphere_map(meshes[i].triangles, o.targets.directions);
@@ -600,7 +604,7 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     for (int round = 0; !one_surface && round < options.refinements; ++round) {
       report_progress(progress, "registration", static_cast<double>(round + 1) / (options.refinements + 1));
       const std::vector<Vec3> guide = sample(reference, ref_locator, reg.directions);
-      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, options.fit, coarse_fit);
+      fitted = fit_surface(meshes[i], start, meshes[ref], reference.query, &guide, options.fit, coarse_fit, pins);
       o.targets = correspondence_targets(input, fitted, reference, ref_map, density);
       o.targets.strength = 10 * strength;
       // A map not untangled yet tries again with the new targets (the twisted camel's first

@@ -87,6 +87,10 @@ struct RegistrationOptions {
   SphereMapOptions sphere_map;
   //! How the non-rigid fit runs (its coarse source is set by coarse_fit_vertices).
   SurfaceFitOptions fit;
+  //! Landmarks (`--landmarks`): per input, vertex indices, the k-th of each input matching the k-th
+  //! of every other (empty: none). The non-rigid fit pins each input's onto the reference's
+  //! (FitPin), so that its correspondence and map already meet them where the fit runs.
+  std::vector<std::vector<int>> landmarks;
 };
 
 struct InputRegistration {

@@ -16,11 +16,15 @@
 namespace mm {
 namespace {
 
+// A pin's data term against an ordinary vertex's: strong enough that the stiff stages already
+// carry the shape to its landmarks.
+constexpr double kPinWeight = 1000;
+
 // Stages [first_stage, end_stage) of the fit of `rest` (the source's triangles at its start
 // positions), from positions y and rotations R, both updated.
 void run_stages(const TriMesh& rest, const TriMesh& target, const ClosestPointQuery& query,
-                const std::vector<Vec3>* guide, const SurfaceFitOptions& options, size_t first_stage, size_t end_stage,
-                std::vector<Vec3>& y, std::vector<Mat3>& rotation) {
+                const std::vector<Vec3>* guide, const std::vector<FitPin>& pins, const SurfaceFitOptions& options,
+                size_t first_stage, size_t end_stage, std::vector<Vec3>& y, std::vector<Mat3>& rotation) {
   const int nv = rest.num_vertices();
   const std::vector<Vec3>& start = rest.positions;
   const MeshTopology topo = build_topology(rest);
@@ -59,6 +63,7 @@ void run_stages(const TriMesh& rest, const TriMesh& target, const ClosestPointQu
     const double mu = mu_rel * unit;
     Eigen::SparseMatrix<double> A = L;
     for (int v = 0; v < nv; ++v) A.coeffRef(v, v) += mu * area[v] + 1e-12 * unit;
+    for (const FitPin& pin : pins) A.coeffRef(pin.vertex, pin.vertex) += kPinWeight * mu * area[pin.vertex];
     const bool symmetric = !guided && mu_rel >= options.symmetric_from;
     if (!symmetric) solver.factorize(A);
     // The normals that gate closest points, once per stage (they change little within one).
@@ -89,6 +94,8 @@ void run_stages(const TriMesh& rest, const TriMesh& target, const ClosestPointQu
         for (const auto& [u, wu] : ring[v]) b += 0.5 * wu * (rotation[u] * (start[v] - start[u]));
         rhs.row(v) = b.transpose();
       });
+      for (const FitPin& pin : pins)
+        rhs.row(pin.vertex) += (kPinWeight * mu * area[pin.vertex] * pin.point).transpose();
       if (symmetric) {
         // The target's vertices on the moving source: each t_j's closest point p_j, on a face with
         // barycentric coordinates b_j (found once per stage, then carried with the face), pulls
@@ -146,11 +153,14 @@ CoarseSource coarse_source(const TriMesh& mesh, const std::vector<Vec3>& map, in
 
 std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start, const TriMesh& target,
                               const ClosestPointQuery& query, const std::vector<Vec3>* guide,
-                              const SurfaceFitOptions& options, const CoarseSource* coarse) {
+                              const SurfaceFitOptions& options, const CoarseSource* coarse,
+                              const std::vector<FitPin>& pins) {
   const int nv = source.num_vertices();
   if (static_cast<int>(start.size()) != nv) throw InvalidInput("fit_surface: one start position per vertex is needed");
   if (guide && static_cast<int>(guide->size()) != nv)
     throw InvalidInput("fit_surface: one guide point per vertex is needed");
+  for (const FitPin& pin : pins)
+    if (pin.vertex < 0 || pin.vertex >= nv) throw InvalidInput("fit_surface: a pinned vertex is not a source vertex");
   const size_t stages = options.stages.size();
   std::vector<Vec3> y = start;
   std::vector<Mat3> rotation(nv, Mat3::Identity());
@@ -172,9 +182,21 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
       for (int k : t)
         if (k < 0 || k >= static_cast<int>(nc))
           throw InvalidInput("fit_surface: a coarse triangle names no coarse vertex");
+    std::vector<FitPin> coarse_pins;
+    for (const FitPin& pin : pins) {
+      size_t nearest = 0;
+      for (size_t k = 1; k < nc; ++k)
+        if ((coarse_rest.positions[k] - start[pin.vertex]).squaredNorm() <
+            (coarse_rest.positions[nearest] - start[pin.vertex]).squaredNorm())
+          nearest = k;
+      if (nc > 0)
+        coarse_pins.push_back(
+            {static_cast<int>(nearest), pin.point + (coarse_rest.positions[nearest] - start[pin.vertex])});
+    }
     std::vector<Vec3> yc = coarse_rest.positions;
     std::vector<Mat3> rc(nc, Mat3::Identity());
-    run_stages(coarse_rest, target, query, guide ? &coarse_guide : nullptr, options, 0, first_fine, yc, rc);
+    run_stages(coarse_rest, target, query, guide ? &coarse_guide : nullptr, coarse_pins, options, 0, first_fine, yc,
+               rc);
     // ... carried to every source vertex: each corner of its closest coarse face (at rest) places it
     // by that corner's rotation, y_v = Σ_k b_k (y_k + R_k (x_v - x_k)).
     const ClosestPointQuery on_coarse(coarse_rest);
@@ -187,7 +209,7 @@ std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& st
       y[v] = p;
     });
   }
-  run_stages(TriMesh{start, source.triangles}, target, query, guide, options, first_fine, stages, y, rotation);
+  run_stages(TriMesh{start, source.triangles}, target, query, guide, pins, options, first_fine, stages, y, rotation);
   return y;
 }
 

@@ -37,6 +37,12 @@ struct SurfaceFitOptions {
   int fine_stages = 2;
 };
 
+//! A source vertex that must land on a given target point (a landmark and its match).
+struct FitPin {
+  int vertex = 0;
+  Vec3 point = Vec3::Zero();
+};
+
 //! A coarser copy of a fit's source (e.g. from simplify_compatible): triangles over a subset of the
 //! source's vertices, coarse vertex k being source vertex `vertices[k]`.
 struct CoarseSource {
@@ -56,13 +62,15 @@ struct CoarseSource {
 //! (#V points on the target, e.g. a first correspondence from sphere maps), the first stage pulls
 //! towards them instead: the fit then follows a bend that closest points from a rigid start would
 //! not find. With `coarse`, all but the last `fine_stages` stages run on it, and its positions and
-//! rotations are carried to every source vertex for the last ones. Returns y.
-//! \pre `start` has #V positions of `source`. \throw InvalidInput for a guide or coarse source that
+//! rotations are carried to every source vertex for the last ones. `pins` add kPinWeight times a
+//! vertex's data term pulling each pinned vertex onto its point, in every stage (on the coarse
+//! source: its vertex nearest the pinned one, onto the point moved by their offset). Returns y.
+//! \pre `start` has #V positions of `source`. \throw InvalidInput for a guide, coarse source or pin that
 //! does not fit the source.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
-                                            const SurfaceFitOptions& options = {},
-                                            const CoarseSource* coarse = nullptr);
+                                            const SurfaceFitOptions& options = {}, const CoarseSource* coarse = nullptr,
+                                            const std::vector<FitPin>& pins = {});
 
 }  // namespace mm
