@@ -9,9 +9,11 @@
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/remesh.h"
+#include "multimorph/core/errors.h"
 #include "multimorph/correspond/registration.h"
 #include "multimorph/io/read_mesh.h"
 #include "multimorph/measure/distance.h"
+#include "multimorph/param/sphere_map.h"
 #include "multimorph/shapes/shapes.h"
 #include "support/ground_truth.h"
 
@@ -103,6 +105,31 @@ TEST(Registration, DifferentShapesKeepTheirOwnMaps) {
       EXPECT_FALSE(r.registration.registered);
       EXPECT_NE(r.registration.kept_because.find("differ"), std::string::npos) << r.registration.kept_because;
     }
+}
+
+// Landmarks that are not one list of equal length per input, or that name no vertex, are refused
+// before any map changes.
+TEST(Registration, BadLandmarkListsAreRefused) {
+  const TriMesh g = make_shape("letter_g", {.resolution = 8});
+  const std::vector<Vec3> own = sphere_map(g).directions;
+  const auto refused = [&](std::vector<std::vector<int>> landmarks) {
+    std::vector<std::vector<Vec3>> maps = {own, own};
+    std::vector<SphereMapReport> reports(2);
+    RegistrationOptions o;
+    o.landmarks = std::move(landmarks);
+    bool threw = false;
+    try {
+      (void)register_maps({g, g}, maps, reports, o);
+    } catch (const InvalidInput&) {
+      threw = true;
+    }
+    EXPECT_EQ(maps[1], own);
+    return threw;
+  };
+  EXPECT_TRUE(refused({{0, 1}}));
+  EXPECT_TRUE(refused({{0, 1}, {0}}));
+  EXPECT_TRUE(refused({{0, 1}, {0, g.num_vertices()}}));
+  EXPECT_TRUE(refused({{-1}, {0}}));
 }
 
 // The reference is chosen from the set, not from its order: swapping the inputs gives each the

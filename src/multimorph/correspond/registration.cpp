@@ -13,6 +13,7 @@
 
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/point_location.h"
+#include "multimorph/core/errors.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/stopwatch.h"
 #include "multimorph/correspond/surface_fit.h"
@@ -463,6 +464,21 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
                            std::vector<SphereMapReport>& reports, const RegistrationOptions& options,
                            const ProgressCallback& progress) {
   const int n = static_cast<int>(meshes.size());
+  const std::vector<std::vector<int>>& landmarks = options.landmarks;
+  if (!landmarks.empty()) {
+    if (static_cast<int>(landmarks.size()) != n)
+      throw InvalidInput("registration: " + std::to_string(landmarks.size()) + " landmark lists for " +
+                         std::to_string(n) + " inputs");
+    for (int i = 0; i < n; ++i) {
+      if (landmarks[i].size() != landmarks[0].size())
+        throw InvalidInput("registration: input " + std::to_string(i) + " has " + std::to_string(landmarks[i].size()) +
+                           " landmarks, input 0 " + std::to_string(landmarks[0].size()));
+      for (int v : landmarks[i])
+        if (v < 0 || v >= meshes[i].num_vertices())
+          throw InvalidInput("registration: landmark vertex " + std::to_string(v) + " of input " + std::to_string(i) +
+                             " is out of range");
+    }
+  }
   Registration registration;
   std::vector<InputRegistration>& out = registration.inputs;
   out.resize(n);
@@ -515,9 +531,9 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     if (!one_surface && nc > 0 && meshes[i].num_vertices() >= 2 * nc) coarse = coarse_source(meshes[i], maps[i], nc);
     const CoarseSource* coarse_fit = coarse ? &*coarse : nullptr;
     std::vector<FitPin> pins;
-    if (!options.landmarks.empty())
-      for (size_t k = 0; k < options.landmarks[i].size(); ++k)
-        pins.push_back({options.landmarks[i][k], meshes[ref].positions[options.landmarks[ref][k]]});
+    if (!landmarks.empty())
+      for (size_t k = 0; k < landmarks[i].size(); ++k)
+        pins.push_back({landmarks[i][k], meshes[ref].positions[landmarks[ref][k]]});
     std::vector<Vec3> fitted = one_surface ? placed
                                            : fit_surface(meshes[i], start, meshes[ref], reference.query, nullptr,
                                                          options.fit, coarse_fit, pins);

@@ -120,7 +120,8 @@ struct Registration {
 
 //! Registers `maps` (each input's own bijective map, aligned to its shape; replaced in place by
 //! the registered ones) and fills `reports` (the registered inputs' map reports).
-//! \pre each mesh closed, manifold, one component, genus 0. \throw as sphere_map.
+//! \pre each mesh closed, manifold, one component, genus 0. \throw as sphere_map; InvalidInput for
+//! landmarks that are not one list of equal length per input, or name no vertex.
 [[nodiscard]] Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::vector<Vec3>>& maps,
                                          std::vector<SphereMapReport>& reports, const RegistrationOptions& options = {},
                                          const ProgressCallback& progress = {});
