@@ -65,8 +65,8 @@ struct CoarseSource {
 //! rotations are carried to every source vertex for the last ones. `pins` add kPinWeight times a
 //! vertex's data term pulling each pinned vertex onto its point, in every stage (on the coarse
 //! source: its vertex nearest the pinned one, onto the point moved by their offset). Returns y.
-//! \pre `start` has #V positions of `source`. \throw InvalidInput for a guide, coarse source or pin that
-//! does not fit the source.
+//! \pre `start` has #V positions of `source`. \throw InvalidInput for a guide, coarse source or pin
+//! that does not fit the source.
 [[nodiscard]] std::vector<Vec3> fit_surface(const TriMesh& source, const std::vector<Vec3>& start,
                                             const TriMesh& target, const ClosestPointQuery& target_query,
                                             const std::vector<Vec3>* guide = nullptr,
