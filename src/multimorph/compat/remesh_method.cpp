@@ -88,14 +88,13 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
     report_progress(progress.prefixed(r.name), ": follow the reference", 0.0);
     const int ref = input_maps.reference;
     const double reach = kFollowDistance * bounding_box(meshes[ref]).diagonal();
-    r.follow =
-        follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
-                         tolerance * bounding_box(meshes[i]).diagonal(), out[i].directions, out[i].positions, pinned);
+    const double distance = tolerance * bounding_box(meshes[i]).diagonal();
+    r.follow = follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions,
+                                reach, distance, out[i].directions, out[i].positions, pinned);
     r.stage_seconds.push_back({"follow reference", watch.lap()});
     if (method.repair_folds) {  // the grid moved: folds that did not open before may open now
       r.repair_moves +=
-          repair_folds(surfaces[i], *locators[i], grid.triangles, tolerance * bounding_box(meshes[i]).diagonal(),
-                       out[i].directions, out[i].positions, pinned)
+          repair_folds(surfaces[i], *locators[i], grid.triangles, distance, out[i].directions, out[i].positions, pinned)
               .moved;
       r.stage_seconds.push_back({"fold repair after following", watch.lap()});
     }
