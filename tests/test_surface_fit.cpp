@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "multimorph/core/errors.h"
 #include "multimorph/correspond/surface_fit.h"
@@ -45,17 +46,31 @@ double fit_error(const TriMesh& source, const TriMesh& target, const truth::Defo
   return sum / static_cast<double>(fitted.size()) / bounding_box(source).diagonal();
 }
 
+// CGAL's dino and a copy of it bent by 60° and re-triangulated (nothing without CGAL's data).
+struct BentDino {
+  TriMesh dino;
+  truth::Deformation bend;
+  TriMesh copy;
+};
+std::optional<BentDino> bent_dino() {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  BentDino b{read_mesh(file), {}, {}};
+  b.bend = truth::bend(b.dino, 60);
+  b.copy = truth::isotropic_copy(truth::deformed(b.dino, b.bend), 0.012);
+  return b;
+}
+
 // Stiff stages first, in small steps (SurfaceFitOptions::stages): CGAL's dino fitted onto a copy
 // bent by 60° and re-triangulated, from where it stands. Letting the stiffness go in bigger steps
 // from a weaker start lets the parts settle on the nearest surface before the whole has turned.
 // (The same on the camel, bent and twisted: 2.61 / 1.61 % against 3.34 / 1.86 %; the man: 2.39 /
 // 1.17 % against 2.88 / 1.48 %.)
 TEST(SurfaceFit, StiffStagesFirstFollowABend) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
-  const TriMesh dino = read_mesh(file);
-  const truth::Deformation bend = truth::bend(dino, 60);
-  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  const std::optional<BentDino> bent = bent_dino();
+  if (!bent) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh &dino = bent->dino, &copy = bent->copy;
+  const truth::Deformation& bend = bent->bend;
   const double fine = fit_error(dino, copy, bend, {});
   const double coarse = fit_error(dino, copy, bend, {.stages = {0.01, 0.05, 0.2, 1, 5, 20}});
   std::printf("bent dino, fit's error: %.3f %% (stages {0.01, 0.05, ..., 20}: %.3f %%)\n", 100 * fine, 100 * coarse);
@@ -66,17 +81,16 @@ TEST(SurfaceFit, StiffStagesFirstFollowABend) {
 // ones on the source, started from the coarse fit carried to every vertex: as good as every stage
 // at full resolution.
 TEST(SurfaceFit, StiffStagesOnACoarseCopyFitAsWell) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
-  const TriMesh dino = read_mesh(file);
+  const std::optional<BentDino> bent = bent_dino();
+  if (!bent) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh &dino = bent->dino, &copy = bent->copy;
+  const truth::Deformation& bend = bent->bend;
   const CoarseSource coarse = coarse_source(dino, sphere_map(dino).directions, 1000);
   const int nc = static_cast<int>(coarse.vertices.size());
   EXPECT_NEAR(nc, 1000, 50);
   EXPECT_EQ(static_cast<int>(coarse.triangles.size()), 2 * nc - 4);  // closed, genus 0
   for (const Tri& t : coarse.triangles)
     for (int k : t) ASSERT_TRUE(k >= 0 && k < nc);
-  const truth::Deformation bend = truth::bend(dino, 60);
-  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
   const double full = fit_error(dino, copy, bend, {});
   const double two_level = fit_error(dino, copy, bend, {}, &coarse);
   std::printf("bent dino, fit's error: %.3f %% with the stiff stages on %d vertices, %.3f %% on all %d\n",
@@ -89,11 +103,10 @@ TEST(SurfaceFit, StiffStagesOnACoarseCopyFitAsWell) {
 // the stiff stages on a coarse copy (whose vertices need not include the pinned ones). A pin on no
 // source vertex is refused.
 TEST(SurfaceFit, PinnedVerticesCarryTheFit) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
-  const TriMesh dino = read_mesh(file);
-  const truth::Deformation bend = truth::bend(dino, 60);
-  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  const std::optional<BentDino> bent = bent_dino();
+  if (!bent) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh &dino = bent->dino, &copy = bent->copy;
+  const truth::Deformation& bend = bent->bend;
   const ClosestPointQuery on_copy(copy);
   const double diag = bounding_box(dino).diagonal();
   std::vector<FitPin> pins;
