@@ -11,7 +11,8 @@
 //   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] SHAPE|MESH.off ...
 // (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.) With
 // --stages, a second table says where each case's error arises: registration's fit and its
-// registered map, at the registered input's own vertices, against the output's.
+// registered map, at the registered input's own vertices, how many of the output's grid vertices
+// reached their matched points, and the output's error.
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -201,10 +202,15 @@ int run(int argc, char** argv) {
         mm::CompatOptions options;
         options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
         const std::string split = stage_errors(mesh, c, diag, options);
+        // The follow step moves only the registered input's grid (the one that is not the reference).
+        const mm::FollowReport& follow = r.inputs[r.inputs[0].registration.reference ? 1 : 0].follow;
+        char reached[32] = "-";
+        if (follow.matched > 0)
+          std::snprintf(reached, sizeof reached, "%.0f %%", 100.0 * follow.reached / follow.matched);
         char row[256];
-        std::snprintf(row, sizeof row, "| %s | %s | %s | %.3f / %.3f (%.2f) |", name.c_str(), c.name.c_str(),
-                      split.empty() ? "not registered | -" : split.c_str(), 100 * errors[0].mean, 100 * errors[0].p95,
-                      100 * errors[0].area_mean);
+        std::snprintf(row, sizeof row, "| %s | %s | %s | %s | %.3f / %.3f (%.2f) |", name.c_str(), c.name.c_str(),
+                      split.empty() ? "not registered | -" : split.c_str(), reached, 100 * errors[0].mean,
+                      100 * errors[0].p95, 100 * errors[0].area_mean);
         stage_rows.push_back(row);
       }
       if (!picture.empty() && rows.empty()) {
@@ -224,8 +230,9 @@ int run(int argc, char** argv) {
   if (!stage_rows.empty()) {
     std::printf(
         "\nwhere the error arises (mean / p95 %% of the diagonal): at the registered input's vertices, "
-        "registration's fit and its registered map; the output's vertices (surface's mean)\n\n"
-        "| shape | copy | fit | registered map | output |\n|---|---|---|---|---|\n");
+        "registration's fit and its registered map; the share of the output's grid vertices that reached "
+        "their matched points (follow_reference); the output's vertices (surface's mean)\n\n"
+        "| shape | copy | fit | registered map | grid vertices reached | output |\n|---|---|---|---|---|---|\n");
     for (const std::string& r : stage_rows) std::printf("%s\n", r.c_str());
   }
   if (!picture.empty() && !rows.empty()) {
