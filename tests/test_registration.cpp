@@ -195,6 +195,24 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
   }
 }
 
+// CGAL's man and a copy decimated to 80 % of its vertices (the reference, having fewer): the
+// man's remesh follows the copy's, and its grid vertices must not cut the tips of its finer
+// details (fingers, toes) on their way, which the remesh faces' sample points alone would let
+// them do. Measured: 0.332 % with the input's own vertices checked in each moved star, 0.403 %
+// without, the default tolerance 0.3 %.
+TEST(Registration, AFollowingRemeshKeepsItsInputsTips) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "man.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data";
+  const TriMesh man = read_mesh(file);
+  const TriMesh copy = truth::decimated_copy(man, man.num_vertices() * 4 / 5);
+  const CompatResult r = make_compatible({man, copy}, {"man", "copy"}, CompatOptions{});
+  ASSERT_TRUE(r.report.inputs[1].registration.reference);
+  ASSERT_GT(r.report.inputs[0].follow.matched, 0);
+  std::printf("man's remesh %.3f %% off its surface (the copy's %.3f %%)\n", 100 * r.report.inputs[0].hausdorff,
+              100 * r.report.inputs[1].hausdorff);
+  EXPECT_LT(r.report.inputs[0].hausdorff, 0.0036);
+}
+
 // CGAL's dino, a copy twisted by 60° and re-triangulated, and its registered map's error with the
 // default options, made once per test process (null without the CGAL data).
 struct TwistedDino {

@@ -7,13 +7,70 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "multimorph/compat/detail/remesh_ring.h"
+#include "multimorph/compat/point_location.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/measure/distance.h"
 
 namespace mm {
+namespace {
+
+// The input's own vertices under each grid face, in this input's copy of the grid directions. A
+// move of a grid vertex keeps its star's outline, so it only sorts the vertices under the star anew
+// among the star's faces (deviation, resort), and moves of one independent set touch disjoint lists.
+class VerticesUnder {
+ public:
+  VerticesUnder(const TriMesh& input, const std::vector<Vec3>& map, const std::vector<Tri>& triangles,
+                const std::vector<Vec3>& directions)
+      : input_(input), map_(map), triangles_(triangles), under_(triangles.size()) {
+    const std::vector<SphereLocation> where = SphereLocator(triangles, directions).locate(map);
+    for (size_t u = 0; u < where.size(); ++u) under_[where[u].face].push_back(static_cast<int>(u));
+  }
+
+  //! The largest distance between an input vertex under `faces` (a star) and the point of the
+  //! remesh face over it; with `sorted`, also which of the faces each one is under now.
+  double deviation(const std::vector<int>& faces, const std::vector<Vec3>& directions,
+                   const std::vector<Vec3>& positions, std::vector<std::pair<int, int>>* sorted = nullptr) const {
+    double worst = 0;
+    for (int f : faces)
+      for (int u : under_[f]) {
+        const Vec3& d = map_[u];
+        // The star's face containing d (the most inside one where rounding puts it on an edge).
+        int best = faces.front();
+        double best_inside = -std::numeric_limits<double>::infinity();
+        for (int g : faces) {
+          const Tri& t = triangles_[g];
+          const Vec3 &a = directions[t[0]], &b = directions[t[1]], &c = directions[t[2]];
+          const double inside = std::min({a.cross(b).dot(d), b.cross(c).dot(d), c.cross(a).dot(d)});
+          if (inside > best_inside) best_inside = inside, best = g;
+          if (inside >= 0) break;
+        }
+        const Tri& t = triangles_[best];
+        const Vec3 w = chord_barycentric(directions[t[0]], directions[t[1]], directions[t[2]], d);
+        const Vec3 p = w[0] * positions[t[0]] + w[1] * positions[t[1]] + w[2] * positions[t[2]];
+        worst = std::max(worst, (p - input_.positions[u]).norm());
+        if (sorted) sorted->push_back({best, u});
+      }
+    return worst;
+  }
+
+  //! Records a move's new sorting (deviation's `sorted`) of the vertices under `faces`.
+  void resort(const std::vector<int>& faces, const std::vector<std::pair<int, int>>& sorted) {
+    for (int f : faces) under_[f].clear();
+    for (const auto& [f, u] : sorted) under_[f].push_back(u);
+  }
+
+ private:
+  const TriMesh& input_;
+  const std::vector<Vec3>& map_;
+  const std::vector<Tri>& triangles_;
+  std::vector<std::vector<int>> under_;
+};
+
+}  // namespace
 
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
@@ -52,6 +109,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   for (const auto& t : target) r.matched += t.has_value();
   const std::vector<std::vector<int>> faces_of = detail::faces_at_vertices(triangles, nv);
   const std::vector<Vec3> input_normals = face_normals(input);
+  VerticesUnder under(input, map, triangles, directions);
   std::vector<double> agreement = normal_agreement(input, locator, triangles, positions, directions);
   const auto face_agreement = [&](int f) {
     return detail::face_agreement(locator, input_normals, triangles, f, directions, positions);
@@ -66,7 +124,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
         if (changed[u] >= tried[v]) return true;  // equal: v itself moved at that try
     return false;
   };
-  const auto try_move = [&](int v, int phase, std::vector<double>& ring) {
+  const auto try_move = [&](int v, int phase, std::vector<double>& ring, std::vector<std::pair<int, int>>& sorted) {
     tried[v] = phase;
     const Vec3 d0 = directions[v], p0 = positions[v];
     int folded = 0;
@@ -77,6 +135,9 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
     const double allowed = std::max(
         {kToleranceShare * tolerance,
          detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions), inner_deviation()});
+    // The input's own vertices under the star (the adaptive grid's first measure): the faces' sample
+    // points above can miss a tip narrower than a face, which a move would then cut.
+    const double vertices_allowed = std::max(tolerance, under.deviation(faces_of[v], directions, positions));
     for (int halvings = 0; halvings < kSteps; ++halvings) {
       const double step = std::ldexp(1.0, -halvings);
       const Vec3 d = step == 1.0 ? *target[v] : (d0 + step * (*target[v] - d0)).normalized();
@@ -87,9 +148,12 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
         ring.clear();
         int now = 0;
         for (int f : faces_of[v]) ring.push_back(face_agreement(f)), now += ring.back() < kFoldCosine;
+        sorted.clear();
         if (now <= folded &&
             detail::ring_deviation(input, locator, triangles, faces_of[v], v, directions, positions) <= allowed &&
-            inner_deviation() <= allowed) {
+            inner_deviation() <= allowed &&
+            under.deviation(faces_of[v], directions, positions, &sorted) <= vertices_allowed) {
+          under.resort(faces_of[v], sorted);
           for (size_t k = 0; k < ring.size(); ++k) agreement[faces_of[v][k]] = ring[k];
           done[v] = step == 1.0;
           changed[v] = phase;
@@ -108,9 +172,10 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
     for (const std::vector<int>& set : sets) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, set.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
         std::vector<double> ring;
+        std::vector<std::pair<int, int>> sorted;
         for (size_t k = range.begin(); k != range.end(); ++k) {
           const int v = set[k];
-          if (target[v] && !done[v] && ring_changed(v) && try_move(v, phase, ring))
+          if (target[v] && !done[v] && ring_changed(v) && try_move(v, phase, ring, sorted))
             moved.store(true, std::memory_order_relaxed);
         }
       });

@@ -23,7 +23,9 @@ struct FollowReport {
 //! vertex moves towards it in this input's copy of the grid directions, all the way or as far as it
 //! can (Gauss-Seidel rounds) without flipping a grid triangle (exact test: the grid stays a valid
 //! spherical triangulation on a bijective map), making a remesh face degenerate, folding more of its
-//! faces, or taking its faces further from the surface than ¾ of `tolerance` or than they were.
+//! faces, taking its faces further from the surface than ¾ of `tolerance` or than they were, or
+//! taking the remesh further from the input's own vertices under its faces than `tolerance` or than
+//! it was (a tip narrower than a face, which the faces' sample points miss).
 //! `pinned` vertices (the landmarks; empty: none) never move.
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
