@@ -307,6 +307,25 @@ TEST(SphereMap, ImproveKeepsBijectivityAndLowersEnergy) {
   EXPECT_THROW((void)improve_sphere_map(mesh, mirrored), InvalidInput);
 }
 
+// No iterations measure a map (registration's distortion ratios): the map as given, its energy the
+// one a single iteration starts from and lowers.
+TEST(SphereMap, ImproveWithoutIterationsMeasuresTheEnergy) {
+  const TriMesh mesh = capsule(3.0, 0.5, 20, 6);
+  const SphereMap start = sphere_map(mesh, with_method(SphereMapMethod::Tutte));
+  SphereMapOptions o;
+  o.max_iterations = 0;
+  const SphereMap measured = improve_sphere_map(mesh, start.directions, o);
+  ASSERT_EQ(measured.directions.size(), start.directions.size());
+  for (size_t v = 0; v < start.directions.size(); ++v)  // as given, but normalized again
+    EXPECT_LT((measured.directions[v] - start.directions[v]).norm(), 1e-12);
+  EXPECT_EQ(measured.report.sweeps, 0);
+  o.max_iterations = 1;
+  const SphereMap once = improve_sphere_map(mesh, start.directions, o);
+  EXPECT_GT(measured.report.energy, once.report.energy);
+  EXPECT_GT(once.report.energy, 1.0);  // over the lower bound
+  EXPECT_LT(measured.report.energy, 1e6);
+}
+
 // Folds opened where they are and the rest of the map left as it was: an icosphere's own map with
 // three vertices far apart each pushed across a neighbour (its fan overlaps itself) comes back
 // bijective, every vertex beyond the untangled rings (at most 4 growths of 2) exactly in place.

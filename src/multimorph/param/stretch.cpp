@@ -398,10 +398,14 @@ bool Stretch::global_step(const std::vector<int>& verts, const std::vector<int>&
 
 int Stretch::optimize(const std::vector<int>& verts, const std::vector<int>& faces, int max, double tol, double tol_rel,
                       bool global, double* energy_ratio, SparseCholesky* solver) {
-  const auto classes = colour(verts);
-  std::vector<char> active(vf.size(), 1), moved(vf.size(), 0);
   double e = energy(verts, faces);
   const double bound = energy_bound(faces);
+  if (max <= 0) {  // the energy alone (a distortion measured): no colouring, no factorization
+    if (energy_ratio) *energy_ratio = e / bound;
+    return 0;
+  }
+  const auto classes = colour(verts);
+  std::vector<char> active(vf.size(), 1), moved(vf.size(), 0);
   Global G;
   if (solver) G.chol = solver;
   if (global) prepare_global(verts, faces, G);
