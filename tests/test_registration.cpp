@@ -195,6 +195,25 @@ TEST(Registration, DeformedCopiesCorrespondBetterThanWithTheMapsAlone) {
   }
 }
 
+// A shape bent as a whole starts its non-rigid fit from the best quadratic map of space onto the
+// reference (RegistrationOptions::quadratic_start): the fit, whose rest shape is its start, does
+// not have to unbend it. CGAL's dino bent by 60° and re-triangulated; measured: the registered map
+// 0.37 % off the truth with the quadratic start, 0.62 % without.
+TEST(Registration, ABentShapeStartsItsFitUnbent) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const truth::Deformation bend = truth::bend(dino, 60);
+  const TriMesh copy = truth::isotropic_copy(truth::deformed(dino, bend), 0.012);
+  RegistrationOptions without;
+  without.quadratic_start = false;
+  const double quadratic = registered_map_error(dino, copy, bend, {}),
+               affine = registered_map_error(dino, copy, bend, without);
+  std::printf("bent dino: registered map %.3f %% off (without the quadratic start %.3f %%)\n", 100 * quadratic,
+              100 * affine);
+  EXPECT_LT(quadratic, 0.8 * affine);
+}
+
 // CGAL's man and a copy decimated to 80 % of its vertices (the reference, having fewer): the
 // man's remesh follows the copy's, and its grid vertices must not cut the tips of its finer
 // details (fingers, toes) on their way, which the remesh faces' sample points alone would let
@@ -324,7 +343,9 @@ TEST(Registration, RefinementsFollowATwist) {
   const truth::Deformation twist = truth::twist(g, 60);
   const TriMesh copy = truth::isotropic_copy(truth::deformed(g, twist), 0.015);
   const auto map_error = [&](int refinements) {
-    return registered_map_error(g, copy, twist, {.refinements = refinements});
+    // From the affine start: the quadratic one already meets most of the twist (0.95 → 0.93 % with
+    // the refinements), so the refinements are tested where they have the most to follow.
+    return registered_map_error(g, copy, twist, {.quadratic_start = false, .refinements = refinements});
   };
   const double none = map_error(0), refined = map_error(3);
   std::printf("twisted G, registered map's error: %.3f %% without refinements, %.3f %% with 3\n", 100 * none,

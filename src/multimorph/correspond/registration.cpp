@@ -135,6 +135,83 @@ std::vector<Vec3> affine_icp(const TriMesh& mesh, const std::vector<Vec3>& place
   return out;
 }
 
+// A quadratic map of space, x -> A m(x) with m(x) = (1, x, y, z, x², y², z², xy, yz, zx) of the point
+// about `centre` in units of `unit`: a bend or a twist of a shape as a whole, to second order.
+struct QuadraticMap {
+  Vec3 centre = Vec3::Zero();
+  double unit = 1;
+  Eigen::Matrix<double, 3, 10> A = Eigen::Matrix<double, 3, 10>::Zero();
+
+  [[nodiscard]] Eigen::Matrix<double, 10, 1> basis(const Vec3& p) const {
+    const Vec3 x = (p - centre) / unit;
+    Eigen::Matrix<double, 10, 1> m;
+    m << 1, x[0], x[1], x[2], x[0] * x[0], x[1] * x[1], x[2] * x[2], x[0] * x[1], x[1] * x[2], x[2] * x[0];
+    return m;
+  }
+  Vec3 operator()(const Vec3& p) const { return A * basis(p); }
+};
+
+// Surface ICP with a quadratic map of the placed input (after its similarity), pairs both ways as
+// in affine_icp: a shape bent or twisted as a whole is met by the map, so that the non-rigid fit,
+// whose rest shape is its start, starts from the shape unbent (the fit alone hardly unbends a
+// letter G bent in its plane: closest points on a near-round ring do not pull that way). The
+// quadratic terms are damped towards zero (an affine map). The reference's samples pair with their
+// closest points on the input as the map moves it. Returns the placed input's points moved, and
+// sets `score` (symmetric RMS closest-point distance over the reference's diagonal).
+std::vector<Vec3> quadratic_icp(const TriMesh& mesh, const std::vector<Vec3>& placed, const std::vector<double>& area,
+                                const Shape& ref, int iterations, double& score) {
+  // Against the pairs' weights (which sum to 2), in units of the reference's diagonal: measured
+  // on the correspondence benchmark's 12 deformed copies (1e-4), not tuned further.
+  constexpr double kDamping = 1e-4;
+  const TriMesh placed_mesh{placed, mesh.triangles};
+  const SurfaceSamples in = surface_samples(placed_mesh, area, 2000);
+  const SurfaceSamples rs = surface_samples(*ref.mesh, ref.area, 2000);
+  const size_t a = in.points.size(), b = rs.points.size();
+  std::vector<Vec3> from(a + b), to(a + b), moved(placed.size());
+  const std::vector<double> w = pair_weights(in, rs);
+  QuadraticMap q;
+  for (const Vec3& p : placed) q.centre += p;
+  q.centre /= static_cast<double>(std::max<size_t>(placed.size(), 1));
+  q.unit = ref.diagonal;
+  q.A.col(0) = q.centre;
+  q.A.block<3, 3>(0, 1) = q.unit * Mat3::Identity();
+  for (int it = 0; it <= iterations; ++it) {
+    tbb::parallel_for(size_t{0}, placed.size(), [&](size_t v) { moved[v] = q(placed[v]); });
+    const TriMesh moved_mesh{moved, mesh.triangles};
+    const ClosestPointQuery on_moved(moved_mesh);
+    tbb::parallel_for(size_t{0}, a + b, [&](size_t i) {
+      if (i < a) {
+        from[i] = in.points[i];
+        to[i] = ref.query.closest(q(from[i])).point;
+      } else {
+        to[i] = rs.points[i - a];
+        const auto hit = on_moved.closest(to[i]);
+        const Vec3 bary = face_barycentric(moved_mesh, hit.face, hit.point);
+        const Tri& t = mesh.triangles[hit.face];
+        from[i] = bary[0] * placed[t[0]] + bary[1] * placed[t[1]] + bary[2] * placed[t[2]];
+      }
+    });
+    double sum = 0;
+    for (size_t i = 0; i < a + b; ++i) sum += w[i] * (q(from[i]) - to[i]).squaredNorm();
+    score = std::sqrt(sum / 2) / ref.diagonal;
+    if (it == iterations) break;
+    // min Σ w |A m(x) - y|² + kDamping |A's quadratic columns|²: A = (Σ w y mᵀ) (Σ w m mᵀ + D)⁻¹.
+    Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
+    Eigen::Matrix<double, 3, 10> B = Eigen::Matrix<double, 3, 10>::Zero();
+    for (size_t i = 0; i < a + b; ++i) {
+      const Eigen::Matrix<double, 10, 1> m = q.basis(from[i]);
+      M += w[i] * m * m.transpose();
+      B += w[i] * to[i] * m.transpose();
+    }
+    for (int k = 4; k < 10; ++k) M(k, k) += kDamping;
+    const Eigen::Matrix<double, 3, 10> next = M.ldlt().solve(B.transpose()).transpose();
+    if (!next.allFinite()) break;  // a degenerate sample set: keep the last
+    q.A = next;
+  }
+  for (size_t v = 0; v < placed.size(); ++v) moved[v] = q(placed[v]);
+  return moved;
+}
+
 // Nearest-point queries in a point cloud: a uniform grid of about one point per cell, searched in
 // growing shells of cells until no closer point can remain.
 class PointGrid {
@@ -517,13 +594,19 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     // One surface after the similarity (a re-triangulated or moved copy): closest points are the
     // correspondence as they stand. Otherwise the shape is first bent onto the reference.
     const bool one_surface = a.score <= options.one_surface_residual;
-    // The fit starts from an affine map of the aligned input where that meets the reference
-    // clearly better: it resists stretching, which the affine part then need not find.
+    // The fit starts from an affine or a quadratic map of the aligned input where that meets the
+    // reference clearly better: it resists stretching and unbending (its rest shape is its start),
+    // which the map then need not find (RegistrationOptions::quadratic_start).
     std::vector<Vec3> start = placed;
     if (!one_surface) {
       double affine_score = 0;
       std::vector<Vec3> stretched = affine_icp(meshes[i], placed, input.area, reference, 20, affine_score);
       if (affine_score < options.affine_margin * a.score) start = std::move(stretched);
+      if (options.quadratic_start) {
+        double quadratic_score = 0;
+        std::vector<Vec3> bent = quadratic_icp(meshes[i], placed, input.area, reference, 20, quadratic_score);
+        if (quadratic_score < options.affine_margin * std::min(a.score, affine_score)) start = std::move(bent);
+      }
     }
     // A large input fits its stiff stages on a simplified copy (RegistrationOptions::coarse_fit_vertices).
     const int nc = options.coarse_fit_vertices;

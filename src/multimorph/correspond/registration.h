@@ -44,6 +44,14 @@ struct RegistrationOptions {
   //! were). Correspondence benchmark, mean error: the stretched camel 3.65 → 1.71 %, the G
   //! 1.81 → 0.75 %, the man 3.26 → 1.89 %, the dino 1.51 → 1.33 %.
   double affine_margin = 0.8;
+  //! ... and from the best quadratic map of it (a bend or a twist of the shape as a whole) when that
+  //! map's residual is below affine_margin of the better of the similarity's and the affine map's.
+  //! Measured (correspondence benchmark, mean error / p95 % of the diagonal, without → with): the
+  //! camel bent 1.97 / 5.82 → 0.68 / 1.75, the man bent 1.18 / 4.39 → 0.75 / 1.60, the dino bent
+  //! 0.55 → 0.35, the bent G 4.87 → 4.22; twisted: the camel 0.47 → 0.40, the man 0.64 → 0.46, the
+  //! dino 0.45 → 0.39, the G 0.81 → 0.84; the stretched copies keep their affine starts. The twisted
+  //! camel's registration 3.9 → 1.8 s, the others up to 0.7 s slower.
+  bool quadratic_start = true;
   //! Inputs that needed the non-rigid fit (bent, twisted, stretched) are refined this many times:
   //! the registered correspondence guides a new fit, and the map is pulled onto its closest points.
   //! Measured (correspondence benchmark, mean error with 0 / 1 / 2 / 3 rounds): the twisted G 1.68 /
