@@ -149,6 +149,17 @@ struct QuadraticMap {
     return m;
   }
   Vec3 operator()(const Vec3& p) const { return A * basis(p); }
+  //! d map / d p at p.
+  [[nodiscard]] Mat3 jacobian(const Vec3& p) const {
+    const Vec3 x = (p - centre) / unit;
+    Eigen::Matrix<double, 10, 3> dm = Eigen::Matrix<double, 10, 3>::Zero();
+    dm.block<3, 3>(1, 0) = Mat3::Identity();
+    for (int k = 0; k < 3; ++k) dm(4 + k, k) = 2 * x[k];
+    dm(7, 0) = x[1], dm(7, 1) = x[0];  // xy
+    dm(8, 1) = x[2], dm(8, 2) = x[1];  // yz
+    dm(9, 2) = x[0], dm(9, 0) = x[2];  // zx
+    return A * dm / unit;
+  }
 };
 
 // Surface ICP with a quadratic map of the placed input (after its similarity), pairs both ways as
@@ -157,7 +168,8 @@ struct QuadraticMap {
 // letter G bent in its plane: closest points on a near-round ring do not pull that way). The
 // quadratic terms are damped towards zero (an affine map). The reference's samples pair with their
 // closest points on the input as the map moves it. Returns the placed input's points moved, and
-// sets `score` (symmetric RMS closest-point distance over the reference's diagonal).
+// sets `score` (symmetric RMS closest-point distance over the reference's diagonal; infinite for a
+// map that turns space inside out at a vertex, which is then no start).
 std::vector<Vec3> quadratic_icp(const TriMesh& mesh, const std::vector<Vec3>& placed, const std::vector<double>& area,
                                 const Shape& ref, int iterations, double& score) {
   // Against the pairs' weights (which sum to 2), in units of the reference's diagonal: measured
@@ -208,7 +220,10 @@ std::vector<Vec3> quadratic_icp(const TriMesh& mesh, const std::vector<Vec3>& pl
     if (!next.allFinite()) break;  // a degenerate sample set: keep the last
     q.A = next;
   }
-  for (size_t v = 0; v < placed.size(); ++v) moved[v] = q(placed[v]);
+  for (size_t v = 0; v < placed.size(); ++v) {
+    moved[v] = q(placed[v]);
+    if (!(q.jacobian(placed[v]).determinant() > 0)) score = std::numeric_limits<double>::infinity();
+  }
   return moved;
 }
 
