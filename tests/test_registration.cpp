@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -230,6 +231,47 @@ TEST(Registration, AFollowingRemeshKeepsItsInputsTips) {
   std::printf("man's remesh %.3f %% off its surface (the copy's %.3f %%)\n", 100 * r.report.inputs[0].hausdorff,
               100 * r.report.inputs[1].hausdorff);
   EXPECT_LT(r.report.inputs[0].hausdorff, 0.0036);
+}
+
+// The share of `mesh`'s faces shaped like needles (shape quality 4√3 A / Σ l² below 0.1).
+double needle_share(const TriMesh& mesh) {
+  int needles = 0;
+  for (const Tri& t : mesh.triangles) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    const double q = 4 * std::sqrt(3.0) * 0.5 * (b - a).cross(c - a).norm() /
+                     ((b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm());
+    needles += q < 0.1;
+  }
+  return static_cast<double>(needles) / static_cast<double>(mesh.num_faces());
+}
+
+// The remesh the registered inputs copy is relaxed on its surface first: its needles (where its map
+// stretches the grid) turn over when copied with the correspondence's noise across their width,
+// which keeps their corners from following. CGAL's dino and a decimated copy (the reference),
+// default options; measured: needles 11.4 % → 9.8 % of the reference's faces, mean error 0.317 →
+// 0.289 % (the correspondence benchmark's case).
+TEST(Registration, TheRemeshOthersFollowIsRelaxedFirst) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
+  const TriMesh dino = read_mesh(file);
+  const TriMesh copy = truth::decimated_copy(dino, dino.num_vertices() * 4 / 5);
+  const auto run = [&](int rounds) {
+    CompatOptions o;
+    o.method = RemeshOptions{.relax_rounds = rounds};
+    o.measure = false;
+    return make_compatible({dino, copy}, {"dino", "copy"}, o);
+  };
+  const CompatResult relaxed = run(3), unrelaxed = run(0);
+  ASSERT_TRUE(relaxed.report.inputs[1].registration.reference);
+  const auto needles = [](const CompatResult& r) { return needle_share({r.set.shapes[1], r.set.triangles}); };
+  const double diagonal = bounding_box(dino).diagonal();
+  const truth::CorrespondenceError e = truth::correspondence_error(relaxed.set, 0, 1, truth::identity(), diagonal),
+                                   before =
+                                       truth::correspondence_error(unrelaxed.set, 0, 1, truth::identity(), diagonal);
+  std::printf("needles %.1f %% of the reference's faces (unrelaxed %.1f %%), mean error %.3f %% (%.3f %%)\n",
+              100 * needles(relaxed), 100 * needles(unrelaxed), 100 * e.mean, 100 * before.mean);
+  EXPECT_LT(needles(relaxed), 0.92 * needles(unrelaxed));
+  EXPECT_LT(e.mean, 0.95 * before.mean);
 }
 
 // CGAL's dino, a copy twisted by 60° and re-triangulated, and its registered map's error with the

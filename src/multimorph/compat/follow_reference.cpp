@@ -187,4 +187,24 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   return r;
 }
 
+void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
+                  int rounds, double max_distance, double tolerance, std::vector<Vec3>& directions,
+                  std::vector<Vec3>& positions, const std::vector<char>& pinned) {
+  const int nv = static_cast<int>(directions.size());
+  std::vector<std::vector<int>> neighbours(nv);
+  for (const Tri& t : triangles)
+    for (int k = 0; k < 3; ++k) neighbours[t[k]].push_back(t[(k + 1) % 3]);  // each once: the fan is closed
+  std::vector<Vec3> centroids(nv);
+  for (int round = 0; round < rounds; ++round) {
+    tbb::parallel_for(0, nv, [&](int v) {
+      Vec3 sum = Vec3::Zero();
+      for (int u : neighbours[v]) sum += positions[u];
+      centroids[v] = sum / static_cast<double>(std::max<size_t>(neighbours[v].size(), 1));
+    });
+    const FollowReport moved = follow_reference(surface, locator, triangles, surface.mesh->positions, centroids,
+                                                max_distance, tolerance, directions, positions, pinned);
+    if (moved.reached == 0) break;
+  }
+}
+
 }  // namespace mm

@@ -35,6 +35,10 @@ struct RemeshOptions {
   //! Unfold the remeshes (repair_folds in fold_repair.h). Without it (and without creases) every output
   //! vertex is the surface point at its grid direction exactly.
   bool repair_folds = true;
+  //! Where registration matched the inputs to a reference, on an adaptive grid: rounds of tangential
+  //! relaxation of the reference's remesh before the others follow it (relax_remesh in
+  //! follow_reference.h); 0: off.
+  int relax_rounds = 3;
 };
 
 //! Method B: the supermesh of all maps (exact, every sharp edge kept, larger).

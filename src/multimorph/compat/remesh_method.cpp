@@ -20,12 +20,12 @@ InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& loca
                          const RemeshOptions& method, double tolerance, const std::vector<char>& pinned,
                          CompatInputReport& r) {
   Stopwatch watch;
-  InputRemesh out{sample_surface(surface, locator, grid.directions), grid.directions};
+  InputRemesh out{sample_surface(surface, locator, grid.directions), grid.directions, {}};
   r.stage_seconds.push_back({"remesh", watch.lap()});
   const double distance = tolerance * bounding_box(*surface.mesh).diagonal();
   if (method.crease_angle_deg > 0) {
-    (void)snap_to_creases(surface, locator, grid.triangles, method.crease_angle_deg, distance, out.directions,
-                          out.positions, &r.creases, pinned);
+    out.on_crease = snap_to_creases(surface, locator, grid.triangles, method.crease_angle_deg, distance, out.directions,
+                                    out.positions, &r.creases, pinned);
     r.stage_seconds.push_back({"creases", watch.lap()});
   }
   if (method.repair_folds) {
@@ -75,15 +75,47 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
   const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
   SerializedProgress progress(options.progress);
   std::vector<std::optional<SphereLocator>> locators(n);
+  const auto follows = [&](size_t i) {
+    return !input_maps.placed.empty() && !input_maps.placed[i].empty() && static_cast<int>(i) != input_maps.reference;
+  };
+  bool followed = false;
+  for (size_t i = 0; i < n; ++i) followed |= follows(i);
   std::vector<InputRemesh> out(n);
-  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+  const auto remesh = [&](size_t i, const SphereGrid& on) {
     report_progress(progress.prefixed(report.inputs[i].name), ": remesh", 0.0);
     locators[i].emplace(meshes[i].triangles, maps[i]);
-    out[i] = remesh_input(surfaces[i], *locators[i], grid, method, tolerance, pinned, report.inputs[i]);
-  });
+    out[i] = remesh_input(surfaces[i], *locators[i], on, method, tolerance, pinned, report.inputs[i]);
+  };
+  if (!followed) {
+    tbb::parallel_for(size_t{0}, n, [&](size_t i) { remesh(i, grid); });
+  } else {
+    // The reference first. Its remesh is what the others copy, its needles (where its map stretches
+    // the grid) included: relaxed on its own surface, its creases and landmarks kept. Only within an
+    // adaptive grid's tolerance: on a uniform grid (none) a follower's moves may take no face further
+    // from its surface, and cannot retrace the reference's (the G and its turned copy, identical but
+    // for the turn: 2 % apart at worst with relaxation, 0.008 % without).
+    const int ref = input_maps.reference;
+    remesh(ref, grid);
+    if (method.relax_rounds > 0 && tolerance > 0) {
+      Stopwatch watch;
+      report_progress(progress.prefixed(report.inputs[ref].name), ": relax", 0.0);
+      std::vector<char> fixed = out[ref].on_crease;
+      if (!pinned.empty()) {
+        fixed.resize(pinned.size(), 0);
+        for (size_t v = 0; v < pinned.size(); ++v) fixed[v] |= pinned[v];
+      }
+      const double diagonal = bounding_box(meshes[ref]).diagonal();
+      relax_remesh(surfaces[ref], *locators[ref], grid.triangles, method.relax_rounds, kFollowDistance * diagonal,
+                   tolerance * diagonal, out[ref].directions, out[ref].positions, fixed);
+      report.inputs[ref].stage_seconds.push_back({"relax", watch.lap()});
+    }
+    tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+      if (static_cast<int>(i) != ref) remesh(i, grid);
+    });
+  }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
-    if (input_maps.placed.empty() || input_maps.placed[i].empty()) return;
+    if (!follows(i)) return;
     Stopwatch watch;
     report_progress(progress.prefixed(r.name), ": follow the reference", 0.0);
     const int ref = input_maps.reference;

@@ -47,8 +47,9 @@ struct InputMaps {
 
 //! Method A (remesh_method.cpp): the common grid (adaptive or uniform) with a vertex at each of the
 //! landmark directions (place_grid_vertices; report.landmark_outputs), then every input remeshed on
-//! it (remesh_input, those vertices pinned), the registered inputs' vertices moved onto the surface
-//! points registration matched to the reference's (follow_reference), and every output measured.
+//! it (remesh_input, those vertices pinned), the reference's remesh relaxed on its surface
+//! (relax_remesh), the registered inputs' vertices moved onto the surface points registration
+//! matched to the reference's (follow_reference), and every output measured.
 [[nodiscard]] CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps& maps,
                                           const RemeshOptions& method, const CompatOptions& options,
                                           CompatReport& report);
@@ -62,6 +63,7 @@ struct InputMaps {
 struct InputRemesh {
   std::vector<Vec3> positions;   //!< the remesh's vertices
   std::vector<Vec3> directions;  //!< where on the input's map each one is
+  std::vector<char> on_crease;   //!< per vertex, whether it was put on a crease (empty: none were)
 };
 [[nodiscard]] InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator,
                                        const SphereGrid& grid, const RemeshOptions& method, double tolerance,
