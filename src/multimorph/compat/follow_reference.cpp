@@ -76,8 +76,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
                               const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
                               std::vector<Vec3>& directions, std::vector<Vec3>& positions,
-                              const std::vector<char>& pinned) {
-  constexpr int kRounds = 10;
+                              const std::vector<char>& pinned, int rounds) {
   // A blocked vertex tries 1, ½, … 1/64 of the way, and the faces a move takes are checked at three
   // more points each (ring_inner_deviation). Measured on the correspondence benchmark against steps
   // to ⅛ checked at face centres and edge midpoints only: mean error 1.954 → 1.925 % (the camel's
@@ -167,7 +166,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   // Gauss-Seidel rounds over independent sets (each set's moves in parallel): a vertex blocked by a
   // neighbour not yet moved gets there in a later set or round.
   const std::vector<std::vector<int>> sets = detail::independent_sets(triangles, faces_of);
-  for (int round = 0, phase = 0; round < kRounds; ++round) {
+  for (int round = 0, phase = 0; round < rounds; ++round) {
     std::atomic<bool> moved = false;
     for (const std::vector<int>& set : sets) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, set.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
@@ -201,8 +200,10 @@ void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, co
       for (int u : neighbours[v]) sum += positions[u];
       centroids[v] = sum / static_cast<double>(std::max<size_t>(neighbours[v].size(), 1));
     });
+    // One round of moves: further rounds towards the same centroids took 3x the time (the man's
+    // copy: 0.6 s a call against 0.24 s) and moved the correspondence benchmark's means by 0.002 %.
     const FollowReport moved = follow_reference(surface, locator, triangles, surface.mesh->positions, centroids,
-                                                max_distance, tolerance, directions, positions, pinned);
+                                                max_distance, tolerance, directions, positions, pinned, 1);
     if (moved.reached == 0) break;
   }
 }

@@ -26,21 +26,21 @@ struct FollowReport {
 //! faces, taking its faces further from the surface than ¾ of `tolerance` or than they were, or
 //! taking the remesh further from the input's own vertices under its faces than `tolerance` or than
 //! it was (a tip narrower than a face, which the faces' sample points miss).
-//! `pinned` vertices (the landmarks; empty: none) never move.
+//! `pinned` vertices (the landmarks; empty: none) never move. The moves go in at most `rounds`
+//! Gauss-Seidel rounds (below).
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
                               const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
                               std::vector<Vec3>& directions, std::vector<Vec3>& positions,
-                              const std::vector<char>& pinned = {});
+                              const std::vector<char>& pinned = {}, int rounds = 10);
 
 //! Tangential relaxation of a remesh on its own surface: `rounds` times, every vertex moves towards
-//! the surface point nearest the centroid of its neighbours (none further than `max_distance`),
-//! under follow_reference's checks, so that the remesh keeps to the surface, its grid stays valid
-//! and no face folds. A sphere map stretches the grid's triangles into needles on the surface where
-//! it is far from conformal (a limb squeezed on the sphere); the remesh that registered inputs copy
-//! (remesh_method) is relaxed first, since a needle's corners copied with the correspondence's
-//! noise across its width turn it over, which blocks those corners from following. `pinned`
-//! vertices (a crease's, the landmarks'; empty: none) never move.
+//! the surface point nearest the centroid of its neighbours (none further than `max_distance`), in
+//! one round of follow_reference (the centroids move with it), so that the remesh keeps to the surface, its grid stays
+//! valid and no face folds. A sphere map stretches the grid's triangles into needles on the surface where it is far
+//! from conformal (a limb squeezed on the sphere); the remesh that registered inputs copy (remesh_method) is relaxed
+//! first, since a needle's corners copied with the correspondence's noise across its width turn it over, which blocks
+//! those corners from following. `pinned` vertices (a crease's, the landmarks'; empty: none) never move.
 void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
                   int rounds, double max_distance, double tolerance, std::vector<Vec3>& directions,
                   std::vector<Vec3>& positions, const std::vector<char>& pinned = {});
