@@ -70,8 +70,9 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
   report.faces = static_cast<int>(grid.triangles.size());
   report.stage_seconds.push_back({"grid", total.lap()});
 
-  // Each input remeshed on it (remesh_input); the registered ones then follow the reference's
-  // remesh through the correspondence (follow_reference); each output measured.
+  // Each input remeshed on it (remesh_input); the reference's remesh relaxed (relax_remesh); the
+  // registered inputs then follow it through the correspondence (follow_reference); each output
+  // measured.
   const double tolerance = spec.kind == GridSpec::Kind::Adaptive ? spec.epsilon : 0.0;
   SerializedProgress progress(options.progress);
   std::vector<std::optional<SphereLocator>> locators(n);
@@ -81,37 +82,29 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
   bool followed = false;
   for (size_t i = 0; i < n; ++i) followed |= follows(i);
   std::vector<InputRemesh> out(n);
-  const auto remesh = [&](size_t i, const SphereGrid& on) {
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     report_progress(progress.prefixed(report.inputs[i].name), ": remesh", 0.0);
     locators[i].emplace(meshes[i].triangles, maps[i]);
-    out[i] = remesh_input(surfaces[i], *locators[i], on, method, tolerance, pinned, report.inputs[i]);
-  };
-  if (!followed) {
-    tbb::parallel_for(size_t{0}, n, [&](size_t i) { remesh(i, grid); });
-  } else {
-    // The reference first. Its remesh is what the others copy, its needles (where its map stretches
-    // the grid) included: relaxed on its own surface, its creases and landmarks kept. Only within an
+    out[i] = remesh_input(surfaces[i], *locators[i], grid, method, tolerance, pinned, report.inputs[i]);
+  });
+  if (followed && method.relax_rounds > 0 && tolerance > 0) {
+    // The reference's remesh is what the others copy, its needles (where its map stretches the grid)
+    // included: relaxed first on its own surface, its creases and landmarks kept. Only within an
     // adaptive grid's tolerance: on a uniform grid (none) a follower's moves may take no face further
     // from its surface, and cannot retrace the reference's (the G and its turned copy, identical but
     // for the turn: 2 % apart at worst with relaxation, 0.008 % without).
     const int ref = input_maps.reference;
-    remesh(ref, grid);
-    if (method.relax_rounds > 0 && tolerance > 0) {
-      Stopwatch watch;
-      report_progress(progress.prefixed(report.inputs[ref].name), ": relax", 0.0);
-      std::vector<char> fixed = out[ref].on_crease;
-      if (!pinned.empty()) {
-        fixed.resize(pinned.size(), 0);
-        for (size_t v = 0; v < pinned.size(); ++v) fixed[v] |= pinned[v];
-      }
-      const double diagonal = bounding_box(meshes[ref]).diagonal();
-      relax_remesh(surfaces[ref], *locators[ref], grid.triangles, method.relax_rounds, kFollowDistance * diagonal,
-                   tolerance * diagonal, out[ref].directions, out[ref].positions, fixed);
-      report.inputs[ref].stage_seconds.push_back({"relax", watch.lap()});
+    Stopwatch watch;
+    report_progress(progress.prefixed(report.inputs[ref].name), ": relax", 0.0);
+    std::vector<char> fixed = out[ref].on_crease;
+    if (!pinned.empty()) {
+      fixed.resize(pinned.size(), 0);
+      for (size_t v = 0; v < pinned.size(); ++v) fixed[v] |= pinned[v];
     }
-    tbb::parallel_for(size_t{0}, n, [&](size_t i) {
-      if (static_cast<int>(i) != ref) remesh(i, grid);
-    });
+    const double diagonal = bounding_box(meshes[ref]).diagonal();
+    relax_remesh(surfaces[ref], *locators[ref], grid.triangles, method.relax_rounds, kFollowDistance * diagonal,
+                 tolerance * diagonal, out[ref].directions, out[ref].positions, fixed);
+    report.inputs[ref].stage_seconds.push_back({"relax", watch.lap()});
   }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
