@@ -36,11 +36,12 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
 
 //! Tangential relaxation of a remesh on its own surface: `rounds` times, every vertex moves towards
 //! the surface point nearest the centroid of its neighbours (none further than `max_distance`), in
-//! one round of follow_reference (the centroids move with it), so that the remesh keeps to the surface, its grid stays
-//! valid and no face folds. A sphere map stretches the grid's triangles into needles on the surface where it is far
-//! from conformal (a limb squeezed on the sphere); the remesh that registered inputs copy (remesh_method) is relaxed
-//! first, since a needle's corners copied with the correspondence's noise across its width turn it over, which blocks
-//! those corners from following. `pinned` vertices (a crease's, the landmarks'; empty: none) never move.
+//! one round of follow_reference (the centroids move with it), so that the remesh keeps to the
+//! surface, its grid stays valid and no face folds. A sphere map stretches the grid's triangles into
+//! needles on the surface where it is far from conformal (a limb squeezed on the sphere); the remesh
+//! that registered inputs copy (remesh_method) is relaxed first, since a needle's corners copied
+//! with the correspondence's noise across its width turn it over, which blocks those corners from
+//! following. `pinned` vertices (a crease's, the landmarks'; empty: none) never move.
 void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, const std::vector<Tri>& triangles,
                   int rounds, double max_distance, double tolerance, std::vector<Vec3>& directions,
                   std::vector<Vec3>& positions, const std::vector<char>& pinned = {});
