@@ -190,15 +190,16 @@ void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, co
                   int rounds, double max_distance, double tolerance, std::vector<Vec3>& directions,
                   std::vector<Vec3>& positions, const std::vector<char>& pinned) {
   const int nv = static_cast<int>(directions.size());
-  std::vector<std::vector<int>> neighbours(nv);
-  for (const Tri& t : triangles)
-    for (int k = 0; k < 3; ++k) neighbours[t[k]].push_back(t[(k + 1) % 3]);  // each once: the fan is closed
+  const std::vector<std::vector<int>> faces_of = detail::faces_at_vertices(triangles, nv);
   std::vector<Vec3> centroids(nv);
   for (int round = 0; round < rounds; ++round) {
     tbb::parallel_for(0, nv, [&](int v) {
       Vec3 sum = Vec3::Zero();
-      for (int u : neighbours[v]) sum += positions[u];
-      centroids[v] = sum / static_cast<double>(std::max<size_t>(neighbours[v].size(), 1));
+      for (int f : faces_of[v]) {  // each neighbour once: the corner after v in each face of its fan
+        const Tri& t = triangles[f];
+        sum += positions[t[0] == v ? t[1] : t[1] == v ? t[2] : t[0]];
+      }
+      centroids[v] = sum / static_cast<double>(std::max<size_t>(faces_of[v].size(), 1));
     });
     // One round of moves: further rounds towards the same centroids took 3x the time (the man's
     // copy: 0.6 s a call against 0.24 s) and moved the correspondence benchmark's means by 0.002 %.
