@@ -48,6 +48,32 @@ TEST(AdaptiveGrid, RefinesWhereTheSurfaceIsCompressed) {
   EXPECT_LT(err_adaptive, 0.005);
 }
 
+// Where the map squeezes a part (the inside of the G), the grid's triangles are split at their
+// longest edge on the surface, not on the sphere: its remesh has fewer poorly shaped faces (the
+// sphere's measure left 20.6 % of them below shape quality 0.3 here with 3451 grid vertices, the
+// surface's 8.9 % with 5933).
+TEST(AdaptiveGrid, TrianglesAreWellShapedOnTheSurface) {
+  const TriMesh shape = make_shape("letter_g", {.resolution = 24});
+  SphereMapOptions o;
+  o.angle_weight = 10;
+  const SphereMap map = sphere_map(shape, o);
+  AdaptiveGridReport report;
+  const SphereGrid g = adaptive_grid({{&shape, &map.directions}}, parse_grid_spec("adaptive:0.003,max=60000"), &report);
+  EXPECT_TRUE(report.reached_tolerance) << "worst " << report.worst_error;
+  const TriMesh r = remesh({&shape, &map.directions}, g);
+  int poor = 0;
+  for (const Tri& t : r.triangles) {
+    const Vec3 &a = r.positions[t[0]], &b = r.positions[t[1]], &c = r.positions[t[2]];
+    const double quality = 2 * std::sqrt(3.0) * (b - a).cross(c - a).norm() /
+                           ((b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm());
+    poor += quality < 0.3;
+  }
+  const double share = poor / static_cast<double>(r.triangles.size());
+  std::printf("%zu grid vertices, %.1f %% of the remesh's faces below shape quality 0.3\n", g.directions.size(),
+              100 * share);
+  EXPECT_LT(share, 0.14);
+}
+
 // The hose's equal-area map (α = 0.1) is anisotropic along the tube: grid triangles that straddle an
 // input edge where the map's Jacobian jumps fold, however fine the grid. The repair unfolds nearly all
 // of most of them, keeps the grid a valid spherical triangulation, keeps every vertex on the surface

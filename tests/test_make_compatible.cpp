@@ -95,8 +95,8 @@ TEST(MakeCompatible, FoldedFacesAreCountedAndAbsentOnSmoothShapes) {
   }
 }
 
-// The thesis's equal-area maps (α = 0.1) with plain sampling fold 1-2 % of a thin tube's and a wine
-// glass's remesh (their stems). The defaults (angle weight 10 on the adaptive grid, fold repair)
+// The thesis's equal-area maps (α = 0.1) with plain sampling fold 0.3-5 % of a thin tube's and a
+// wine glass's remesh (their stems). The defaults (angle weight 10 on the adaptive grid, fold repair)
 // leave almost none. Each input's faces are its own: the same connectivity, no face degenerate.
 TEST(MakeCompatible, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
   const std::vector<std::string> names = {"hose", "wine_glass"};
@@ -109,7 +109,7 @@ TEST(MakeCompatible, DefaultsLeaveAlmostNoFoldsOnThinShapes) {
   EXPECT_EQ(before.angle_weight, 0.1);
   EXPECT_EQ(after.angle_weight, 10.0);
   for (size_t i = 0; i < names.size(); ++i) {
-    EXPECT_GT(before.inputs[i].folded_area_fraction, 5e-3) << names[i];
+    EXPECT_GT(before.inputs[i].folded_area_fraction, 2e-3) << names[i];
     EXPECT_EQ(before.inputs[i].folded_before_repair, 0) << names[i];
     EXPECT_LT(after.inputs[i].folded_area_fraction, 1e-3) << names[i];
     std::printf("%s: folded area %.4f %% at angle weight 0.1 unrepaired, %.4f %% by default\n", names[i].c_str(),
