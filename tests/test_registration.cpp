@@ -248,8 +248,8 @@ double needle_share(const TriMesh& mesh) {
 // The remesh the registered inputs copy is relaxed on its surface first: its needles (where its map
 // stretches the grid) turn over when copied with the correspondence's noise across their width,
 // which keeps their corners from following. CGAL's dino and a decimated copy (the reference),
-// default options; measured: needles 11.4 % → 9.5 % of the reference's faces, mean error 0.317 →
-// 0.293 % (the correspondence benchmark's case).
+// default options; measured: needles 5.8 % → 2.4 % of the reference's faces, mean error 0.257 →
+// 0.232 % (the correspondence benchmark's case).
 TEST(Registration, TheRemeshOthersFollowIsRelaxedFirst) {
   const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
