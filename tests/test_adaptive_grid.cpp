@@ -6,11 +6,13 @@
 #include <cstdio>
 
 #include "multimorph/compat/adaptive_grid.h"
+#include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/validate.h"
 #include "multimorph/measure/distance.h"
 #include "multimorph/param/sphere_map.h"
 #include "multimorph/shapes/shapes.h"
 #include "radial_surfaces.h"
+#include "support/ground_truth.h"
 
 namespace mm {
 namespace {
@@ -72,6 +74,21 @@ TEST(AdaptiveGrid, TrianglesAreWellShapedOnTheSurface) {
   std::printf("%zu grid vertices, %.1f %% of the remesh's faces below shape quality 0.3\n", g.directions.size(),
               100 * share);
   EXPECT_LT(share, 0.14);
+}
+
+// Where a triangle's lengths on the surfaces do not explain its error, it splits on the sphere, and
+// so does one in every few splits of a lineage: without those two rules the G and its decimated
+// copy (each with its own map) refine for the 200 passes the grid may take, a few vertices a pass,
+// at triangles that their splits on the surfaces never bring within tolerance.
+TEST(AdaptiveGrid, EndsWhereTheSurfacesLengthsMissTheError) {
+  const TriMesh g = make_shape("letter_g", {.resolution = 48});
+  CompatOptions own_maps;
+  own_maps.align = AlignMode::World;
+  const CompatResult r =
+      make_compatible({g, truth::decimated_copy(g, static_cast<int>(0.8 * g.num_vertices()))}, {"g", "copy"}, own_maps);
+  EXPECT_TRUE(r.report.grid_reached_tolerance) << "worst " << r.report.grid_worst_error;
+  EXPECT_LT(r.report.vertices, 14000) << "measured: 9126";
+  std::printf("%d grid vertices\n", r.report.vertices);
 }
 
 // The hose's equal-area map (α = 0.1) is anisotropic along the tube: grid triangles that straddle an

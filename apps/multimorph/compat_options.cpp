@@ -206,7 +206,7 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
   }
   if (!report.grid_reached_tolerance)
     std::printf(
-        "  note: the adaptive grid hit its vertex limit before every input was within tolerance "
+        "  note: the adaptive grid reached its vertex or pass limit before every input was within tolerance "
         "(worst %.3f%%)\n",
         100 * report.grid_worst_error);
 }

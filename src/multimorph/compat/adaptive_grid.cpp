@@ -136,6 +136,9 @@ SphereGrid adaptive_grid(const std::vector<MappedSurface>& surfaces, const GridS
   // refined the CGAL meshes to the vertex budget; 0.25 with or without it gives the same grids).
   constexpr double kUnresolved = 0.25;
   constexpr int kLineage = 8;
+  // Passes at most (a grid needs 10-30): refinement that stalls ends, short of the tolerance, as one
+  // that runs out of vertices does, rather than adding a few vertices a pass for minutes.
+  constexpr int kMaxPasses = 200;
   if (surfaces.empty()) throw InvalidInput("adaptive grid needs at least one surface");
   SphereGrid g = ico_grid(spec.start_level);
   g.name = spec.name;
@@ -205,7 +208,7 @@ SphereGrid adaptive_grid(const std::vector<MappedSurface>& surfaces, const GridS
       if (!over.empty()) ++r.fold_rounds;
     }
     report_progress(progress, "adaptive grid", std::min(1.0, g.directions.size() / double(spec.max_vertices)));
-    if (over.empty() || room <= 0) break;
+    if (over.empty() || room <= 0 || r.passes + 1 >= kMaxPasses) break;
     // Near the budget, split the worst first (closure adds roughly as many vertices again).
     const size_t budget = std::max<size_t>(1, static_cast<size_t>(room) / 2);
     if (over.size() > budget) {
