@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mesh_quality.h"
 #include "multimorph/compat/adaptive_grid.h"
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/core/validate.h"
@@ -62,15 +63,7 @@ TEST(AdaptiveGrid, TrianglesAreWellShapedOnTheSurface) {
   AdaptiveGridReport report;
   const SphereGrid g = adaptive_grid({{&shape, &map.directions}}, parse_grid_spec("adaptive:0.003,max=60000"), &report);
   EXPECT_TRUE(report.reached_tolerance) << "worst " << report.worst_error;
-  const TriMesh r = remesh({&shape, &map.directions}, g);
-  int poor = 0;
-  for (const Tri& t : r.triangles) {
-    const Vec3 &a = r.positions[t[0]], &b = r.positions[t[1]], &c = r.positions[t[2]];
-    const double quality = 2 * std::sqrt(3.0) * (b - a).cross(c - a).norm() /
-                           ((b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm());
-    poor += quality < 0.3;
-  }
-  const double share = poor / static_cast<double>(r.triangles.size());
+  const double share = test::share_below_quality(remesh({&shape, &map.directions}, g), 0.3);
   std::printf("%zu grid vertices, %.1f %% of the remesh's faces below shape quality 0.3\n", g.directions.size(),
               100 * share);
   EXPECT_LT(share, 0.14);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "mesh_quality.h"
 #include "multimorph/compat/align.h"
 #include "multimorph/compat/make_compatible.h"
 #include "multimorph/compat/remesh.h"
@@ -233,18 +234,6 @@ TEST(Registration, AFollowingRemeshKeepsItsInputsTips) {
   EXPECT_LT(r.report.inputs[0].hausdorff, 0.0036);
 }
 
-// The share of `mesh`'s faces shaped like needles (shape quality 4√3 A / Σ l² below 0.1).
-double needle_share(const TriMesh& mesh) {
-  int needles = 0;
-  for (const Tri& t : mesh.triangles) {
-    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    const double q = 4 * std::sqrt(3.0) * 0.5 * (b - a).cross(c - a).norm() /
-                     ((b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm());
-    needles += q < 0.1;
-  }
-  return static_cast<double>(needles) / static_cast<double>(mesh.num_faces());
-}
-
 // The remesh the registered inputs copy is relaxed on its surface first: its needles (where its map
 // stretches the grid) turn over when copied with the correspondence's noise across their width,
 // which keeps their corners from following. CGAL's dino and a decimated copy (the reference),
@@ -263,7 +252,9 @@ TEST(Registration, TheRemeshOthersFollowIsRelaxedFirst) {
   };
   const CompatResult relaxed = run(3), unrelaxed = run(0);
   ASSERT_TRUE(relaxed.report.inputs[1].registration.reference);
-  const auto needles = [](const CompatResult& r) { return needle_share({r.set.shapes[1], r.set.triangles}); };
+  const auto needles = [](const CompatResult& r) {
+    return test::share_below_quality({r.set.shapes[1], r.set.triangles}, 0.1);
+  };
   const double diagonal = bounding_box(dino).diagonal();
   const truth::CorrespondenceError e = truth::correspondence_error(relaxed.set, 0, 1, truth::identity(), diagonal),
                                    before =

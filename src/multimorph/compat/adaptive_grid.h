@@ -18,9 +18,10 @@ struct AdaptiveGridReport {
 //! A common refinement for all inputs (conforming longest-edge bisection of an icosphere): grid
 //! triangles are split where any input's remesh deviates from that input's surface by more than
 //! spec.epsilon x its bounding-box diagonal (measured at the input's own vertices that fall in the
-//! triangle and at the edge midpoints), until all are within tolerance or spec.max_vertices (or 200
-//! passes) is reached. This is what recovers the parts a uniform grid misses (thin legs, long hoses). Then,
-//! when `refine_folds`, for a few rounds also where an input's remesh stays folded after repair_folds.
+//! triangle and at the edge midpoints), until all are within tolerance or spec.max_vertices (or
+//! 200 passes) is reached. This is what recovers the parts a uniform grid misses (thin legs, long
+//! hoses). Then, when `refine_folds`, for a few rounds also where an input's remesh stays folded
+//! after repair_folds.
 //! "Longest" is measured on the inputs' surfaces (the longest over the inputs, through the surface
 //! point at the edge's midpoint), not on the sphere: where a map squeezes a part (a limb, the inside
 //! of the G) the sphere's well-shaped triangles are needles on the surface, and a needle's corners
