@@ -1,11 +1,10 @@
-#include "multimorph/compat/creases.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "multimorph/compat/align.h"
+#include "multimorph/compat/creases.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/param/sphere_map.h"
 #include "multimorph/shapes/shapes.h"
@@ -13,13 +12,19 @@
 namespace mm {
 namespace {
 
-// A built-in shape's map, an icosahedral grid, and snap_to_creases at 30° on the shape's remesh.
+// A built-in shape's map, an icosahedral grid, and snap_to_creases at 30° on the shape's remesh
+// (`tolerance`: as a fraction of the shape's diagonal).
 struct Snapped {
-  Snapped(const std::string& shape, int resolution, int grid_level)
-      : mesh(make_shape(shape, {.resolution = resolution})), map(sphere_map(mesh)), surface{&mesh, &map.directions},
-        locator(mesh.triangles, map.directions), grid(ico_grid(grid_level)), directions(grid.directions),
+  Snapped(const std::string& shape, int resolution, int grid_level, double tolerance = 0.0)
+      : mesh(make_shape(shape, {.resolution = resolution})),
+        map(sphere_map(mesh)),
+        surface{&mesh, &map.directions},
+        locator(mesh.triangles, map.directions),
+        grid(ico_grid(grid_level)),
+        directions(grid.directions),
         positions(sample_surface(surface, locator, directions)),
-        on_crease(snap_to_creases(surface, locator, grid.triangles, 30.0, 0.0, directions, positions, &report)) {}
+        on_crease(snap_to_creases(surface, locator, grid.triangles, 30.0, tolerance * bounding_box(mesh).diagonal(),
+                                  directions, positions, &report)) {}
   TriMesh mesh;
   SphereMap map;
   MappedSurface surface;
@@ -62,6 +67,37 @@ TEST(Creases, NothingMovesOnASmoothSurface) {
   EXPECT_EQ(c.report.sharp_edges, 0);
   EXPECT_EQ(c.report.snapped, 0);
   EXPECT_EQ(c.directions, c.grid.directions);
+}
+
+// The largest distance between an input vertex and the remesh over it, as a fraction of the
+// diagonal: what the faces' sample points can miss (a tip narrower than a face).
+double vertex_deviation(const Snapped& c, const std::vector<Vec3>& directions, const std::vector<Vec3>& positions) {
+  const std::vector<SphereLocation> where = SphereLocator(c.grid.triangles, directions).locate(c.map.directions);
+  double worst = 0;
+  for (size_t u = 0; u < where.size(); ++u) {
+    const Tri& t = c.grid.triangles[where[u].face];
+    const Vec3& w = where[u].bary;
+    worst = std::max(
+        worst, (w[0] * positions[t[0]] + w[1] * positions[t[1]] + w[2] * positions[t[2]] - c.mesh.positions[u]).norm());
+  }
+  return worst / bounding_box(c.mesh).diagonal();
+}
+
+// A crease kept takes no input vertex further from the remesh than the tolerance or where it was
+// (the rule allows half again where the faces' mean distance halves; none of these shapes needs
+// it). Measured with the faces' sample points alone: the bowling pin on ico:3, 1.148 % -> 1.228 %.
+TEST(Creases, KeepTheInputsVerticesWithinTolerance) {
+  constexpr double kTolerance = 0.003;
+  for (const std::string& shape : shape_names()) {
+    if (shape == "torus") continue;  // genus 1: no sphere map
+    for (int level : {3, 4}) {
+      const Snapped c(shape, 24, level, kTolerance);
+      const double before =
+          vertex_deviation(c, c.grid.directions, sample_surface(c.surface, c.locator, c.grid.directions));
+      EXPECT_LE(vertex_deviation(c, c.directions, c.positions), std::max(before, kTolerance) + 1e-12)
+          << shape << " on ico:" << level;
+    }
+  }
 }
 
 }  // namespace

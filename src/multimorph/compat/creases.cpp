@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "multimorph/compat/detail/remesh_ring.h"
+#include "multimorph/compat/detail/vertices_under.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/core/sphere_predicates.h"
@@ -44,6 +45,7 @@ class CreaseSnapper {
         positions_(positions),
         grid_(build_topology(TriMesh{directions, triangles})),
         faces_at_(detail::faces_at_vertices(triangles, static_cast<int>(directions.size()))),
+        under_(*surface.mesh, *surface.directions, triangles, directions),
         snapped_(directions.size(), 0),
         on_edge_(directions.size(), -1),
         pinned_(pinned) {
@@ -87,21 +89,31 @@ class CreaseSnapper {
   // average without taking the worst beyond `tolerance` or where it was, or at least halve the mean
   // and raise that bound by half at most (a real crease with a short gap left); else undoes it: the
   // dihedral angles of a coarse but smooth surface (an animal's tessellation) are no crease to
-  // follow. Returns whether it was kept.
+  // follow. The mean is taken at the faces' sample points (ring_deviation), the worst also at the
+  // input's vertices under the faces the moves changed: a tip narrower than a face, which the
+  // samples miss and a crease followed next to it would cut (the armadillo's head: 0.57 % instead of
+  // 0.35 %). Returns whether it was kept.
   bool keep_or_undo(double tolerance) {
     if (moved_.empty()) return true;
     std::sort(touched_.begin(), touched_.end());
     touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
-    const auto [mean_with, worst_with] = deviation(touched_);
+    std::vector<int> changed;
+    for (int v : moved_) changed.insert(changed.end(), faces_at_[v].begin(), faces_at_[v].end());
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    std::vector<std::pair<int, int>> sorted;
+    const auto [mean_with, sampled_with] = deviation(touched_);
+    const double worst_with = std::max(sampled_with, under_.deviation(changed, directions_, positions_, &sorted));
     std::vector<Vec3> on_d, on_p;
     for (int v : moved_) on_d.push_back(directions_[v]), on_p.push_back(positions_[v]);
     for (size_t k = moved_.size(); k-- > 0;)
       directions_[moved_[k]] = moved_from_[k], positions_[moved_[k]] = moved_from_position_[k];
-    const auto [mean_without, worst_without] = deviation(touched_);
-    const double bound = std::max(worst_without, tolerance);
+    const auto [mean_without, sampled_without] = deviation(touched_);
+    const double bound = std::max({sampled_without, under_.deviation(changed, directions_, positions_), tolerance});
     if ((mean_with <= mean_without && worst_with <= bound) ||
         (mean_with <= 0.5 * mean_without && worst_with <= 1.5 * bound)) {
       for (size_t k = 0; k < moved_.size(); ++k) directions_[moved_[k]] = on_d[k], positions_[moved_[k]] = on_p[k];
+      under_.resort(changed, sorted);
       return true;
     }
     for (int v : moved_) snapped_[v] = 0;
@@ -283,6 +295,7 @@ class CreaseSnapper {
   std::vector<Vec3>& positions_;
   const MeshTopology grid_;
   const std::vector<std::vector<int>> faces_at_;
+  detail::VerticesUnder under_;  // kept in step with the creases kept
   std::vector<std::array<int, 2>> sharp_;
   std::vector<std::vector<int>> sharp_at_;
   std::vector<std::vector<int>> creases_;  // sharp edges per crease

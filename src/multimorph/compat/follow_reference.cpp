@@ -7,70 +7,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <optional>
 
 #include "multimorph/compat/detail/remesh_ring.h"
+#include "multimorph/compat/detail/vertices_under.h"
 #include "multimorph/compat/point_location.h"
 #include "multimorph/core/normals.h"
 #include "multimorph/measure/distance.h"
 
 namespace mm {
-namespace {
-
-// The input's own vertices under each grid face, in this input's copy of the grid directions. A
-// move of a grid vertex keeps its star's outline, so it only sorts the vertices under the star anew
-// among the star's faces (deviation, resort), and moves of one independent set touch disjoint lists.
-class VerticesUnder {
- public:
-  VerticesUnder(const TriMesh& input, const std::vector<Vec3>& map, const std::vector<Tri>& triangles,
-                const std::vector<Vec3>& directions)
-      : input_(input), map_(map), triangles_(triangles), under_(triangles.size()) {
-    const std::vector<SphereLocation> where = SphereLocator(triangles, directions).locate(map);
-    for (size_t u = 0; u < where.size(); ++u) under_[where[u].face].push_back(static_cast<int>(u));
-  }
-
-  //! The largest distance between an input vertex under `faces` (a star) and the point of the
-  //! remesh face over it; with `sorted`, also which of the faces each one is under now.
-  double deviation(const std::vector<int>& faces, const std::vector<Vec3>& directions,
-                   const std::vector<Vec3>& positions, std::vector<std::pair<int, int>>* sorted = nullptr) const {
-    double worst = 0;
-    for (int f : faces)
-      for (int u : under_[f]) {
-        const Vec3& d = map_[u];
-        // The star's face containing d (the most inside one where rounding puts it on an edge).
-        int best = faces.front();
-        double best_inside = -std::numeric_limits<double>::infinity();
-        for (int g : faces) {
-          const Tri& t = triangles_[g];
-          const Vec3 &a = directions[t[0]], &b = directions[t[1]], &c = directions[t[2]];
-          const double inside = std::min({a.cross(b).dot(d), b.cross(c).dot(d), c.cross(a).dot(d)});
-          if (inside > best_inside) best_inside = inside, best = g;
-          if (inside >= 0) break;
-        }
-        const Tri& t = triangles_[best];
-        const Vec3 w = chord_barycentric(directions[t[0]], directions[t[1]], directions[t[2]], d);
-        const Vec3 p = w[0] * positions[t[0]] + w[1] * positions[t[1]] + w[2] * positions[t[2]];
-        worst = std::max(worst, (p - input_.positions[u]).norm());
-        if (sorted) sorted->push_back({best, u});
-      }
-    return worst;
-  }
-
-  //! Records a move's new sorting (deviation's `sorted`) of the vertices under `faces`.
-  void resort(const std::vector<int>& faces, const std::vector<std::pair<int, int>>& sorted) {
-    for (int f : faces) under_[f].clear();
-    for (const auto& [f, u] : sorted) under_[f].push_back(u);
-  }
-
- private:
-  const TriMesh& input_;
-  const std::vector<Vec3>& map_;
-  const std::vector<Tri>& triangles_;
-  std::vector<std::vector<int>> under_;
-};
-
-}  // namespace
 
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
@@ -108,7 +53,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
   for (const auto& t : target) r.matched += t.has_value();
   const std::vector<std::vector<int>> faces_of = detail::faces_at_vertices(triangles, nv);
   const std::vector<Vec3> input_normals = face_normals(input);
-  VerticesUnder under(input, map, triangles, directions);
+  detail::VerticesUnder under(input, map, triangles, directions);
   std::vector<double> agreement = normal_agreement(input, locator, triangles, positions, directions);
   const auto face_agreement = [&](int f) {
     return detail::face_agreement(locator, input_normals, triangles, f, directions, positions);
