@@ -328,7 +328,7 @@ TEST(SphereMap, ImproveWithoutIterationsMeasuresTheEnergy) {
 
 // Folds opened where they are and the rest of the map left as it was: an icosphere's own map with
 // three vertices far apart each pushed across a neighbour (its fan overlaps itself) comes back
-// bijective, every vertex beyond the untangled rings (at most 4 growths of 2) exactly in place.
+// bijective, every vertex beyond the untangled rings exactly in place.
 TEST(SphereMap, UntangleOpensFoldsAndLeavesTheRest) {
   const TriMesh m = icosphere(4);
   std::vector<Vec3> u = m.positions;
