@@ -265,6 +265,38 @@ TEST(Registration, TheRemeshOthersFollowIsRelaxedFirst) {
   EXPECT_LT(e.mean, 0.95 * before.mean);
 }
 
+// Where a registered input's remesh stuck short of its matches, the reference's remesh moves to
+// meet it (RemeshOptions::meet_stuck): the G and a re-triangulated copy on the default grid, and
+// the G with two copies (there the reference meets an input where it alone stuck, and the other
+// follows the reference again). Measured: mean error 0.114 -> 0.096 % and 0.191 -> 0.153 %.
+TEST(Registration, TheReferenceMeetsAnInputWhereItStuck) {
+  const TriMesh& g = letter_g();
+  const TriMesh copy = truth::isotropic_copy(g, 0.015), other = truth::isotropic_copy(g, 0.02);
+  const auto run = [&](const std::vector<TriMesh>& meshes, bool meet) {
+    CompatOptions o;
+    o.method = RemeshOptions{.meet_stuck = meet};
+    o.measure = false;
+    std::vector<std::string> names;
+    for (size_t i = 0; i < meshes.size(); ++i) names.push_back("input" + std::to_string(i));
+    return make_compatible(meshes, names, o);
+  };
+  const double diagonal = bounding_box(g).diagonal();
+  for (const std::vector<TriMesh>& meshes : {std::vector<TriMesh>{g, copy}, std::vector<TriMesh>{g, copy, other}}) {
+    const CompatResult met = run(meshes, true), alone = run(meshes, false);
+    double sum_met = 0, sum_alone = 0;
+    for (int i = 1; i < static_cast<int>(meshes.size()); ++i) {
+      sum_met += truth::correspondence_error(met.set, 0, i, truth::identity(), diagonal).mean;
+      sum_alone += truth::correspondence_error(alone.set, 0, i, truth::identity(), diagonal).mean;
+    }
+    int reached = 0;
+    for (const CompatInputReport& r : met.report.inputs) reached += r.meet.reached;
+    std::printf("%zu inputs: mean error %.3f %% (the reference not meeting them: %.3f %%), %d vertices met\n",
+                meshes.size(), 100 * sum_met / (meshes.size() - 1), 100 * sum_alone / (meshes.size() - 1), reached);
+    EXPECT_GT(reached, 0);
+    EXPECT_LT(sum_met, 0.92 * sum_alone) << meshes.size() << " inputs";
+  }
+}
+
 // CGAL's dino, a copy twisted by 60° and re-triangulated, and its registered map's error with the
 // default options, made once per test process (null without the CGAL data).
 struct TwistedDino {

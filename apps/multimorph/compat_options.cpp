@@ -191,6 +191,10 @@ void print_compat_report(const CompatibleSet& set, const CompatReport& report, b
     if (r.follow.matched > 0)
       std::printf("  correspondence: %s follows the reference's remesh, %d of %d matched vertices all the way\n",
                   r.name.c_str(), r.follow.reached, r.follow.matched);
+    if (r.meet.matched > 0)
+      std::printf(
+          "  correspondence: the reference %s meets the others where they stuck, %d of %d vertices all the way\n",
+          r.name.c_str(), r.meet.reached, r.meet.matched);
   }
   int before = 0, after = 0, moves = 0, on_creases = 0, creases = 0;
   for (const CompatInputReport& r : report.inputs) {

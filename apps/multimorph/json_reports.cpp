@@ -71,6 +71,7 @@ nlohmann::json compat_report_json(const CompatReport& r) {
                       {"folded_area_percent", 100 * in.folded_area_fraction},
                       {"fold_repair", {{"folded_before", in.folded_before_repair}, {"moves", in.repair_moves}}},
                       {"follow_reference", {{"matched", in.follow.matched}, {"reached", in.follow.reached}}},
+                      {"meet_stuck", {{"matched", in.meet.matched}, {"reached", in.meet.reached}}},
                       {"creases",
                        {{"sharp_edges", in.creases.sharp_edges},
                         {"creases", in.creases.creases},

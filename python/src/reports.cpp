@@ -56,6 +56,9 @@ py::dict to_dict(const CompatInputReport& in) {
   py::dict follow;
   follow["matched"] = in.follow.matched, follow["reached"] = in.follow.reached;
   d["follow_reference"] = follow;
+  py::dict meet;
+  meet["matched"] = in.meet.matched, meet["reached"] = in.meet.reached;
+  d["meet_stuck"] = meet;
   py::dict creases;
   creases["sharp_edges"] = in.creases.sharp_edges, creases["creases"] = in.creases.creases;
   creases["rejected_creases"] = in.creases.rejected_creases, creases["crossings"] = in.creases.crossings;

@@ -21,7 +21,7 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
                               const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
                               std::vector<Vec3>& directions, std::vector<Vec3>& positions,
-                              const std::vector<char>& pinned, int rounds) {
+                              const std::vector<char>& pinned, std::vector<char>* stuck, int rounds) {
   // A blocked vertex tries 1, ½, … 1/64 of the way, and the faces a move takes are checked at three
   // more points each (ring_inner_deviation). Measured on the correspondence benchmark against steps
   // to ⅛ checked at face centres and edge midpoints only: mean error 1.954 → 1.925 % (the camel's
@@ -128,6 +128,10 @@ FollowReport follow_reference(const MappedSurface& surface, const SphereLocator&
     if (!moved) break;
   }
   for (char d : done) r.reached += d;
+  if (stuck) {
+    stuck->assign(nv, 0);
+    for (int v = 0; v < nv; ++v) (*stuck)[v] = target[v] && !done[v];
+  }
   return r;
 }
 
@@ -149,7 +153,7 @@ void relax_remesh(const MappedSurface& surface, const SphereLocator& locator, co
     // One round of moves: further rounds towards the same centroids took 3x the time (the man's
     // copy: 0.6 s a call against 0.24 s) and moved the correspondence benchmark's means by 0.002 %.
     const FollowReport moved = follow_reference(surface, locator, triangles, surface.mesh->positions, centroids,
-                                                max_distance, tolerance, directions, positions, pinned, 1);
+                                                max_distance, tolerance, directions, positions, pinned, nullptr, 1);
     if (moved.reached == 0) break;
   }
 }

@@ -29,12 +29,14 @@ struct FollowReport {
 //! `pinned` vertices (the landmarks; empty: none) never move. The moves go in Gauss-Seidel rounds
 //! until none moves, at most `rounds` (the decimated camel's copy moves for 31; the benchmark's
 //! mean error at 10 rounds: 0.301 % there, 0.195 % over the one-surface copies, against 0.283 % and
-//! 0.192 %, for 13 % more of the follow step's time).
+//! 0.192 %, for 13 % more of the follow step's time). `stuck` (when given): per vertex, 1 where it
+//! had a target and did not reach it.
 FollowReport follow_reference(const MappedSurface& surface, const SphereLocator& locator,
                               const std::vector<Tri>& triangles, const std::vector<Vec3>& placed,
                               const std::vector<Vec3>& reference_positions, double max_distance, double tolerance,
                               std::vector<Vec3>& directions, std::vector<Vec3>& positions,
-                              const std::vector<char>& pinned = {}, int rounds = 50);
+                              const std::vector<char>& pinned = {}, std::vector<char>* stuck = nullptr,
+                              int rounds = 50);
 
 //! Tangential relaxation of a remesh on its own surface: `rounds` times, every vertex moves towards
 //! the surface point nearest the centroid of its neighbours (none further than `max_distance`), in

@@ -39,6 +39,9 @@ struct RemeshOptions {
   //! relaxation of the reference's remesh before the others follow it (relax_remesh in
   //! follow_reference.h); 0: off.
   int relax_rounds = 3;
+  //! Where a registered input's remesh stuck short of its matches, the reference's remesh moves to
+  //! meet it (remesh_method; CompatInputReport::meet).
+  bool meet_stuck = true;
 };
 
 //! Method B: the supermesh of all maps (exact, every sharp edge kept, larger).
@@ -116,7 +119,9 @@ struct CompatInputReport {
   //! their share of the output's area, after the fold repair.
   int folded_faces = 0;
   double folded_area_fraction = 0;
-  FollowReport follow;           //!< method A, a registered input: its vertices moved onto the reference's matches
+  FollowReport follow;  //!< method A, a registered input: its vertices moved onto the reference's matches
+  //! method A, the reference: its vertices moved onto the points where a registered input stuck
+  FollowReport meet;
   int folded_before_repair = 0;  //!< method A: folded faces before the repair (0 when not repaired)
   int repair_moves = 0;          //!< method A: vertex moves the repair made
   CreaseSnapReport creases;      //!< method A: the vertices put on creases

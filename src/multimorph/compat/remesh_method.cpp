@@ -106,17 +106,73 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
                  tolerance * diagonal, out[ref].directions, out[ref].positions, fixed);
     report.inputs[ref].stage_seconds.push_back({"relax", watch.lap()});
   }
+  const int ref = input_maps.reference;
+  const double reach = followed ? kFollowDistance * bounding_box(meshes[ref]).diagonal() : 0.0;
+  std::vector<std::vector<char>> stuck(n);
+  const auto follow = [&](size_t i, const std::vector<char>& fixed) {
+    const double distance = tolerance * bounding_box(meshes[i]).diagonal();
+    return follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions, reach,
+                            distance, out[i].directions, out[i].positions, fixed, &stuck[i]);
+  };
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    if (!follows(i)) return;
+    Stopwatch watch;
+    report_progress(progress.prefixed(report.inputs[i].name), ": follow the reference", 0.0);
+    report.inputs[i].follow = follow(i, pinned);
+    report.inputs[i].stage_seconds.push_back({"follow reference", watch.lap()});
+  });
+  if (followed && method.meet_stuck) {
+    // Where one input stuck short of its matches (a part that would have to slide past its own
+    // grid triangles), the reference's remesh meets it there instead: its vertex follows that
+    // input's point carried onto the reference's surface (through the placed vertices), its creases
+    // and landmarks kept; any other input follows it again there. Where two or more stuck there is
+    // no one point to meet.
+    Stopwatch watch;
+    report_progress(progress.prefixed(report.inputs[ref].name), ": meet the others", 0.0);
+    const size_t nv = grid.directions.size();
+    std::vector<int> stuck_count(nv, 0), stuck_input(nv, -1);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t v = 0; v < stuck[i].size(); ++v)
+        if (stuck[i][v]) ++stuck_count[v], stuck_input[v] = static_cast<int>(i);
+    std::vector<char> fixed(nv, 1);
+    std::vector<Vec3> carried = out[ref].positions;
+    std::vector<std::vector<int>> to_carry(n);
+    for (size_t v = 0; v < nv; ++v)
+      if (stuck_count[v] == 1 && (out[ref].on_crease.empty() || !out[ref].on_crease[v]) &&
+          (pinned.empty() || !pinned[v]))
+        to_carry[stuck_input[v]].push_back(static_cast<int>(v)), fixed[v] = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (to_carry[i].empty()) continue;
+      std::vector<Vec3> d(to_carry[i].size());
+      for (size_t k = 0; k < d.size(); ++k) d[k] = out[i].directions[to_carry[i][k]];
+      const std::vector<SphereLocation> where = locators[i]->locate(d);
+      for (size_t k = 0; k < d.size(); ++k) {
+        const Tri& t = meshes[i].triangles[where[k].face];
+        const Vec3& w = where[k].bary;
+        const std::vector<Vec3>& placed = input_maps.placed[i];
+        carried[to_carry[i][k]] = w[0] * placed[t[0]] + w[1] * placed[t[1]] + w[2] * placed[t[2]];
+      }
+    }
+    const double distance = tolerance * bounding_box(meshes[ref]).diagonal();
+    report.inputs[ref].meet =
+        follow_reference(surfaces[ref], *locators[ref], grid.triangles, meshes[ref].positions, carried, reach, distance,
+                         out[ref].directions, out[ref].positions, fixed);
+    report.inputs[ref].stage_seconds.push_back({"meet the others", watch.lap()});
+    if (n > 2 && report.inputs[ref].meet.reached > 0)
+      tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+        if (!follows(i)) return;
+        Stopwatch again;
+        std::vector<char> keep = fixed;  // the others follow again where the reference moved
+        for (size_t v = 0; v < nv; ++v) keep[v] = fixed[v] || stuck[i][v];
+        (void)follow(i, keep);
+        report.inputs[i].stage_seconds.push_back({"follow the reference again", again.lap()});
+      });
+  }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     CompatInputReport& r = report.inputs[i];
     if (!follows(i)) return;
     Stopwatch watch;
-    report_progress(progress.prefixed(r.name), ": follow the reference", 0.0);
-    const int ref = input_maps.reference;
-    const double reach = kFollowDistance * bounding_box(meshes[ref]).diagonal();
     const double distance = tolerance * bounding_box(meshes[i]).diagonal();
-    r.follow = follow_reference(surfaces[i], *locators[i], grid.triangles, input_maps.placed[i], out[ref].positions,
-                                reach, distance, out[i].directions, out[i].positions, pinned);
-    r.stage_seconds.push_back({"follow reference", watch.lap()});
     if (method.repair_folds) {  // the grid moved: folds that did not open before may open now
       r.repair_moves +=
           repair_folds(surfaces[i], *locators[i], grid.triangles, distance, out[i].directions, out[i].positions, pinned)
