@@ -16,7 +16,8 @@ namespace {
 // A built-in shape at about `faces` triangles (face count grows with resolution squared).
 mm::TriMesh shape_with_faces(const std::string& name, int faces) {
   const int f32 = mm::make_shape(name, {.resolution = 32}).num_faces();
-  const int r = std::max(mm::shape_min_resolution(name), static_cast<int>(std::lround(32 * std::sqrt(faces / double(f32)))));
+  const int r =
+      std::max(mm::shape_min_resolution(name), static_cast<int>(std::lround(32 * std::sqrt(faces / double(f32)))));
   return mm::make_shape(name, {.resolution = r});
 }
 
@@ -68,11 +69,25 @@ void BM_Compat4x100k(benchmark::State& state) {
                                      // a uniform grid: the repair's moves may not leave the surface
                                      .repair_folds = state.range(1) != 0};
   options.measure = state.range(0) != 0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(mm::make_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options));
+  mm::CompatResult result;
+  for (auto _ : state) {
+    result = mm::make_compatible(inputs, {"sphere", "cube", "cylinder", "bowling_pin"}, options);
+    benchmark::DoNotOptimize(result);
+  }
   int faces = 0;
   for (const auto& m : inputs) faces += m.num_faces();
   state.counters["input_faces"] = faces;
+  // Where the time goes (seconds, summed over the inputs): registration and method A's moves
+  // through the correspondence.
+  for (const auto& [counter, stage] :
+       {std::pair{"registration_s", "registration"}, std::pair{"follow_s", "follow reference"},
+        std::pair{"meet_s", "meet the others"}}) {
+    double seconds = 0;
+    for (const mm::CompatInputReport& in : result.report.inputs)
+      for (const auto& [name, s] : in.stage_seconds)
+        if (name == stage) seconds += s;
+    state.counters[counter] = seconds;
+  }
 }
 BENCHMARK(BM_Compat4x100k)
     ->Args({0, 0, 0})
