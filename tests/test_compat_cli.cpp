@@ -353,6 +353,12 @@ TEST_F(CompatCli, RegisterAndMethodOptions) {
   EXPECT_TRUE(j["inputs"][1]["registration"]["warped"].get<bool>());
   EXPECT_TRUE(j["inputs"][1]["registration"]["map_untangled"].get<bool>());
   EXPECT_NE(rigid.out.find("warped (targets untangled)"), std::string::npos) << rigid.out;
+  // Method A's moves through the correspondence: the registered input follows the reference, the
+  // reference meets it where it stuck.
+  const int ref = j["inputs"][0]["registration"]["reference"].get<bool>() ? 0 : 1;
+  EXPECT_GT(j["inputs"][1 - ref]["follow_reference"]["matched"].get<int>(), 0);
+  EXPECT_EQ(j["inputs"][1 - ref]["meet_stuck"]["matched"].get<int>(), 0);
+  EXPECT_LE(j["inputs"][ref]["meet_stuck"]["reached"].get<int>(), j["inputs"][ref]["meet_stuck"]["matched"].get<int>());
   for (const std::string& bad : {"--method overlay -g ico:3", "--method overlay --crease-angle 10",
                                  "--schedule pairwise", "--register sideways", "--align upright"}) {
     const CliResult r =

@@ -47,6 +47,8 @@ def test_report_matches_report_json(py_set, cli_compat):
         assert 0 < mine["hausdorff"] < 0.2
         g, h = mine["registration"], theirs["registration"]
         assert g["registered"] == h["warped"] and g["untangled"] == h["map_untangled"]
+        for moves in ("follow_reference", "meet_stuck"):
+            assert mine[moves] == theirs[moves]
 
 
 def test_one_mesh_on_a_grid_has_the_grids_size():
