@@ -162,7 +162,7 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
       tbb::parallel_for(size_t{0}, n, [&](size_t i) {
         if (!follows(i)) return;
         Stopwatch again;
-        std::vector<char> keep = fixed;  // the others follow again where the reference moved
+        std::vector<char> keep(nv);  // the others follow again where the reference may have moved
         for (size_t v = 0; v < nv; ++v) keep[v] = fixed[v] || stuck[i][v];
         (void)follow(i, keep);
         report.inputs[i].stage_seconds.push_back({"follow the reference again", again.lap()});
