@@ -14,6 +14,44 @@ namespace {
 // fraction of the reference's diagonal.
 constexpr double kFollowDistance = 0.01;
 
+// Where the reference's remesh meets the registered inputs: the grid vertices where exactly one of
+// them stuck short of its matches (`stuck`, per input), the reference's creases and landmarks
+// aside, each with that input's point carried onto the reference's surface through its placed
+// vertices (`carried`; the reference's own vertex elsewhere). `fixed`: the other grid vertices.
+struct Meeting {
+  std::vector<Vec3> carried;
+  std::vector<char> fixed;
+};
+Meeting meeting_points(const std::vector<TriMesh>& meshes, const InputMaps& input_maps,
+                       const std::vector<InputRemesh>& out, const std::vector<std::optional<SphereLocator>>& locators,
+                       const std::vector<std::vector<char>>& stuck, const std::vector<char>& pinned) {
+  const InputRemesh& reference = out[input_maps.reference];
+  const size_t nv = reference.positions.size();
+  std::vector<int> stuck_count(nv, 0), stuck_input(nv, -1);
+  for (size_t i = 0; i < stuck.size(); ++i)
+    for (size_t v = 0; v < stuck[i].size(); ++v)
+      if (stuck[i][v]) ++stuck_count[v], stuck_input[v] = static_cast<int>(i);
+  Meeting m{reference.positions, std::vector<char>(nv, 1)};
+  std::vector<std::vector<int>> to_carry(stuck.size());
+  for (size_t v = 0; v < nv; ++v)
+    if (stuck_count[v] == 1 && (reference.on_crease.empty() || !reference.on_crease[v]) &&
+        (pinned.empty() || !pinned[v]))
+      to_carry[stuck_input[v]].push_back(static_cast<int>(v)), m.fixed[v] = 0;
+  for (size_t i = 0; i < to_carry.size(); ++i) {
+    if (to_carry[i].empty()) continue;
+    std::vector<Vec3> d(to_carry[i].size());
+    for (size_t k = 0; k < d.size(); ++k) d[k] = out[i].directions[to_carry[i][k]];
+    const std::vector<SphereLocation> where = locators[i]->locate(d);
+    const std::vector<Vec3>& placed = input_maps.placed[i];
+    for (size_t k = 0; k < d.size(); ++k) {
+      const Tri& t = meshes[i].triangles[where[k].face];
+      const Vec3& w = where[k].bary;
+      m.carried[to_carry[i][k]] = w[0] * placed[t[0]] + w[1] * placed[t[1]] + w[2] * placed[t[2]];
+    }
+  }
+  return m;
+}
+
 }  // namespace
 
 InputRemesh remesh_input(const MappedSurface& surface, const SphereLocator& locator, const SphereGrid& grid,
@@ -123,40 +161,18 @@ CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps&
   });
   if (followed && method.meet_stuck) {
     // Where one input stuck short of its matches (a part that would have to slide past its own
-    // grid triangles), the reference's remesh meets it there instead: its vertex follows that
-    // input's point carried onto the reference's surface (through the placed vertices), its creases
-    // and landmarks kept; any other input follows it again there. Where two or more stuck there is
-    // no one point to meet.
+    // grid triangles), the reference's remesh meets it there instead (meeting_points), under
+    // follow_reference's checks; any other input follows the reference again there. Where two or
+    // more stuck there is no one point to meet.
     Stopwatch watch;
     report_progress(progress.prefixed(report.inputs[ref].name), ": meet the others", 0.0);
-    const size_t nv = grid.directions.size();
-    std::vector<int> stuck_count(nv, 0), stuck_input(nv, -1);
-    for (size_t i = 0; i < n; ++i)
-      for (size_t v = 0; v < stuck[i].size(); ++v)
-        if (stuck[i][v]) ++stuck_count[v], stuck_input[v] = static_cast<int>(i);
-    std::vector<char> fixed(nv, 1);
-    std::vector<Vec3> carried = out[ref].positions;
-    std::vector<std::vector<int>> to_carry(n);
-    for (size_t v = 0; v < nv; ++v)
-      if (stuck_count[v] == 1 && (out[ref].on_crease.empty() || !out[ref].on_crease[v]) &&
-          (pinned.empty() || !pinned[v]))
-        to_carry[stuck_input[v]].push_back(static_cast<int>(v)), fixed[v] = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (to_carry[i].empty()) continue;
-      std::vector<Vec3> d(to_carry[i].size());
-      for (size_t k = 0; k < d.size(); ++k) d[k] = out[i].directions[to_carry[i][k]];
-      const std::vector<SphereLocation> where = locators[i]->locate(d);
-      for (size_t k = 0; k < d.size(); ++k) {
-        const Tri& t = meshes[i].triangles[where[k].face];
-        const Vec3& w = where[k].bary;
-        const std::vector<Vec3>& placed = input_maps.placed[i];
-        carried[to_carry[i][k]] = w[0] * placed[t[0]] + w[1] * placed[t[1]] + w[2] * placed[t[2]];
-      }
-    }
+    const Meeting meeting = meeting_points(meshes, input_maps, out, locators, stuck, pinned);
+    const std::vector<char>& fixed = meeting.fixed;
+    const size_t nv = fixed.size();
     const double distance = tolerance * bounding_box(meshes[ref]).diagonal();
     report.inputs[ref].meet =
-        follow_reference(surfaces[ref], *locators[ref], grid.triangles, meshes[ref].positions, carried, reach, distance,
-                         out[ref].directions, out[ref].positions, fixed);
+        follow_reference(surfaces[ref], *locators[ref], grid.triangles, meshes[ref].positions, meeting.carried, reach,
+                         distance, out[ref].directions, out[ref].positions, fixed);
     report.inputs[ref].stage_seconds.push_back({"meet the others", watch.lap()});
     if (n > 2 && report.inputs[ref].meet.reached > 0)
       tbb::parallel_for(size_t{0}, n, [&](size_t i) {

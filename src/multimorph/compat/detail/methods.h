@@ -49,7 +49,8 @@ struct InputMaps {
 //! landmark directions (place_grid_vertices; report.landmark_outputs), then every input remeshed on
 //! it (remesh_input, those vertices pinned), the reference's remesh relaxed on its surface
 //! (relax_remesh), the registered inputs' vertices moved onto the surface points registration
-//! matched to the reference's (follow_reference), and every output measured.
+//! matched to the reference's (follow_reference), the reference's remesh moved to meet them where
+//! they stuck (RemeshOptions::meet_stuck), and every output measured.
 [[nodiscard]] CompatibleSet remesh_method(const std::vector<TriMesh>& meshes, const InputMaps& maps,
                                           const RemeshOptions& method, const CompatOptions& options,
                                           CompatReport& report);
