@@ -41,13 +41,10 @@ Meeting meeting_points(const std::vector<TriMesh>& meshes, const InputMaps& inpu
     if (to_carry[i].empty()) continue;
     std::vector<Vec3> d(to_carry[i].size());
     for (size_t k = 0; k < d.size(); ++k) d[k] = out[i].directions[to_carry[i][k]];
-    const std::vector<SphereLocation> where = locators[i]->locate(d);
-    const std::vector<Vec3>& placed = input_maps.placed[i];
-    for (size_t k = 0; k < d.size(); ++k) {
-      const Tri& t = meshes[i].triangles[where[k].face];
-      const Vec3& w = where[k].bary;
-      m.carried[to_carry[i][k]] = w[0] * placed[t[0]] + w[1] * placed[t[1]] + w[2] * placed[t[2]];
-    }
+    // The input as registration placed it on the reference's surface, sampled through its own map.
+    const TriMesh placed{input_maps.placed[i], meshes[i].triangles};
+    const std::vector<Vec3> on_reference = sample_surface({&placed, &input_maps.maps[i]}, *locators[i], d);
+    for (size_t k = 0; k < d.size(); ++k) m.carried[to_carry[i][k]] = on_reference[k];
   }
   return m;
 }

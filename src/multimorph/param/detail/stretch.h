@@ -185,8 +185,9 @@ StretchStats optimize_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const S
 //! non-positive faces and a few rings around them move, minimizing the energy with the map area
 //! regularized (Garanzha, Kaporin, Kudryavtseva, Protais, Ray & Sokolov 2021, "Foldover-free maps
 //! in 50 lines of code": ε lowered as the smallest det J rises), the rest stays. Where a region
-//! will not open, a region of more rings around the faces it left folded tries again. Returns whether every face is
-//! positive (exact predicate); `u` is then that map. The caller checks that it covers the sphere once.
+//! will not open, a region of more rings around the faces it left folded tries again. Returns
+//! whether every face is positive (exact predicate); `u` is then that map. The caller checks that
+//! it covers the sphere once.
 bool untangle_stretch(const TriMesh& mesh, std::vector<Vec3>& u, const StretchOptions& options);
 
 //! Optimizer thresholds shared by every caller.
