@@ -392,18 +392,27 @@ Alignment orient(const Shape& input, const Shape& ref, const RegistrationOptions
       return Similarity{x.similarity.rotation * y.similarity.rotation.transpose()}.angle_deg() > 20;
     };
     // The best two orientations apart from the frame as it stands and from each other, refined and
-    // scored as the frame as it stands was (surface ICP), so that the scores compare.
+    // scored as the frame as it stands was (surface ICP), so that the scores compare. A start that
+    // the refinement brings back to one already held is no other orientation (the camel's decimated
+    // copy against its remesh: a start 20° off came back to the frame as it stands, and was reported
+    // as a runner-up at 0.18 % against 0.07 %); at most kTries are refined.
+    constexpr int kTries = 4;
+    const auto apart_from_all = [&](const Alignment& x, const std::vector<Alignment>& held) {
+      return apart(x, as_is) && std::all_of(held.begin(), held.end(), [&](const Alignment& f) { return apart(x, f); });
+    };
     std::vector<Alignment> fine;
+    int tries = 0;
     for (const Alignment& c : coarse) {
-      if (fine.size() == 2) break;
-      bool near = !apart(c, as_is);
-      for (const Alignment& f : fine) near |= !apart(c, f);
-      if (!near) fine.push_back(surface_icp(input, in_exact, ref, ref_exact, c.similarity, 15));
+      if (fine.size() == 2 || tries == kTries) break;
+      if (!apart_from_all(c, fine)) continue;
+      ++tries;
+      Alignment refined = surface_icp(input, in_exact, ref, ref_exact, c.similarity, 15);
+      if (apart_from_all(refined, fine)) fine.push_back(refined);
     }
     std::sort(fine.begin(), fine.end(), [](const Alignment& x, const Alignment& y) { return x.score < y.score; });
     runner_up = fine.empty() ? 0.0 : fine.front().score;
     if (!fine.empty() && fine.front().score < options.orientation_margin * as_is.score &&
-        fine.front().score <= options.max_shape_residual && apart(fine.front(), as_is)) {
+        fine.front().score <= options.max_shape_residual) {
       best = fine.front();
       runner_up = as_is.score;
       if (fine.size() > 1) runner_up = std::min(runner_up, fine[1].score);
