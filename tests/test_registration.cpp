@@ -236,26 +236,24 @@ TEST(Registration, AFollowingRemeshKeepsItsInputsTips) {
 
 // The remesh the registered inputs copy is relaxed on its surface first: its needles (where its map
 // stretches the grid) turn over when copied with the correspondence's noise across their width,
-// which keeps their corners from following. CGAL's dino and a decimated copy (the reference),
-// default options; measured: needles 5.8 % → 2.4 % of the reference's faces, mean error 0.257 →
-// 0.232 % (the correspondence benchmark's case).
+// which keeps their corners from following. The G (the reference) and a re-triangulated copy,
+// default options; measured: needles 9.5 % → 7.7 % of the reference's faces, mean error 0.135 → 0.117 %
+// (the correspondence benchmark's case).
 TEST(Registration, TheRemeshOthersFollowIsRelaxedFirst) {
-  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "dino.off";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh dino.off";
-  const TriMesh dino = read_mesh(file);
-  const TriMesh copy = truth::decimated_copy(dino, dino.num_vertices() * 4 / 5);
+  const TriMesh g = make_shape("letter_g", {.resolution = 48});
+  const TriMesh copy = truth::isotropic_copy(g, 0.012);
   const auto run = [&](int rounds) {
     CompatOptions o;
     o.method = RemeshOptions{.relax_rounds = rounds};
     o.measure = false;
-    return make_compatible({dino, copy}, {"dino", "copy"}, o);
+    return make_compatible({g, copy}, {"g", "copy"}, o);
   };
   const CompatResult relaxed = run(3), unrelaxed = run(0);
-  ASSERT_TRUE(relaxed.report.inputs[1].registration.reference);
+  ASSERT_TRUE(relaxed.report.inputs[0].registration.reference);
   const auto needles = [](const CompatResult& r) {
-    return test::share_below_quality({r.set.shapes[1], r.set.triangles}, 0.1);
+    return test::share_below_quality({r.set.shapes[0], r.set.triangles}, 0.1);
   };
-  const double diagonal = bounding_box(dino).diagonal();
+  const double diagonal = bounding_box(g).diagonal();
   const truth::CorrespondenceError e = truth::correspondence_error(relaxed.set, 0, 1, truth::identity(), diagonal),
                                    before =
                                        truth::correspondence_error(unrelaxed.set, 0, 1, truth::identity(), diagonal);
@@ -295,6 +293,44 @@ TEST(Registration, TheReferenceMeetsAnInputWhereItStuck) {
     EXPECT_GT(reached, 0);
     EXPECT_LT(sum_met, 0.92 * sum_alone) << meshes.size() << " inputs";
   }
+}
+
+// Two copies of one surface (CGAL's camel re-triangulated and decimated), the decimated one
+// registered to the other: its targets untangled under a pull as weak as a fitted input's flow off
+// them as a whole (a leg slides along its length); under RegistrationOptions::
+// one_surface_untangling they hold (outputs' mean error, measured: 0.498 → 0.302 %). On a uniform
+// grid's maps (α 0.1) the folds do not open under the strong pull, and are untangled under the weak
+// one instead (without that retry the map was made coarse to fine: 0.489 → 0.911 % on ico:4).
+TEST(Registration, ACopyOfOneSurfaceIsUntangledOnItsTargets) {
+  const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "camel.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh camel.off";
+  const TriMesh camel = read_mesh(file);
+  const TriMesh remeshed = truth::isotropic_copy(camel, 0.012);
+  const TriMesh decimated = truth::decimated_copy(camel, camel.num_vertices() * 4 / 5);
+  const auto output_error = [&](const RemeshOptions& method, double pull) {
+    CompatOptions options;
+    options.method = method;
+    options.registration.one_surface_untangling = pull;
+    options.measure = false;
+    const CompatResult r = make_compatible({remeshed, decimated}, {"remeshed", "decimated"}, options);
+    const InputRegistration& g = r.report.inputs[1].registration;
+    EXPECT_TRUE(g.registered);
+    EXPECT_TRUE(g.untangled);
+    // Its runner-up orientation is another one (a start that came back to the frame as it stands
+    // was reported as one: 0.18 % against 0.07 %).
+    EXPECT_GT(g.runner_up_score, 10 * g.orientation_score);
+    return error_of(r, truth::identity(), camel).mean;
+  };
+  const double pull = RegistrationOptions{}.one_surface_untangling;
+  const RemeshOptions adaptive, uniform{.grid = parse_grid_spec("ico:4")};
+  const double held = output_error(adaptive, pull), weak = output_error(adaptive, 1);
+  const double uniform_held = output_error(uniform, pull), uniform_weak = output_error(uniform, 1);
+  std::printf(
+      "the camel's decimated copy registered to its remesh, outputs' error: %.3f %% (untangled under the weak pull: "
+      "%.3f %%); on ico:4 %.3f %% (%.3f %%)\n",
+      100 * held, 100 * weak, 100 * uniform_held, 100 * uniform_weak);
+  EXPECT_LT(held, 0.8 * weak);
+  EXPECT_LT(uniform_held, 1.1 * uniform_weak);
 }
 
 // CGAL's dino, a copy twisted by 60° and re-triangulated, and its registered map's error with the

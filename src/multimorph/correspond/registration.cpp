@@ -679,11 +679,17 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     pull.max_iterations = 100;
     pull.targets.strength = 10 * strength;
     // The targets untangled and pulled, or nothing where they do not open or distort the map beyond
-    // the bound (an untangled region is near-degenerate until that pull smooths it).
+    // the bound (an untangled region is near-degenerate until that pull smooths it). A copy of one
+    // surface is untangled under a stronger pull first (RegistrationOptions::one_surface_untangling),
+    // and under a fitted input's where its folds do not open under that.
     const auto untangled_map = [&](const SphereMapOptions& with) -> std::optional<SphereMap> {
       SphereMapOptions u = with;
-      u.targets.strength = strength;
+      u.targets.strength = (one_surface ? options.one_surface_untangling : 1.0) * strength;
       std::optional<SphereMap> m = untangle_sphere_map(meshes[i], with.targets.directions, u);
+      if (!m && u.targets.strength != strength) {
+        u.targets.strength = strength;
+        m = untangle_sphere_map(meshes[i], with.targets.directions, u);
+      }
       if (!m) return std::nullopt;
       SphereMap pulled = improve_sphere_map(meshes[i], std::move(m->directions), with);
       if (distortion_ratio(pulled) > options.max_distortion_ratio) return std::nullopt;
