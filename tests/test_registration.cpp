@@ -298,9 +298,9 @@ TEST(Registration, TheReferenceMeetsAnInputWhereItStuck) {
 // Two copies of one surface (CGAL's camel re-triangulated and decimated), the decimated one
 // registered to the other: its targets untangled under a pull as weak as a fitted input's flow off
 // them as a whole (a leg slides along its length); under RegistrationOptions::
-// one_surface_untangling they hold (outputs' mean error, measured: 0.498 → 0.302 %). On a uniform
-// grid's maps (α 0.1) the folds do not open under the strong pull, and are untangled under the weak
-// one instead (without that retry the map was made coarse to fine: 0.489 → 0.911 % on ico:4).
+// one_surface_untangling they hold (outputs' mean error, measured: 0.498 → 0.302 %). A uniform
+// grid's maps (α 0.1) keep the weak pull: under the strong one their folds do not open, and the
+// map made coarse to fine instead was 0.489 → 0.911 % off on ico:4.
 TEST(Registration, ACopyOfOneSurfaceIsUntangledOnItsTargets) {
   const std::filesystem::path file = std::filesystem::path(MM_CGAL_DATA_DIR) / "camel.off";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no CGAL data mesh camel.off";

@@ -680,11 +680,13 @@ Registration register_maps(const std::vector<TriMesh>& meshes, std::vector<std::
     pull.targets.strength = 10 * strength;
     // The targets untangled and pulled, or nothing where they do not open or distort the map beyond
     // the bound (an untangled region is near-degenerate until that pull smooths it). A copy of one
-    // surface is untangled under a stronger pull first (RegistrationOptions::one_surface_untangling),
-    // and under a fitted input's where its folds do not open under that.
+    // surface on maps that weigh angles is untangled under a stronger pull first
+    // (RegistrationOptions::one_surface_untangling), and under a fitted input's where its folds do
+    // not open under that.
+    const bool held = one_surface && options.sphere_map.angle_weight.value_or(kDefaultAngleWeight) >= 1;
     const auto untangled_map = [&](const SphereMapOptions& with) -> std::optional<SphereMap> {
       SphereMapOptions u = with;
-      u.targets.strength = (one_surface ? options.one_surface_untangling : 1.0) * strength;
+      u.targets.strength = (held ? options.one_surface_untangling : 1.0) * strength;
       std::optional<SphereMap> m = untangle_sphere_map(meshes[i], with.targets.directions, u);
       if (!m && u.targets.strength != strength) {
         u.targets.strength = strength;

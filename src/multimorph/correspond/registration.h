@@ -75,15 +75,18 @@ struct RegistrationOptions {
   //! camel 1.88 → 0.48 %, the man bent 2.77 → 1.19 %; the bent G 4.55 → 4.87 %).
   bool untangle = true;
   //! ... under a pull on its targets this many times as strong for a copy of one surface as for a
-  //! fitted input: a copy's targets are its correspondence as they stand (closest points after the
-  //! similarity), where a fitted input's are only as good as its fit and the distortion may smooth
-  //! them. Under the weaker pull an untangled region flows off its targets as a whole (the camel's
-  //! leg slid along its length), which the pull after it does not bring back. Where the folds do not
-  //! open under it (maps at α 0.1, a uniform grid's), they are untangled under the weaker pull.
-  //! Measured (the camel's decimated copy registered to its remesh, outputs' mean error): 1x 0.50 %,
-  //! 10x 0.38 %, 30x 0.30 %, 100x 0.36 %; correspondence benchmark, the 12 one-surface copies: mean
-  //! 0.137 → 0.113 %, p95 0.568 → 0.445 % (100x took the man's remesh 0.13 → 0.17 %). On fitted
-  //! inputs 10x took the twisted man 0.41 → 1.07 %: they keep the weaker pull.
+  //! fitted input, on maps that weigh angles (α ≥ 1: the adaptive grid's α 10): a copy's targets are
+  //! its correspondence as they stand (closest points after the similarity), where a fitted input's
+  //! are only as good as its fit and the distortion may smooth them. Under the weaker pull an
+  //! untangled region flows off its targets as a whole (the camel's leg slid along its length),
+  //! which the pull after it does not bring back. Where the folds do not open under it, they are
+  //! untangled under the weaker pull. Measured (the camel's decimated copy registered to its
+  //! remesh, outputs' mean error): 1x 0.50 %, 10x 0.38 %, 30x 0.30 %, 100x 0.36 %; correspondence
+  //! benchmark, the 12 one-surface copies: mean 0.137 → 0.113 %, p95 0.568 → 0.445 % (100x took
+  //! the man's remesh 0.13 → 0.17 %). On fitted inputs 10x took the twisted man 0.41 → 1.07 %; on
+  //! area-equalizing maps (α 0.1, the uniform grids') the folds of three of five camel and man
+  //! copies on ico:5 did not open under 30x, and the other two came out no closer (0.220 → 0.232 %,
+  //! 0.152 → 0.154 %): both keep the weaker pull.
   double one_surface_untangling = 30;
   //! A map whose first pull towards its targets is trapped (targets missed by far, or a map
   //! distorted beyond max_distortion_ratio) is made again with the pull this much weaker and pulled
