@@ -8,8 +8,12 @@
 // With --landmarks K, both runs are registered and the first also gets K ground-truth landmarks
 // (farthest points of the original and their images on the copy): the yardstick is then
 // registration without them, and the landmarks' largest miss and time are printed.
-//   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] SHAPE|MESH.off ...
+//   bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] [--three]
+//                        SHAPE|MESH.off ...
 // (--copies writes every copy as DIR/<shape>_<case>.obj, to run `multimorph compat` on.) With
+// --three, each shape is made compatible with its two re-triangulated copies at once, in that order
+// and reversed, against each copy in a pair with the original (the N-input case: the copies meet
+// through one reference). With
 // --stages, a second table says where each case's error arises: registration's fit and its
 // registered map, at the registered input's own vertices, how many of the output's grid vertices
 // reached their matched points, and the output's error.
@@ -111,16 +115,56 @@ std::string stage_errors(const mm::TriMesh& mesh, const Case& c, double diagonal
   return mean_p95(error(in.placed[other])) + " | " + mean_p95(error(carried));
 }
 
+// --three: each shape with its isotropic remesh and its decimated copy at once (both orders), each
+// copy's error against the original beside its error in a pair with it.
+int three_inputs(const std::vector<std::string>& shapes, const std::string& grid) {
+  std::printf(
+      "| shape | copy | in a pair | three inputs | three, reversed order | reference of the three |\n"
+      "|---|---|---|---|---|---|\n");
+  for (const std::string& s : shapes) {
+    const bool file = s.find('.') != std::string::npos;
+    const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
+    const std::string name = file ? std::filesystem::path(s).stem().string() : s;
+    const double diag = mm::bounding_box(mesh).diagonal();
+    const std::vector<Case> copies = copies_of(mesh);
+    mm::CompatOptions options;
+    options.method = mm::RemeshOptions{.grid = mm::parse_grid_spec(grid)};
+    options.measure = false;
+    const std::vector<std::string> names{name, "remesh", "decimated"};
+    const mm::CompatResult forward = mm::make_compatible({mesh, copies[0].mesh, copies[1].mesh}, names, options);
+    const mm::CompatResult reversed =
+        mm::make_compatible({copies[1].mesh, copies[0].mesh, mesh}, {names[2], names[1], names[0]}, options);
+    std::string reference = "-";
+    for (const mm::CompatInputReport& in : forward.report.inputs)
+      if (in.registration.reference) reference = in.name;
+    const auto cell = [&](const mm::CompatibleSet& set, int original, int copy) {
+      const mm::truth::CorrespondenceError e =
+          mm::truth::correspondence_error(set, original, copy, mm::truth::identity(), diag);
+      char text[64];
+      std::snprintf(text, sizeof text, "%.3f / %.3f / %.3f", 100 * e.mean, 100 * e.p95, 100 * e.max);
+      return std::string(text);
+    };
+    for (int k = 0; k < 2; ++k) {
+      const mm::CompatResult pair = mm::make_compatible({mesh, copies[k].mesh}, {name, names[1 + k]}, options);
+      std::printf("| %s (%d v) | %s (%d v) | %s | %s | %s | %s |\n", name.c_str(), mesh.num_vertices(),
+                  copies[k].name.c_str(), copies[k].mesh.num_vertices(), cell(pair.set, 0, 1).c_str(),
+                  cell(forward.set, 0, 1 + k).c_str(), cell(reversed.set, 2, 1 - k).c_str(), reference.c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 constexpr const char* kUsage =
-    "usage: bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] "
+    "usage: bench_correspondence [-g GRID] [--landmarks K] [--picture OUT.png] [--copies DIR] [--stages] [--three] "
     "SHAPE|MESH.off ...\n";
 
 int run(int argc, char** argv) {
   std::string grid = mm::RemeshOptions{}.grid.name, picture, copies_dir;
   int landmarks = 0;
-  bool stages = false;
+  bool stages = false, three = false;
   std::vector<std::string> shapes;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "-g") && i + 1 < argc)
@@ -133,6 +177,8 @@ int run(int argc, char** argv) {
       copies_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--stages"))
       stages = true;
+    else if (!std::strcmp(argv[i], "--three"))
+      three = true;
     else if (argv[i][0] == '-') {
       std::fputs(kUsage, stderr);
       return 2;
@@ -141,6 +187,7 @@ int run(int argc, char** argv) {
   }
   if (shapes.empty()) shapes = {"letter_g"};
   std::printf("grid %s; error of vertex i as %% of the diagonal: mean / p95 / max\n\n", grid.c_str());
+  if (three) return three_inputs(shapes, grid);
   if (landmarks > 0)
     std::printf(
         "| shape | copy | registered + %d landmarks (surface's mean) | registered | halfway blend's Hausdorff: with / "
