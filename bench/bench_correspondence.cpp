@@ -115,6 +115,12 @@ std::string stage_errors(const mm::TriMesh& mesh, const Case& c, double diagonal
   return mean_p95(error(in.placed[other])) + " | " + mean_p95(error(carried));
 }
 
+// A mesh file (named by its stem) or a built-in shape at resolution 48 (named as given).
+std::pair<mm::TriMesh, std::string> named_shape(const std::string& s) {
+  if (s.find('.') == std::string::npos) return {mm::make_shape(s, {.resolution = 48}), s};
+  return {mm::read_mesh(s), std::filesystem::path(s).stem().string()};
+}
+
 // --three: each shape with its isotropic remesh and its decimated copy at once (both orders), each
 // copy's error against the original beside its error in a pair with it.
 int three_inputs(const std::vector<std::string>& shapes, const std::string& grid) {
@@ -122,9 +128,7 @@ int three_inputs(const std::vector<std::string>& shapes, const std::string& grid
       "| shape | copy | in a pair | three inputs | three, reversed order | reference of the three |\n"
       "|---|---|---|---|---|---|\n");
   for (const std::string& s : shapes) {
-    const bool file = s.find('.') != std::string::npos;
-    const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
-    const std::string name = file ? std::filesystem::path(s).stem().string() : s;
+    const auto [mesh, name] = named_shape(s);
     const double diag = mm::bounding_box(mesh).diagonal();
     const std::vector<Case> copies = copies_of(mesh);
     mm::CompatOptions options;
@@ -202,9 +206,7 @@ int run(int argc, char** argv) {
   std::vector<std::vector<mm::LabelledTile>> rows;
   std::vector<std::string> stage_rows;
   for (const std::string& s : shapes) {
-    const bool file = s.find('.') != std::string::npos;
-    const mm::TriMesh mesh = file ? mm::read_mesh(s) : mm::make_shape(s, {.resolution = 48});
-    const std::string name = file ? std::filesystem::path(s).stem().string() : s;
+    const auto [mesh, name] = named_shape(s);
     const double diag = mm::bounding_box(mesh).diagonal();
     const std::vector<Case> copies = copies_of(mesh);
     if (!copies_dir.empty()) {
